@@ -1,0 +1,203 @@
+//! Seeded instance generation (paper Sec. VII) and classification.
+//!
+//! Starts and goals are sampled independently and uniformly in a square
+//! workspace, each arrangement without overlaps. The size follows the paper's
+//! density `n pi r^2 / area`.
+
+use crate::geometry::Point;
+use crate::instance::{Instance, MAX_OBJECTS, Workspace, discs_collide};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// What to generate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenerateSpec {
+    /// Number of objects.
+    pub objects: usize,
+    /// The paper's density, `n pi r^2 / area`, in `(0, 0.9)`.
+    pub density: f64,
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Side of the square workspace; `None` fixes the radius to 1 instead.
+    pub workspace_width: Option<f64>,
+}
+
+/// Why no instance was generated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GenerateError {
+    /// The parameters are out of range.
+    #[error("{0}")]
+    BadSpec(String),
+    /// Random placement kept failing: the density is too high to reach this way.
+    #[error(
+        "density {density} cannot be reached with {objects} objects: no room for object {object} of the {arrangement} arrangement after {attempts} restarts"
+    )]
+    TooDense {
+        /// The density asked for.
+        density: f64,
+        /// Number of objects.
+        objects: usize,
+        /// The object that could not be placed.
+        object: usize,
+        /// "start" or "goal".
+        arrangement: &'static str,
+        /// Restarts tried.
+        attempts: usize,
+    },
+    /// No instance of the requested kind was found.
+    #[error("no {kind} instance found in {tries} tries from seed {seed}")]
+    KindNotFound {
+        /// The kind asked for.
+        kind: &'static str,
+        /// Instances generated and classified.
+        tries: usize,
+        /// The first seed.
+        seed: u64,
+    },
+}
+
+/// Restarts of one arrangement before giving up.
+const RESTARTS: usize = 100;
+/// Samples per disc within one restart.
+const SAMPLES_PER_DISC: usize = 2000;
+
+/// Generates a seeded instance: same spec, same instance.
+///
+/// # Errors
+/// [`GenerateError::TooDense`] when random sequential placement cannot reach the density.
+///
+/// # Examples
+/// ```
+/// use rearrange::generate::{generate, GenerateSpec};
+/// let spec = GenerateSpec { objects: 10, density: 0.2, seed: 7, workspace_width: None };
+/// let inst = generate(&spec).unwrap();
+/// assert_eq!(inst.n(), 10);
+/// assert!((inst.density() - 0.2).abs() < 1e-12);
+/// assert_eq!(inst, generate(&spec).unwrap());
+/// ```
+pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
+    let n = spec.objects;
+    if n > MAX_OBJECTS {
+        return Err(GenerateError::BadSpec(format!(
+            "{n} objects: this build supports at most {MAX_OBJECTS}"
+        )));
+    }
+    if !(spec.density > 0.0 && spec.density < 0.9) {
+        return Err(GenerateError::BadSpec(format!(
+            "density must be in (0, 0.9), got {}",
+            spec.density
+        )));
+    }
+    let pi = std::f64::consts::PI;
+    let (width, radius) = match spec.workspace_width {
+        Some(w) if w.is_finite() && w > 0.0 => {
+            if n == 0 {
+                (w, w / 10.0)
+            } else {
+                (w, (spec.density * w * w / (n as f64 * pi)).sqrt())
+            }
+        }
+        Some(w) => {
+            return Err(GenerateError::BadSpec(format!(
+                "workspace width must be positive, got {w}"
+            )));
+        }
+        None => ((n.max(1) as f64 * pi / spec.density).sqrt(), 1.0),
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let starts = place(&mut rng, n, width, radius).map_err(|object| GenerateError::TooDense {
+        density: spec.density,
+        objects: n,
+        object,
+        arrangement: "start",
+        attempts: RESTARTS,
+    })?;
+    let goals = place(&mut rng, n, width, radius).map_err(|object| GenerateError::TooDense {
+        density: spec.density,
+        objects: n,
+        object,
+        arrangement: "goal",
+        attempts: RESTARTS,
+    })?;
+    Ok(Instance {
+        radius,
+        workspace: Workspace::Rect {
+            width,
+            height: width,
+        },
+        obstacles: Vec::new(),
+        starts,
+        goals,
+        buffers: Vec::new(),
+    })
+}
+
+/// Random sequential placement of `n` non-overlapping discs in `[r, w - r]^2`;
+/// `Err(i)` when disc `i` found no room in any restart.
+fn place(rng: &mut ChaCha8Rng, n: usize, w: f64, r: f64) -> Result<Vec<Point>, usize> {
+    let mut worst = 0;
+    if w <= 2.0 * r {
+        return if n == 0 { Ok(Vec::new()) } else { Err(0) };
+    }
+    for _ in 0..RESTARTS {
+        let mut pts: Vec<Point> = Vec::with_capacity(n);
+        let mut ok = true;
+        for i in 0..n {
+            let mut placed = false;
+            for _ in 0..SAMPLES_PER_DISC {
+                let p = Point::new(rng.random_range(r..=w - r), rng.random_range(r..=w - r));
+                if pts
+                    .iter()
+                    .all(|&q| !discs_collide(p, q, r) && p.dist(q) > 2.0 * r)
+                {
+                    pts.push(p);
+                    placed = true;
+                    break;
+                }
+            }
+            if !placed {
+                worst = worst.max(i);
+                ok = false;
+                break;
+            }
+        }
+        if ok {
+            return Ok(pts);
+        }
+    }
+    Err(worst)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn same_seed_same_instance_and_valid() {
+        let spec = GenerateSpec {
+            objects: 30,
+            density: 0.3,
+            seed: 3,
+            workspace_width: Some(1000.0),
+        };
+        let a = generate(&spec).unwrap();
+        assert_eq!(a, generate(&spec).unwrap());
+        a.validate().unwrap();
+        assert!((a.density() - 0.3).abs() < 1e-9);
+        let b = generate(&GenerateSpec { seed: 4, ..spec }).unwrap();
+        assert_ne!(a, b);
+    }
+
+    #[test]
+    fn unreachable_density_is_a_clear_error() {
+        let spec = GenerateSpec {
+            objects: 40,
+            density: 0.85,
+            seed: 1,
+            workspace_width: None,
+        };
+        let e = generate(&spec).unwrap_err().to_string();
+        assert!(e.contains("density 0.85 cannot be reached"), "{e}");
+    }
+}

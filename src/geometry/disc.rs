@@ -1,0 +1,70 @@
+//! Conservative polygons for discs.
+//!
+//! A disc is never a polygon. Where the region decomposition needs one, it uses
+//! the regular `k`-gon that *circumscribes* the disc, so the polygon contains the
+//! disc and every path that avoids the polygon also avoids the disc.
+
+use super::Point;
+
+/// The regular `k`-gon circumscribing the circle of radius `radius` around `centre`.
+///
+/// Edge `j` is tangent to the circle at angle `2 pi j / k`, so for `k` divisible by
+/// four the polygon has axis-aligned edges. Vertices lie at distance
+/// `radius / cos(pi / k)`, counter-clockwise.
+///
+/// # Panics
+/// When `k < 3`.
+pub fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
+    assert!(k >= 3, "a polygon needs at least three sides");
+    let half = std::f64::consts::PI / k as f64;
+    // Round the vertex radius up by a few ulps so rounding never cuts into the disc.
+    let vertex_radius = radius / half.cos() * (1.0 + 4.0 * f64::EPSILON);
+    (0..k)
+        .map(|j| {
+            let a = (2 * j + 1) as f64 * half;
+            Point::new(
+                centre.x + vertex_radius * a.cos(),
+                centre.y + vertex_radius * a.sin(),
+            )
+        })
+        .collect()
+}
+
+/// How far the circumscribed `k`-gon reaches beyond the circle, relative to its radius.
+pub fn overshoot(k: usize) -> f64 {
+    1.0 / (std::f64::consts::PI / k as f64).cos() - 1.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{point_in_ring, point_segment_distance, ring_edges};
+
+    #[test]
+    fn polygon_contains_the_disc() {
+        for k in [3, 4, 12, 64, 257] {
+            let c = Point::new(1.5, -2.0);
+            let poly = circumscribed_polygon(c, 2.0, k);
+            // Every edge is at distance >= radius from the centre ...
+            for (a, b) in ring_edges(&poly) {
+                assert!(
+                    point_segment_distance(c, a, b) >= 2.0 * (1.0 - 1e-12),
+                    "k = {k}"
+                );
+            }
+            // ... and the centre is inside, so the whole disc is inside.
+            assert!(point_in_ring(c, &poly));
+            for i in 0..360 {
+                let a = (i as f64).to_radians();
+                let p = Point::new(c.x + 1.999 * a.cos(), c.y + 1.999 * a.sin());
+                assert!(point_in_ring(p, &poly), "k = {k}, angle {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn overshoot_shrinks_with_more_sides() {
+        assert!(overshoot(12) > overshoot(64));
+        assert!(overshoot(64) < 0.0013);
+    }
+}

@@ -1,0 +1,642 @@
+//! Rearrangement instances: workspace, obstacles, starts, goals and buffers;
+//! their JSON form (see `INTERFACE.md`), the TRLB arrangement files, and the
+//! validation that rejects bad input with a message naming the culprit.
+
+use crate::bitset::PosSet;
+use crate::geometry::{
+    CONTACT_TOLERANCE, Point, RingDefect, check_simple_ring, point_in_ring, point_ring_distance,
+};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// Most objects an instance may have. Positions (starts, goals and buffers)
+/// live in a 512-bit set, so `2 n + buffers <= MAX_POSITIONS`.
+pub const MAX_OBJECTS: usize = 200;
+/// Most positions (starts + goals + buffers, counting the planner's own buffers).
+pub const MAX_POSITIONS: usize = PosSet::CAPACITY;
+
+/// Index of a position: starts are `0..n`, goals `n..2n`, buffers `2n..`.
+pub type PositionId = usize;
+
+/// The region objects move in.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Workspace {
+    /// The rectangle `[0, width] x [0, height]`.
+    Rect {
+        /// Extent along x.
+        width: f64,
+        /// Extent along y.
+        height: f64,
+    },
+    /// A simple polygon, stored counter-clockwise.
+    Polygon(Vec<Point>),
+}
+
+impl Workspace {
+    /// The boundary as a counter-clockwise ring.
+    pub fn ring(&self) -> Vec<Point> {
+        match self {
+            Workspace::Rect { width, height } => vec![
+                Point::new(0.0, 0.0),
+                Point::new(*width, 0.0),
+                Point::new(*width, *height),
+                Point::new(0.0, *height),
+            ],
+            Workspace::Polygon(p) => p.clone(),
+        }
+    }
+
+    /// Area enclosed by the boundary.
+    pub fn area(&self) -> f64 {
+        match self {
+            Workspace::Rect { width, height } => width * height,
+            Workspace::Polygon(p) => 0.5 * crate::geometry::ring_signed_area2(p).abs(),
+        }
+    }
+}
+
+/// A rearrangement problem: move object `i` from `starts[i]` to `goals[i]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Instance {
+    /// Radius of every object.
+    pub radius: f64,
+    /// Where the discs must stay.
+    pub workspace: Workspace,
+    /// Static polygons (counter-clockwise) that discs must stay out of.
+    pub obstacles: Vec<Vec<Point>>,
+    /// Start centre of each object.
+    pub starts: Vec<Point>,
+    /// Goal centre of each object.
+    pub goals: Vec<Point>,
+    /// Extra candidate buffer centres.
+    pub buffers: Vec<Point>,
+}
+
+/// What a position is, for error messages and pictures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PositionKind {
+    /// The start of an object.
+    Start,
+    /// The goal of an object.
+    Goal,
+    /// A candidate buffer.
+    Buffer,
+}
+
+impl fmt::Display for PositionKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            PositionKind::Start => "start",
+            PositionKind::Goal => "goal",
+            PositionKind::Buffer => "buffer",
+        })
+    }
+}
+
+/// Why an instance was rejected.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InstanceError {
+    /// The file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// Not valid JSON, a missing or unknown field, or a value of the wrong type.
+    #[error("invalid instance JSON: {0}")]
+    Json(String),
+    /// A number that must be finite is not.
+    #[error("{field} is not a finite number")]
+    NonFinite {
+        /// Which field.
+        field: String,
+    },
+    /// A number that must be positive is not.
+    #[error("{field} must be positive, got {value}")]
+    NotPositive {
+        /// Which field.
+        field: String,
+        /// The value given.
+        value: f64,
+    },
+    /// The workspace has neither or both of its forms.
+    #[error("workspace must have either \"width\" and \"height\" or \"polygon\"")]
+    WorkspaceForm,
+    /// `starts` and `goals` differ in length.
+    #[error("{starts} starts but {goals} goals: every object needs one of each")]
+    LengthMismatch {
+        /// Number of starts.
+        starts: usize,
+        /// Number of goals.
+        goals: usize,
+    },
+    /// More objects than the build supports.
+    #[error("{n} objects: this build supports at most {max} objects")]
+    TooManyObjects {
+        /// Objects in the instance.
+        n: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// More positions (starts + goals + buffers) than the build supports.
+    #[error("{count} positions (starts + goals + buffers): this build supports at most {max}")]
+    TooManyPositions {
+        /// Positions in the instance.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
+    /// A polygon is degenerate or self-intersecting.
+    #[error("{which} is not a simple polygon: {defect}")]
+    BadPolygon {
+        /// "workspace" or "obstacle k".
+        which: String,
+        /// What is wrong with it.
+        defect: String,
+    },
+    /// A disc is not inside the workspace.
+    #[error("{kind} {index} at ({x}, {y}) is not inside the workspace (its disc of radius {radius} must fit)", x = point.x, y = point.y)]
+    OutsideWorkspace {
+        /// Start, goal or buffer.
+        kind: PositionKind,
+        /// Object (or buffer) index.
+        index: usize,
+        /// Its centre.
+        point: Point,
+        /// The disc radius.
+        radius: f64,
+    },
+    /// A disc overlaps an obstacle.
+    #[error("{kind} {index} at ({x}, {y}) overlaps obstacle {obstacle}", x = point.x, y = point.y)]
+    InsideObstacle {
+        /// Start, goal or buffer.
+        kind: PositionKind,
+        /// Object (or buffer) index.
+        index: usize,
+        /// Its centre.
+        point: Point,
+        /// Which obstacle.
+        obstacle: usize,
+    },
+    /// Two starts or two goals collide.
+    #[error("{kind}s of objects {a} and {b} overlap: centres {d} apart, less than 2r = {two_r}")]
+    Overlap {
+        /// Start or goal.
+        kind: PositionKind,
+        /// First object.
+        a: usize,
+        /// Second object.
+        b: usize,
+        /// Distance between the centres.
+        d: f64,
+        /// Twice the radius.
+        two_r: f64,
+    },
+    /// The two TRLB files do not describe the same setting.
+    #[error("TRLB start and goal files disagree on {0}")]
+    TrlbMismatch(String),
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InstanceJson {
+    radius: f64,
+    workspace: WorkspaceJson,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    obstacles: Vec<Vec<[f64; 2]>>,
+    starts: Vec<[f64; 2]>,
+    goals: Vec<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    buffers: Vec<[f64; 2]>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WorkspaceJson {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    width: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    height: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    polygon: Option<Vec<[f64; 2]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(rename_all = "PascalCase")]
+#[allow(dead_code)]
+struct TrlbJson {
+    object_radius: f64,
+    #[serde(default)]
+    object_shape: Option<String>,
+    #[serde(default)]
+    workspace_density: Option<f64>,
+    workspace_height: f64,
+    workspace_width: f64,
+    #[serde(rename = "number_of_objects")]
+    number_of_objects: usize,
+    #[serde(rename = "point_list")]
+    point_list: Vec<[f64; 2]>,
+}
+
+fn points(v: &[[f64; 2]]) -> Vec<Point> {
+    v.iter().map(|&p| Point::from(p)).collect()
+}
+
+fn ccw(mut ring: Vec<Point>) -> Vec<Point> {
+    if crate::geometry::ring_signed_area2(&ring) < 0.0 {
+        ring.reverse();
+    }
+    ring
+}
+
+impl Instance {
+    /// Number of objects.
+    pub fn n(&self) -> usize {
+        self.starts.len()
+    }
+
+    /// Number of positions: starts, goals and buffers.
+    pub fn num_positions(&self) -> usize {
+        2 * self.n() + self.buffers.len()
+    }
+
+    /// The centre of a position.
+    pub fn position(&self, id: PositionId) -> Point {
+        let n = self.n();
+        if id < n {
+            self.starts[id]
+        } else if id < 2 * n {
+            self.goals[id - n]
+        } else {
+            self.buffers[id - 2 * n]
+        }
+    }
+
+    /// All position centres, in id order.
+    pub fn positions(&self) -> Vec<Point> {
+        (0..self.num_positions())
+            .map(|i| self.position(i))
+            .collect()
+    }
+
+    /// What a position is and which object (or buffer) it belongs to.
+    pub fn position_kind(&self, id: PositionId) -> (PositionKind, usize) {
+        let n = self.n();
+        if id < n {
+            (PositionKind::Start, id)
+        } else if id < 2 * n {
+            (PositionKind::Goal, id - n)
+        } else {
+            (PositionKind::Buffer, id - 2 * n)
+        }
+    }
+
+    /// Id of object `i`'s start.
+    pub fn start_id(&self, i: usize) -> PositionId {
+        i
+    }
+
+    /// Id of object `i`'s goal.
+    pub fn goal_id(&self, i: usize) -> PositionId {
+        self.n() + i
+    }
+
+    /// The paper's density: `n pi r^2 / area of the workspace`.
+    pub fn density(&self) -> f64 {
+        self.n() as f64 * std::f64::consts::PI * self.radius * self.radius / self.workspace.area()
+    }
+
+    /// Parses and validates an instance from its JSON text.
+    ///
+    /// # Errors
+    /// Every defect listed in `INTERFACE.md`, as an [`InstanceError`] naming the culprit.
+    pub fn from_json(text: &str) -> Result<Self, InstanceError> {
+        let raw: InstanceJson =
+            serde_json::from_str(text).map_err(|e| InstanceError::Json(e.to_string()))?;
+        let workspace = match (
+            raw.workspace.width,
+            raw.workspace.height,
+            raw.workspace.polygon,
+        ) {
+            (Some(width), Some(height), None) => Workspace::Rect { width, height },
+            (None, None, Some(p)) => Workspace::Polygon(ccw(points(&p))),
+            _ => return Err(InstanceError::WorkspaceForm),
+        };
+        let inst = Instance {
+            radius: raw.radius,
+            workspace,
+            obstacles: raw.obstacles.iter().map(|o| ccw(points(o))).collect(),
+            starts: points(&raw.starts),
+            goals: points(&raw.goals),
+            buffers: points(&raw.buffers),
+        };
+        inst.validate()?;
+        Ok(inst)
+    }
+
+    /// Reads an instance file.
+    ///
+    /// # Errors
+    /// I/O failures and everything [`Instance::from_json`] rejects.
+    pub fn load(path: &Path) -> Result<Self, InstanceError> {
+        let text = std::fs::read_to_string(path).map_err(|source| InstanceError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Self::from_json(&text)
+    }
+
+    /// Builds an instance from two TRLB arrangement files: object `i` starts at
+    /// `point_list[i]` of the first and ends at `point_list[i]` of the second.
+    ///
+    /// # Errors
+    /// I/O and JSON failures, files that disagree on radius, workspace or object
+    /// count, and everything [`Instance::validate`] rejects.
+    pub fn load_trlb(start: &Path, goal: &Path) -> Result<Self, InstanceError> {
+        let read = |p: &Path| -> Result<TrlbJson, InstanceError> {
+            let text = std::fs::read_to_string(p).map_err(|source| InstanceError::Io {
+                path: p.display().to_string(),
+                source,
+            })?;
+            serde_json::from_str(&text)
+                .map_err(|e| InstanceError::Json(format!("{}: {e}", p.display())))
+        };
+        let (s, g) = (read(start)?, read(goal)?);
+        if s.object_radius != g.object_radius {
+            return Err(InstanceError::TrlbMismatch("Object_Radius".into()));
+        }
+        if s.workspace_width != g.workspace_width || s.workspace_height != g.workspace_height {
+            return Err(InstanceError::TrlbMismatch("the workspace size".into()));
+        }
+        if s.point_list.len() != g.point_list.len() {
+            return Err(InstanceError::TrlbMismatch("the number of objects".into()));
+        }
+        let inst = Instance {
+            radius: s.object_radius,
+            workspace: Workspace::Rect {
+                width: s.workspace_width,
+                height: s.workspace_height,
+            },
+            obstacles: Vec::new(),
+            starts: points(&s.point_list),
+            goals: points(&g.point_list),
+            buffers: Vec::new(),
+        };
+        inst.validate()?;
+        Ok(inst)
+    }
+
+    /// The JSON text of the instance (the format [`Instance::from_json`] reads).
+    pub fn to_json(&self) -> String {
+        let arr = |v: &[Point]| v.iter().map(|&p| p.into()).collect::<Vec<[f64; 2]>>();
+        let workspace = match &self.workspace {
+            Workspace::Rect { width, height } => WorkspaceJson {
+                width: Some(*width),
+                height: Some(*height),
+                polygon: None,
+            },
+            Workspace::Polygon(p) => WorkspaceJson {
+                width: None,
+                height: None,
+                polygon: Some(arr(p)),
+            },
+        };
+        let raw = InstanceJson {
+            radius: self.radius,
+            workspace,
+            obstacles: self.obstacles.iter().map(|o| arr(o)).collect(),
+            starts: arr(&self.starts),
+            goals: arr(&self.goals),
+            buffers: arr(&self.buffers),
+        };
+        serde_json::to_string_pretty(&raw).expect("instance serialises")
+    }
+
+    /// Checks every rule of `INTERFACE.md`.
+    ///
+    /// # Errors
+    /// The first defect found, naming the object, field or position at fault.
+    pub fn validate(&self) -> Result<(), InstanceError> {
+        finite_positive("radius", self.radius)?;
+        match &self.workspace {
+            Workspace::Rect { width, height } => {
+                finite_positive("workspace.width", *width)?;
+                finite_positive("workspace.height", *height)?;
+            }
+            Workspace::Polygon(p) => simple("workspace", p)?,
+        }
+        for (k, o) in self.obstacles.iter().enumerate() {
+            simple(&format!("obstacle {k}"), o)?;
+        }
+        if self.starts.len() != self.goals.len() {
+            return Err(InstanceError::LengthMismatch {
+                starts: self.starts.len(),
+                goals: self.goals.len(),
+            });
+        }
+        if self.n() > MAX_OBJECTS {
+            return Err(InstanceError::TooManyObjects {
+                n: self.n(),
+                max: MAX_OBJECTS,
+            });
+        }
+        if self.num_positions() > MAX_POSITIONS {
+            return Err(InstanceError::TooManyPositions {
+                count: self.num_positions(),
+                max: MAX_POSITIONS,
+            });
+        }
+        let lists = [
+            (PositionKind::Start, &self.starts),
+            (PositionKind::Goal, &self.goals),
+            (PositionKind::Buffer, &self.buffers),
+        ];
+        for (kind, list) in lists {
+            for (i, &p) in list.iter().enumerate() {
+                if !p.is_finite() {
+                    return Err(InstanceError::NonFinite {
+                        field: format!("{kind} {i}"),
+                    });
+                }
+                self.check_disc_placement(kind, i, p)?;
+            }
+        }
+        for (kind, list) in [
+            (PositionKind::Start, &self.starts),
+            (PositionKind::Goal, &self.goals),
+        ] {
+            if let Some((a, b)) = first_colliding_pair(list, self.radius) {
+                return Err(InstanceError::Overlap {
+                    kind,
+                    a,
+                    b,
+                    d: list[a].dist(list[b]),
+                    two_r: 2.0 * self.radius,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether a disc of the instance's radius centred at `p` lies inside the
+    /// workspace and outside every obstacle (touching allowed).
+    pub fn disc_fits(&self, p: Point) -> bool {
+        self.check_disc_placement(PositionKind::Buffer, 0, p)
+            .is_ok()
+    }
+
+    fn check_disc_placement(
+        &self,
+        kind: PositionKind,
+        index: usize,
+        p: Point,
+    ) -> Result<(), InstanceError> {
+        let r_min = self.radius * (1.0 - CONTACT_TOLERANCE);
+        let ring = self.workspace.ring();
+        if !point_in_ring(p, &ring) || point_ring_distance(p, &ring) < r_min {
+            return Err(InstanceError::OutsideWorkspace {
+                kind,
+                index,
+                point: p,
+                radius: self.radius,
+            });
+        }
+        for (k, o) in self.obstacles.iter().enumerate() {
+            if point_in_ring(p, o) || point_ring_distance(p, o) < r_min {
+                return Err(InstanceError::InsideObstacle {
+                    kind,
+                    index,
+                    point: p,
+                    obstacle: k,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Whether two discs of radius `r` at `a` and `b` collide (closer than `2r`, touching allowed).
+pub fn discs_collide(a: Point, b: Point, r: f64) -> bool {
+    a.dist(b) < 2.0 * r * (1.0 - CONTACT_TOLERANCE)
+}
+
+/// The first pair `(i, j)`, `i < j`, of colliding discs, found with a uniform grid.
+pub fn first_colliding_pair(points: &[Point], r: f64) -> Option<(usize, usize)> {
+    let cell = 2.0 * r;
+    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, &p) in points.iter().enumerate() {
+        grid.entry(key(p)).or_default().push(i);
+    }
+    let mut best: Option<(usize, usize)> = None;
+    for (j, &p) in points.iter().enumerate() {
+        let (cx, cy) = key(p);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for &i in grid.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                    if i < j && discs_collide(points[i], p, r) && best.is_none_or(|b| (i, j) < b) {
+                        best = Some((i, j));
+                    }
+                }
+            }
+        }
+    }
+    best
+}
+
+fn finite_positive(field: &str, value: f64) -> Result<(), InstanceError> {
+    if !value.is_finite() {
+        return Err(InstanceError::NonFinite {
+            field: field.into(),
+        });
+    }
+    if value <= 0.0 {
+        return Err(InstanceError::NotPositive {
+            field: field.into(),
+            value,
+        });
+    }
+    Ok(())
+}
+
+fn simple(which: &str, ring: &[Point]) -> Result<(), InstanceError> {
+    check_simple_ring(ring).map_err(|d| match d {
+        RingDefect::NonFinite(i) => InstanceError::NonFinite {
+            field: format!("{which} vertex {i}"),
+        },
+        RingDefect::Degenerate => InstanceError::BadPolygon {
+            which: which.into(),
+            defect: "fewer than three distinct vertices or zero area".into(),
+        },
+        RingDefect::SelfIntersecting(i, j) => InstanceError::BadPolygon {
+            which: which.into(),
+            defect: format!("edges starting at vertices {i} and {j} intersect"),
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OK: &str = r#"{"radius": 1, "workspace": {"width": 10, "height": 8},
+        "starts": [[2, 2], [5, 2]], "goals": [[2, 6], [5, 6]]}"#;
+
+    #[test]
+    fn round_trip() {
+        let inst = Instance::from_json(OK).unwrap();
+        assert_eq!(inst.n(), 2);
+        assert_eq!(Instance::from_json(&inst.to_json()).unwrap(), inst);
+        assert!((inst.density() - 2.0 * std::f64::consts::PI / 80.0).abs() < 1e-12);
+    }
+
+    fn err(text: &str) -> String {
+        Instance::from_json(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn rejects_with_the_culprit_named() {
+        assert!(err("{").contains("invalid instance JSON"));
+        assert!(err(&OK.replace("\"radius\": 1,", "")).contains("radius"));
+        assert!(err(&OK.replace("\"radius\"", "\"radius\": 1, \"radios\"")).contains("radios"));
+        assert!(
+            err(&OK.replace("\"radius\": 1", "\"radius\": -1")).contains("radius must be positive")
+        );
+        assert!(err(&OK.replace("[5, 6]]", "[5, 6], [8, 6]]")).contains("2 starts but 3 goals"));
+        assert!(err(&OK.replace("[5, 2]", "[9.5, 2]")).contains("start 1"));
+        assert!(err(&OK.replace("[5, 2]", "[3, 2]")).contains("starts of objects 0 and 1 overlap"));
+        let bow = OK.replace(
+            r#"{"width": 10, "height": 8}"#,
+            r#"{"polygon": [[0,0],[10,10],[10,0],[0,10]]}"#,
+        );
+        assert!(err(&bow).contains("workspace is not a simple polygon"));
+        let obst = OK.replace(
+            "\"starts\"",
+            "\"obstacles\": [[[4,5],[6,5],[6,7],[4,7]]], \"starts\"",
+        );
+        assert!(err(&obst).contains("goal 1 at (5, 6) overlaps obstacle 0"));
+    }
+
+    #[test]
+    fn touching_discs_are_accepted() {
+        let t = OK.replace("[5, 2]", "[4, 2]").replace("[2, 2]", "[1, 2]");
+        assert!(Instance::from_json(&t).is_ok());
+    }
+
+    #[test]
+    fn too_many_objects_says_the_limit() {
+        let n = MAX_OBJECTS + 1;
+        let pts: Vec<String> = (0..n).map(|i| format!("[{}, 1]", 1 + 2 * i)).collect();
+        let text = format!(
+            r#"{{"radius": 1, "workspace": {{"width": {}, "height": 2}}, "starts": [{}], "goals": [{}]}}"#,
+            2 * n + 2,
+            pts.join(","),
+            pts.join(",")
+        );
+        assert!(err(&text).contains(&format!("at most {MAX_OBJECTS} objects")));
+    }
+}

@@ -1,0 +1,337 @@
+//! The `rearrange` command line: parse, validate, call the library, choose the exit code.
+
+use anyhow::{Context as _, Result, anyhow};
+use clap::{Parser, Subcommand};
+use rearrange::generate::{GenerateSpec, generate};
+use rearrange::instance::Instance;
+use rearrange::plan::{Plan, Status, check};
+use rearrange::planners::{self, Context, Limits};
+use rearrange::regions::{RegionGraph, RegionSettings};
+use rearrange::render::{RenderOptions, render};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "rearrange",
+    version,
+    about = "Plan the rearrangement of uniform discs, one transfer at a time"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(clap::Args)]
+struct InstanceArg {
+    /// Instance JSON file (or, with --goal, a TRLB start arrangement file).
+    instance: PathBuf,
+    /// TRLB goal arrangement file: INSTANCE is then the start arrangement file.
+    #[arg(long)]
+    goal: Option<PathBuf>,
+}
+
+impl InstanceArg {
+    fn load(&self) -> Result<Instance, rearrange::instance::InstanceError> {
+        match &self.goal {
+            Some(g) => Instance::load_trlb(&self.instance, g),
+            None => Instance::load(&self.instance),
+        }
+    }
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Generate a seeded instance, solve it, check the plan, write the files.
+    Demo {
+        /// Folder for the files (default: a new folder under the current one).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed of the generated instance.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Generate a seeded instance in a square workspace.
+    Generate {
+        /// Number of objects.
+        #[arg(long)]
+        objects: usize,
+        /// The paper's density n pi r^2 / area.
+        #[arg(long)]
+        density: f64,
+        /// Seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Side of the square (the radius then follows from the density); default: radius 1.
+        #[arg(long)]
+        workspace_width: Option<f64>,
+        /// Output file (default: stdout).
+        #[arg(short, long)]
+        o: Option<PathBuf>,
+    },
+    /// Plan a rearrangement.
+    Solve {
+        #[command(flatten)]
+        inst: InstanceArg,
+        /// Planner name.
+        #[arg(long, default_value = planners::default_name())]
+        planner: String,
+        /// Time limit in seconds.
+        #[arg(long)]
+        time_limit: Option<f64>,
+        /// Seed for planners that make random choices.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Stop with `exhausted` after this many search nodes.
+        #[arg(long)]
+        max_nodes: Option<u64>,
+        /// Output plan file (default: stdout).
+        #[arg(short, long)]
+        o: Option<PathBuf>,
+    },
+    /// Check a plan: exit 0 when valid, 1 when invalid.
+    Check {
+        #[command(flatten)]
+        inst: InstanceArg,
+        /// The plan file.
+        plan: PathBuf,
+    },
+    /// Draw an instance (and optionally its regions and a plan) as SVG.
+    Render {
+        #[command(flatten)]
+        inst: InstanceArg,
+        /// A plan to draw.
+        #[arg(long)]
+        plan: Option<PathBuf>,
+        /// Colour the regions of the decomposition by interference set.
+        #[arg(long)]
+        regions: bool,
+        /// Output SVG file.
+        #[arg(short, long)]
+        o: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(e) => {
+            // Bad input, usage or I/O: exit status 2, and no partial output file.
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn bad(msg: impl std::fmt::Display) -> anyhow::Error {
+    anyhow!("{msg}")
+}
+
+/// Writes a file atomically: nothing is left behind if writing fails.
+fn write_file(path: &Path, text: &str) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        path.file_name().and_then(|s| s.to_str()).unwrap_or("out"),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, text).with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+fn emit(out: &Option<PathBuf>, text: &str) -> Result<()> {
+    match out {
+        Some(p) => write_file(p, text),
+        None => {
+            println!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn status_code(ok: bool) -> ExitCode {
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    }
+}
+
+fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Generate {
+            objects,
+            density,
+            seed,
+            workspace_width,
+            o,
+        } => {
+            let spec = GenerateSpec {
+                objects,
+                density,
+                seed,
+                workspace_width,
+            };
+            let inst = generate(&spec).map_err(bad)?;
+            emit(&o, &inst.to_json())?;
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Solve {
+            inst,
+            planner,
+            time_limit,
+            seed,
+            max_nodes,
+            o,
+        } => {
+            let instance = inst.load().map_err(bad)?;
+            let p = planners::by_name(&planner).ok_or_else(|| {
+                bad(format!(
+                    "unknown planner {planner:?}; known: {}",
+                    planners::names().join(", ")
+                ))
+            })?;
+            if let Some(t) = time_limit.filter(|t| !(t.is_finite() && *t >= 0.0)) {
+                return Err(bad(format!(
+                    "--time-limit must be a non-negative number, got {t}"
+                )));
+            }
+            let mut limits = Limits::with_time(time_limit);
+            limits.max_nodes = max_nodes;
+            let ctx = Context::new(&instance, seed);
+            let plan = planners::solve(p.as_ref(), &ctx, &limits);
+            emit(&o, &plan.to_json())?;
+            eprintln!(
+                "{}: {} ({} actions, {:.3} s)",
+                plan.planner,
+                plan.status,
+                plan.actions.len(),
+                plan.stats
+                    .get("time_s")
+                    .and_then(|v| v.as_f64())
+                    .unwrap_or(0.0)
+            );
+            Ok(status_code(plan.status == Status::Solved))
+        }
+        Command::Check { inst, plan } => {
+            let instance = inst.load().map_err(bad)?;
+            let text = std::fs::read_to_string(&plan)
+                .map_err(|e| bad(format!("cannot read {}: {e}", plan.display())))?;
+            let plan = Plan::from_json(&text).map_err(bad)?;
+            match check(&instance, &plan) {
+                Ok(()) => {
+                    eprintln!(
+                        "valid: {} plan with {} actions",
+                        plan.status,
+                        plan.actions.len()
+                    );
+                    Ok(ExitCode::SUCCESS)
+                }
+                Err(e) => {
+                    eprintln!("invalid: {e}");
+                    Ok(ExitCode::from(1))
+                }
+            }
+        }
+        Command::Render {
+            inst,
+            plan,
+            regions,
+            o,
+        } => {
+            let instance = inst.load().map_err(bad)?;
+            let plan = match plan {
+                Some(p) => {
+                    let text = std::fs::read_to_string(&p)
+                        .map_err(|e| bad(format!("cannot read {}: {e}", p.display())))?;
+                    Some(Plan::from_json(&text).map_err(bad)?)
+                }
+                None => None,
+            };
+            let graph = regions.then(|| RegionGraph::build(&instance, RegionSettings::default()));
+            let svg = render(
+                &instance,
+                &RenderOptions {
+                    regions: graph.as_ref(),
+                    plan: plan.as_ref(),
+                },
+            );
+            write_file(&o, &svg)?;
+            eprintln!("wrote {}", o.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Demo { out, seed } => demo(out, seed),
+    }
+}
+
+fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
+    let dir = match out {
+        Some(d) => d,
+        None => {
+            let mut k = 1;
+            loop {
+                let d = PathBuf::from(format!("rearrange-demo-{k}"));
+                if !d.exists() {
+                    break d;
+                }
+                k += 1;
+            }
+        }
+    };
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let spec = GenerateSpec {
+        objects: 12,
+        density: 0.2,
+        seed,
+        workspace_width: None,
+    };
+    let instance = generate(&spec).map_err(|e| anyhow!(e))?;
+    let planner = planners::by_name(planners::default_name()).expect("default planner");
+    let ctx = Context::new(&instance, seed);
+    let plan = planners::solve(planner.as_ref(), &ctx, &Limits::with_time(Some(60.0)));
+    let valid = check(&instance, &plan);
+    let inst_path = dir.join("instance.json");
+    let plan_path = dir.join("plan.json");
+    let svg_path = dir.join("plan.svg");
+    write_file(&inst_path, &instance.to_json())?;
+    write_file(&plan_path, &plan.to_json())?;
+    let svg = render(
+        &instance,
+        &RenderOptions {
+            regions: None,
+            plan: Some(&plan),
+        },
+    );
+    write_file(&svg_path, &svg)?;
+    println!(
+        "instance: {} objects, density {:.3} (seed {seed})",
+        instance.n(),
+        instance.density()
+    );
+    println!(
+        "plan:     {} by {}: {} actions, {} buffers, {:.3} s, checker: {}",
+        plan.status,
+        plan.planner,
+        plan.actions.len(),
+        plan.buffers_used(),
+        plan.stats
+            .get("time_s")
+            .and_then(|v| v.as_f64())
+            .unwrap_or(0.0),
+        match &valid {
+            Ok(()) => "valid".to_string(),
+            Err(e) => format!("INVALID ({e})"),
+        }
+    );
+    println!(
+        "files:    {}, {}, {}",
+        inst_path.display(),
+        plan_path.display(),
+        svg_path.display()
+    );
+    Ok(status_code(plan.status == Status::Solved && valid.is_ok()))
+}

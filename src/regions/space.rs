@@ -1,0 +1,237 @@
+//! The conservative geometry of one instance on the integer grid: the free
+//! space of a disc centre, the polygon `D(p)` of every position, and each
+//! position's anchor (the point where walks and paths of that position start).
+
+use crate::geometry::disc::circumscribed_polygon;
+use crate::geometry::overlay::{self, Grid, IntRing, IntShape};
+use crate::geometry::{
+    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, ring_edges, segment_ring_distance,
+};
+use crate::instance::{Instance, PositionId, Workspace};
+
+/// Settings of the decomposition. Every length is relative to the radius `r`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RegionSettings {
+    /// Sides of the polygon that stands for each disc. The polygon circumscribes
+    /// the disc, so more sides lose less free space (the `k`-gon reaches
+    /// `1/cos(pi/k) - 1` beyond the circle: 0.12% at 64) and cost more time.
+    pub segments: usize,
+    /// Extra clearance added to every disc and wall, relative to `r`, so that
+    /// grid rounding never brings a path closer than `2r` to a disc or `r` to a wall.
+    /// At least 16 grid steps are used whatever this says.
+    pub margin: f64,
+    /// Regions smaller than this (relative to `r^2`) are rounding slivers and dropped.
+    pub min_area: f64,
+    /// Boundary pieces shorter than this (relative to `r`) do not make two
+    /// regions adjacent: regions meeting at a point (or nearly) are not joined.
+    pub min_shared: f64,
+}
+
+impl Default for RegionSettings {
+    fn default() -> Self {
+        RegionSettings {
+            segments: 64,
+            margin: 1e-5,
+            min_area: 1e-8,
+            min_shared: 1e-5,
+        }
+    }
+}
+
+/// The conservative geometry of an instance, shared by the decomposition and the path realiser.
+#[derive(Clone, Debug)]
+pub struct Space {
+    /// The instance's disc radius.
+    pub radius: f64,
+    /// The grid every polygon lives on.
+    pub grid: Grid,
+    /// The settings used.
+    pub settings: RegionSettings,
+    /// Clearance margin actually used, in plane units.
+    pub margin: f64,
+    /// Free space of a disc centre: the workspace shrunk by `r` minus obstacles grown by `r`.
+    pub free: Vec<IntShape>,
+    /// Centre of each position.
+    pub centres: Vec<Point>,
+    /// `D(p)` of each position: a polygon containing the open disc of radius `2r`.
+    pub discs: Vec<IntRing>,
+    /// Where walks and paths of each position begin (see [`Space::anchor`]).
+    pub anchors: Vec<Point>,
+    /// The workspace boundary and the obstacles, for exact clearance checks.
+    pub walls: Vec<Vec<Point>>,
+    /// Number of objects (positions `0..n` are starts, `n..2n` goals).
+    pub n: usize,
+    /// The discs' inradius: `2r` plus the margin.
+    pub disc_radius: f64,
+}
+
+impl Space {
+    /// Builds the conservative geometry for the instance's positions.
+    pub fn new(inst: &Instance, settings: RegionSettings) -> Self {
+        Self::with_positions(inst, &inst.positions(), settings)
+    }
+
+    /// Same as [`Space::new`] for an explicit list of position centres
+    /// (the instance's own followed by planner-chosen buffers).
+    pub fn with_positions(inst: &Instance, centres: &[Point], settings: RegionSettings) -> Self {
+        let r = inst.radius;
+        let ring = inst.workspace.ring();
+        let (lo, hi) = crate::geometry::bbox(&ring);
+        let pad = Point::new(3.0 * r, 3.0 * r);
+        let grid = Grid::new(lo.minus(pad), hi.plus(pad), r);
+        let margin = (settings.margin * r).max(16.0 * grid.step());
+        let k = settings.segments.max(8);
+        let free = free_space(inst, &grid, r + margin, k);
+        let disc_radius = 2.0 * r + margin;
+        let discs = centres
+            .iter()
+            .map(|&c| grid.ring(&circumscribed_polygon(c, disc_radius, k)))
+            .collect();
+        let mut walls = vec![ring];
+        walls.extend(inst.obstacles.iter().cloned());
+        let mut space = Space {
+            radius: r,
+            grid,
+            settings,
+            margin,
+            free,
+            centres: centres.to_vec(),
+            discs,
+            anchors: Vec::new(),
+            walls,
+            n: inst.n(),
+            disc_radius,
+        };
+        space.anchors = (0..centres.len()).map(|p| space.anchor(p)).collect();
+        space
+    }
+
+    /// Number of positions.
+    pub fn num_positions(&self) -> usize {
+        self.centres.len()
+    }
+
+    /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a
+    /// safety band of a few grid steps, tested exactly against the polygon's edges.
+    pub fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
+        let k = self.settings.segments.max(8);
+        let d = p.minus(self.centres[q]);
+        let band = self.disc_radius + 4.0 * self.grid.step();
+        (0..k).any(|j| {
+            let a = 2.0 * std::f64::consts::PI * j as f64 / k as f64;
+            d.x * a.cos() + d.y * a.sin() > band
+        })
+    }
+
+    /// Whether the grid point of `p` lies in the conservative free space.
+    pub fn in_free_space(&self, p: Point) -> bool {
+        let ip = self.grid.to_int(p);
+        self.free.iter().any(|s| overlay::shape_contains(s, ip))
+    }
+
+    /// The exact validity of a straight move of a disc from `a` to `b` with respect
+    /// to the walls and to discs at `others`.
+    pub fn segment_clear(
+        &self,
+        a: Point,
+        b: Point,
+        others: impl IntoIterator<Item = Point>,
+    ) -> bool {
+        let r = self.radius;
+        let rmin = r * (1.0 - CONTACT_TOLERANCE);
+        let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
+        if !point_in_ring(a, outer) || !point_in_ring(b, outer) {
+            return false;
+        }
+        if segment_ring_distance(a, b, outer) < rmin {
+            return false;
+        }
+        for o in obstacles {
+            if point_in_ring(a, o) || segment_ring_distance(a, b, o) < rmin {
+                return false;
+            }
+        }
+        let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE);
+        others
+            .into_iter()
+            .all(|c| crate::geometry::point_segment_distance(c, a, b) >= dmin)
+    }
+
+    /// The anchor of position `p`: `p` itself when it lies strictly inside the
+    /// conservative free space and outside the polygon of every position whose disc
+    /// it does not truly overlap; otherwise a point very close to `p` that does, joined
+    /// to `p` by a straight move that is valid in exact geometry whatever other positions
+    /// are occupied. Touching discs and discs touching a wall get anchors this way; a
+    /// position with no such point (e.g. a disc pinched between two touching discs)
+    /// keeps itself as anchor and is then treated as blocked by its neighbours.
+    fn anchor(&self, p: PositionId) -> Point {
+        let c = self.centres[p];
+        let r = self.radius;
+        let reach = 2.0 * self.disc_radius + r;
+        let near: Vec<PositionId> = (0..self.num_positions())
+            .filter(|&q| q != p && self.centres[q].dist(c) < reach)
+            .filter(|&q| !crate::instance::discs_collide(self.centres[q], c, r))
+            .collect();
+        let good = |a: Point| {
+            self.in_free_space(a) && near.iter().all(|&q| self.outside_disc_polygon(a, q))
+        };
+        if good(c) {
+            return c;
+        }
+        let mut t = 8.0 * self.grid.step().max(self.margin * 0.25);
+        while t < 0.05 * r {
+            for j in 0..64 {
+                let ang = std::f64::consts::TAU * j as f64 / 64.0;
+                let a = c.plus(Point::new(t * ang.cos(), t * ang.sin()));
+                if good(a) && self.segment_clear(c, a, near.iter().map(|&q| self.centres[q])) {
+                    return a;
+                }
+            }
+            t *= 2.0;
+        }
+        c
+    }
+}
+
+/// The free space of a centre: `W ⊖ K` minus `O ⊕ K` for every obstacle `O`, where
+/// `K` is the circumscribed `k`-gon of radius `clearance` (so the result lies inside
+/// the true free space `W ⊖ disc(r)` minus `O ⊕ disc(r)`).
+fn free_space(inst: &Instance, grid: &Grid, clearance: f64, k: usize) -> Vec<IntShape> {
+    let kgon = circumscribed_polygon(Point::new(0.0, 0.0), clearance, k);
+    let sweep = |a: Point, b: Point| -> IntShape {
+        let pts: Vec<Point> = kgon.iter().flat_map(|v| [a.plus(*v), b.plus(*v)]).collect();
+        vec![grid.ring(&convex_hull(&pts))]
+    };
+    let mut subject: Vec<IntShape> = Vec::new();
+    let mut clip: Vec<IntShape> = Vec::new();
+    match &inst.workspace {
+        Workspace::Rect { width, height } => {
+            let (w, h) = (*width, *height);
+            if w > 2.0 * clearance && h > 2.0 * clearance {
+                let c = clearance;
+                subject.push(vec![grid.ring(&[
+                    Point::new(c, c),
+                    Point::new(w - c, c),
+                    Point::new(w - c, h - c),
+                    Point::new(c, h - c),
+                ])]);
+            }
+        }
+        Workspace::Polygon(ring) => {
+            subject.push(vec![grid.ring(ring)]);
+            for (a, b) in ring_edges(ring) {
+                clip.push(sweep(a, b));
+            }
+        }
+    }
+    for o in &inst.obstacles {
+        clip.push(vec![grid.ring(o)]);
+        for (a, b) in ring_edges(o) {
+            clip.push(sweep(a, b));
+        }
+    }
+    if subject.is_empty() {
+        return Vec::new();
+    }
+    overlay::difference(&subject, &clip)
+}

@@ -1,0 +1,262 @@
+//! The region decomposition and graph against direct geometry: interference sets
+//! at sampled points, coverage of the free space, connectivity against a flood fill,
+//! and exact checks of every realised path.
+
+mod common;
+
+use common::{fixture, flood_connected, path_is_clear};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rearrange::bitset::PosSet;
+use rearrange::generate::{GenerateSpec, generate};
+use rearrange::geometry::Point;
+use rearrange::geometry::disc::overshoot;
+use rearrange::instance::Instance;
+use rearrange::regions::{RegionGraph, RegionSettings, realize};
+
+fn random_instances() -> Vec<Instance> {
+    let mut v = Vec::new();
+    for (k, (n, d)) in [(6, 0.15), (8, 0.2), (10, 0.25), (12, 0.3), (15, 0.2)]
+        .into_iter()
+        .enumerate()
+    {
+        for seed in 0..3 {
+            v.push(
+                generate(&GenerateSpec {
+                    objects: n,
+                    density: d,
+                    seed: 100 * k as u64 + seed,
+                    workspace_width: None,
+                })
+                .unwrap(),
+            );
+        }
+    }
+    v
+}
+
+fn hand_made() -> Vec<Instance> {
+    [
+        "corridor.json",
+        "l_room.json",
+        "obstacle_room.json",
+        "tangent.json",
+    ]
+    .into_iter()
+    .map(fixture)
+    .collect()
+}
+
+#[test]
+fn interference_sets_agree_with_distances_at_sampled_points() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for inst in random_instances().iter().chain(hand_made().iter()) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let band =
+            2.0 * inst.radius * (1.0 + overshoot(g.space.settings.segments)) + 2.0 * g.space.margin;
+        let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+        let mut located = 0;
+        for _ in 0..3000 {
+            let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            let Some(r) = g.locate(p) else { continue };
+            located += 1;
+            let set = g.regions[r as usize].interference;
+            for (q, c) in inst.positions().iter().enumerate() {
+                let d = p.dist(*c);
+                // Conservative: a true overlap is always in the set ...
+                if d < 2.0 * inst.radius {
+                    assert!(
+                        set.contains(q),
+                        "point {p:?} overlaps position {q} (d = {d}) but region {r} says {set:?}"
+                    );
+                }
+                // ... and the set holds nothing beyond the polygon's reach.
+                if d > band {
+                    assert!(
+                        !set.contains(q),
+                        "point {p:?} is {d} from position {q} but region {r} has it"
+                    );
+                }
+            }
+        }
+        assert!(located > 100, "too few sampled points fell in regions");
+    }
+}
+
+#[test]
+fn regions_cover_the_free_space() {
+    for inst in random_instances().iter().chain(hand_made().iter()) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let total: f64 = g.regions.iter().map(|r| r.area).sum();
+        let step = g.space.grid.step();
+        let free: f64 = g
+            .space
+            .free
+            .iter()
+            .map(|s| rearrange::geometry::overlay::shape_area2(s) as f64 * 0.5 * step * step)
+            .sum();
+        let r2 = inst.radius * inst.radius;
+        // Only slivers below min_area may be lost.
+        assert!(
+            (free - total).abs() <= 1e-6 * free + 1e-4 * r2,
+            "free {free} vs regions {total}"
+        );
+        if let (rearrange::instance::Workspace::Rect { width, height }, true) =
+            (&inst.workspace, inst.obstacles.is_empty())
+        {
+            let (width, height) = (*width, *height);
+            let c = inst.radius + g.space.margin;
+            let exact = (width - 2.0 * c) * (height - 2.0 * c);
+            // Rounding to the grid moves each side by at most half a step.
+            let tol = (width + height) * 2.0 * step;
+            assert!((free - exact).abs() <= tol, "free {free} vs {exact}");
+        }
+        // Regions do not overlap: sampled points fall in at most one region.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+        for _ in 0..500 {
+            let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            let ip = g.space.grid.to_int(p);
+            let holders = g
+                .regions
+                .iter()
+                .filter(|r| rearrange::geometry::overlay::shape_contains(&r.shape, ip))
+                .count();
+            assert!(holders <= 1, "{p:?} lies in {holders} regions");
+        }
+    }
+}
+
+/// Walk existence is bracketed by two flood fills of the true free space: one with
+/// every clearance tightened by `delta` (a connection there must be found) and one
+/// loosened by `delta` (no connection there means no walk).
+fn check_connectivity(
+    inst: &Instance,
+    g: &RegionGraph,
+    from: usize,
+    to: usize,
+    forbidden: PosSet,
+) -> bool {
+    let h = 0.04 * inst.radius;
+    let delta = 0.08 * inst.radius;
+    let others: Vec<Point> = forbidden.iter().map(|q| inst.position(q)).collect();
+    let (a, b) = (inst.position(from), inst.position(to));
+    let walk = g.walk(from, to, forbidden).is_some();
+    assert_eq!(walk, g.connected(from, to, forbidden));
+    let tight = flood_connected(inst, a, b, &others, h, delta);
+    let loose = flood_connected(inst, a, b, &others, h, -delta);
+    assert!(
+        !tight || walk,
+        "flood fill joins {from} -> {to} avoiding {forbidden:?} with margin, the region graph does not"
+    );
+    assert!(
+        !walk || loose,
+        "the region graph joins {from} -> {to} avoiding {forbidden:?}, no flood fill does"
+    );
+    walk
+}
+
+#[test]
+fn walks_exist_exactly_when_a_flood_fill_joins() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut yes = 0;
+    let mut no = 0;
+    for inst in random_instances().iter().take(9) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let n = inst.n();
+        for _ in 0..6 {
+            let o = rng.random_range(0..n);
+            // Other objects at random ends of their move.
+            let forbidden: PosSet = (0..n)
+                .filter(|&j| j != o)
+                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
+                .collect();
+            if check_connectivity(inst, &g, o, n + o, forbidden) {
+                yes += 1;
+            } else {
+                no += 1;
+            }
+        }
+    }
+    assert!(
+        yes > 5 && no > 5,
+        "both outcomes should occur: {yes} yes, {no} no"
+    );
+}
+
+#[test]
+fn hand_made_connectivity() {
+    // Corridor: object 0 cannot pass object 1, but can reach its goal once 1 is gone.
+    let c = fixture("corridor.json");
+    let g = RegionGraph::build(&c, RegionSettings::default());
+    assert!(!check_connectivity(&c, &g, 0, 2, PosSet::single(1)));
+    assert!(check_connectivity(&c, &g, 0, 2, PosSet::EMPTY));
+    assert!(check_connectivity(&c, &g, 0, 3, PosSet::single(1)));
+    // L-shaped room (arms 3 wide): around the corner, unless the other object sits
+    // in the elbow or in the arm.
+    let l = fixture("l_room.json");
+    let g = RegionGraph::build(&l, RegionSettings::default());
+    assert!(check_connectivity(&l, &g, 0, 2, PosSet::EMPTY));
+    assert!(!check_connectivity(&l, &g, 0, 2, PosSet::single(1)));
+    assert!(!check_connectivity(&l, &g, 0, 2, PosSet::single(3)));
+    assert!(check_connectivity(&l, &g, 1, 3, PosSet::single(0)));
+    // Room with an obstacle: around it either way; blocked when the other disc
+    // closes the passage below the obstacle and the one above is taken too.
+    let o = fixture("obstacle_room.json");
+    let g = RegionGraph::build(&o, RegionSettings::default());
+    assert!(check_connectivity(&o, &g, 0, 2, PosSet::single(1)));
+    assert!(check_connectivity(&o, &g, 0, 2, PosSet::EMPTY));
+    // Tangent discs: both can leave their touching starts, and the disc touching the wall too.
+    let t = fixture("tangent.json");
+    let g = RegionGraph::build(&t, RegionSettings::default());
+    assert!(check_connectivity(&t, &g, 0, 3, PosSet::single(1).with(2)));
+    assert!(check_connectivity(&t, &g, 1, 4, PosSet::single(0).with(2)));
+    assert!(check_connectivity(&t, &g, 2, 5, PosSet::single(0).with(1)));
+}
+
+#[test]
+fn every_realised_path_is_exactly_clear() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let mut realised = 0;
+    for inst in random_instances().iter().chain(hand_made().iter()) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let n = inst.n();
+        for _ in 0..8 {
+            let o = rng.random_range(0..n);
+            let forbidden: PosSet = (0..n)
+                .filter(|&j| j != o)
+                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
+                .collect();
+            if g.walk(o, n + o, forbidden).is_none() {
+                continue;
+            }
+            let path = realize(&g.space, o, n + o, forbidden)
+                .unwrap_or_else(|e| panic!("walk exists but no path: {e}"));
+            assert_eq!(path[0], inst.starts[o]);
+            assert_eq!(*path.last().unwrap(), inst.goals[o]);
+            let others: Vec<Point> = forbidden.iter().map(|q| inst.position(q)).collect();
+            assert!(
+                path_is_clear(inst, &path, &others),
+                "path {path:?} is not clear"
+            );
+            realised += 1;
+        }
+    }
+    assert!(realised > 20, "only {realised} paths realised");
+}
+
+#[test]
+fn conservative_polygons_never_under_approximate() {
+    // A path realised between two discs 2r + a hair apart must not squeeze through.
+    let text = r#"{"radius": 1, "workspace": {"width": 10, "height": 10},
+        "starts": [[5, 1.5], [3.9995, 5], [6.0005, 5]], "goals": [[5, 8.5], [1.5, 1.5], [8.5, 1.5]]}"#;
+    let inst = Instance::from_json(text).unwrap();
+    let g = RegionGraph::build(&inst, RegionSettings::default());
+    // The gap between objects 1 and 2 is 0.001 wide: below the polygon's overshoot.
+    let forbidden = PosSet::single(1).with(2);
+    if let Some(_w) = g.walk(0, 3, forbidden) {
+        let path = realize(&g.space, 0, 3, forbidden).unwrap();
+        let others = [inst.starts[1], inst.starts[2]];
+        assert!(path_is_clear(&inst, &path, &others));
+    }
+}
