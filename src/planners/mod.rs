@@ -146,7 +146,12 @@ pub fn names() -> Vec<&'static str> {
 
 /// Every registered planner with its default configuration.
 pub fn registry() -> Vec<Box<dyn Planner>> {
-    vec![Box::new(monotone::dfs_dp::DfsDp::default())]
+    vec![
+        Box::new(monotone::dfs_dp::DfsDp::default()),
+        Box::new(monotone::mrs::Mrs::default()),
+        Box::new(monotone::fmrs::Fmrs::default()),
+        Box::new(monotone::ip::Ip::default()),
+    ]
 }
 
 /// The planner registered under `name`.

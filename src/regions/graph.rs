@@ -148,6 +148,70 @@ impl RegionGraph {
         })
     }
 
+    /// A walk from `from` to `to` avoiding `forbidden` that approximately minimises
+    /// the number of positions outside `ignore` it interferes with (a minimum
+    /// constraint removal path, as fmRS needs): Dijkstra where entering a region
+    /// costs the positions it adds to the ones of the region it is entered from.
+    pub fn min_constraint_walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: PosSet,
+        ignore: PosSet,
+    ) -> Option<Walk> {
+        let s = self.position_region[from]?;
+        let t = self.position_region[to]?;
+        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(&forbidden);
+        if !allowed(s) || !allowed(t) {
+            return None;
+        }
+        let set = |r: RegionId| self.regions[r as usize].interference.difference(&ignore);
+        // Costs scaled so that one constraint outweighs any number of region steps.
+        const STEP: u64 = 1;
+        const CONSTRAINT: u64 = 1 << 20;
+        let mut dist: FxHashMap<RegionId, u64> = Default::default();
+        let mut parent: FxHashMap<RegionId, RegionId> = Default::default();
+        let mut heap = BinaryHeap::new();
+        let d0 = CONSTRAINT * set(s).len() as u64;
+        dist.insert(s, d0);
+        heap.push(std::cmp::Reverse((d0, s)));
+        while let Some(std::cmp::Reverse((d, r))) = heap.pop() {
+            if r == t {
+                break;
+            }
+            if dist.get(&r).is_some_and(|&best| d > best) {
+                continue;
+            }
+            for &nb in &self.adjacency[r as usize] {
+                if !allowed(nb) {
+                    continue;
+                }
+                let added = set(nb).difference(&set(r)).len() as u64;
+                let nd = d + STEP + CONSTRAINT * added;
+                if dist.get(&nb).is_none_or(|&old| nd < old) {
+                    dist.insert(nb, nd);
+                    parent.insert(nb, r);
+                    heap.push(std::cmp::Reverse((nd, nb)));
+                }
+            }
+        }
+        if !dist.contains_key(&t) {
+            return None;
+        }
+        let mut regions = vec![t];
+        while let Some(&p) = parent.get(regions.last().unwrap()) {
+            regions.push(p);
+        }
+        regions.reverse();
+        let interference = regions.iter().fold(PosSet::EMPTY, |acc, &r| {
+            acc.union(&self.regions[r as usize].interference)
+        });
+        Some(Walk {
+            regions,
+            interference,
+        })
+    }
+
     /// Whether any walk joins the regions of `from` and `to` avoiding `forbidden`
     /// (breadth-first, cheaper than [`RegionGraph::walk`]).
     pub fn connected(&self, from: PositionId, to: PositionId, forbidden: PosSet) -> bool {

@@ -1,6 +1,9 @@
 //! Monotone planners: every object moves at most once, straight to its goal.
 
 pub mod dfs_dp;
+pub mod fmrs;
+pub mod ip;
+pub mod mrs;
 
 use crate::bitset::{ObjSet, PosSet};
 use crate::instance::Instance;

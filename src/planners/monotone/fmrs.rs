@@ -1,0 +1,98 @@
+//! fmRS, after Krontiris and Bekris (2016): one path per object with the fewest
+//! constraints, then a topological sort of the dependency graph those paths
+//! induce. Fast and incomplete: a cycle means `exhausted`, never `not_monotone`.
+
+use super::MonotoneProblem;
+use crate::bitset::PosSet;
+use crate::plan::Status;
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, realize_moves};
+use crate::regions::RegionGraph;
+use serde_json::{Value, json};
+use std::collections::BTreeSet;
+
+/// Settings of fmRS (none).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Fmrs {}
+
+/// `before[i]`: the objects that must move before `i` given one path per object.
+/// `None` when an object has no path at all.
+pub fn dependency_graph(
+    graph: &RegionGraph,
+    prob: &MonotoneProblem,
+) -> Option<Vec<BTreeSet<usize>>> {
+    let n = prob.n;
+    let mut before = vec![BTreeSet::new(); n];
+    for &i in &prob.movable {
+        let own = PosSet::single(i).with(n + i);
+        let w = graph.min_constraint_walk(i, n + i, prob.fixed, own)?;
+        for p in w.interference.difference(&own).iter() {
+            if p < n {
+                // The path crosses start(j): j must have left first.
+                before[i].insert(p);
+            } else if p < 2 * n {
+                // The path crosses goal(j): i must pass before j arrives.
+                before[p - n].insert(i);
+            }
+        }
+    }
+    Some(before)
+}
+
+/// Kahn's algorithm, smallest index first; `None` on a cycle.
+pub fn topological_order(objects: &[usize], before: &[BTreeSet<usize>]) -> Option<Vec<usize>> {
+    let mut remaining: BTreeSet<usize> = objects.iter().copied().collect();
+    let mut order = Vec::with_capacity(objects.len());
+    while !remaining.is_empty() {
+        let next = *remaining
+            .iter()
+            .find(|&&i| before[i].iter().all(|j| !remaining.contains(j)))?;
+        remaining.remove(&next);
+        order.push(next);
+    }
+    Some(order)
+}
+
+impl Planner for Fmrs {
+    fn name(&self) -> &'static str {
+        "fmrs"
+    }
+
+    fn specs(&self) -> Specs {
+        Specs {
+            monotone: true,
+            complete: false,
+            uses_buffers: false,
+            optimal: true,
+        }
+    }
+
+    fn config(&self) -> Value {
+        json!({})
+    }
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        let Some(graph) = ctx.graph(limits) else {
+            return Outcome::unsolved(Status::Timeout);
+        };
+        let prob = MonotoneProblem::new(ctx.instance);
+        let Some(before) = dependency_graph(graph, &prob) else {
+            return Outcome::unsolved(Status::Exhausted).stat("reason", "an object has no path");
+        };
+        if limits.expired() {
+            return Outcome::unsolved(Status::Timeout);
+        }
+        let Some(order) = topological_order(&prob.movable, &before) else {
+            return Outcome::unsolved(Status::Exhausted).stat("reason", "dependency cycle");
+        };
+        let n = prob.n;
+        let moves: Vec<_> = order.iter().map(|&o| (o, n + o)).collect();
+        match realize_moves(&graph.space, (0..n).collect(), &moves) {
+            Ok(actions) => Outcome {
+                status: Status::Solved,
+                actions,
+                stats: Default::default(),
+            },
+            Err(e) => Outcome::unsolved(Status::Exhausted).stat("realize_error", e.to_string()),
+        }
+    }
+}

@@ -1,0 +1,202 @@
+//! The IP solver (paper Sec. VII-A): choose one path class per object, among the
+//! region-graph walks with distinct minimal interference sets, so that the
+//! dependency graph is acyclic; an integer program solved with good_lp's
+//! pure-Rust microlp backend.
+//!
+//! Acyclicity uses ordering variables `u` (a topological rank per object): a class
+//! of `i` crossing `start(j)` forces `u_j + 1 <= u_i`, one crossing `goal(j)` forces
+//! `u_i + 1 <= u_j`, each relaxed by a big M unless the class is chosen.
+
+use super::MonotoneProblem;
+use crate::bitset::PosSet;
+use crate::plan::Status;
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, realize_moves};
+use crate::regions::RegionGraph;
+use good_lp::{
+    Expression, ProblemVariables, Solution, SolverModel, Variable, WithTimeLimit, constraint,
+    microlp, variable,
+};
+use rustc_hash::FxHashSet;
+use serde_json::{Value, json};
+
+/// Settings of the IP solver.
+#[derive(Clone, Copy, Debug)]
+pub struct Ip {
+    /// Most region-graph searches spent enumerating path classes, per object. Past it
+    /// the enumeration is incomplete and an infeasible program only means `exhausted`.
+    pub max_searches_per_object: usize,
+}
+
+impl Default for Ip {
+    fn default() -> Self {
+        Ip {
+            max_searches_per_object: 20000,
+        }
+    }
+}
+
+/// All minimal interference sets (outside the object's own start and goal) of walks
+/// from `from` to `to` avoiding `forbidden`, by branching on the positions of each
+/// walk found; `complete` is false when the search budget ran out first.
+pub fn path_classes(
+    graph: &RegionGraph,
+    from: usize,
+    to: usize,
+    forbidden: PosSet,
+    own: PosSet,
+    budget: usize,
+    limits: &Limits,
+) -> (Vec<PosSet>, bool) {
+    let mut found: Vec<PosSet> = Vec::new();
+    let mut seen: FxHashSet<PosSet> = Default::default();
+    let mut stack = vec![forbidden];
+    let mut searches = 0;
+    while let Some(f) = stack.pop() {
+        if !seen.insert(f) {
+            continue;
+        }
+        if searches >= budget || limits.expired() {
+            return (minimal(found), false);
+        }
+        searches += 1;
+        let Some(w) = graph.walk(from, to, f) else {
+            continue;
+        };
+        let s = w.interference.difference(&own);
+        if !found.contains(&s) {
+            found.push(s);
+        }
+        for p in s.iter() {
+            stack.push(f.with(p));
+        }
+    }
+    (minimal(found), true)
+}
+
+fn minimal(sets: Vec<PosSet>) -> Vec<PosSet> {
+    let mut out: Vec<PosSet> = Vec::new();
+    let mut sorted = sets;
+    sorted.sort_by_key(|s| s.len());
+    for s in sorted {
+        if !out.iter().any(|o| o.is_subset(&s)) {
+            out.push(s);
+        }
+    }
+    out
+}
+
+impl Planner for Ip {
+    fn name(&self) -> &'static str {
+        "ip"
+    }
+
+    fn specs(&self) -> Specs {
+        Specs {
+            monotone: true,
+            complete: true,
+            uses_buffers: false,
+            optimal: true,
+        }
+    }
+
+    fn config(&self) -> Value {
+        json!({ "max_searches_per_object": self.max_searches_per_object, "backend": "microlp" })
+    }
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        let Some(graph) = ctx.graph(limits) else {
+            return Outcome::unsolved(Status::Timeout);
+        };
+        let prob = MonotoneProblem::new(ctx.instance);
+        let n = prob.n;
+        let mut classes: Vec<Vec<PosSet>> = vec![Vec::new(); n];
+        let mut complete = true;
+        for &i in &prob.movable {
+            let own = PosSet::single(i).with(n + i);
+            let (c, done) = path_classes(
+                graph,
+                i,
+                n + i,
+                prob.fixed,
+                own,
+                self.max_searches_per_object,
+                limits,
+            );
+            if limits.expired() {
+                return Outcome::unsolved(Status::Timeout);
+            }
+            complete &= done;
+            if c.is_empty() && done {
+                return Outcome::unsolved(Status::NotMonotone)
+                    .stat("reason", format!("object {i} has no path"));
+            }
+            classes[i] = c;
+        }
+        let total: usize = classes.iter().map(Vec::len).sum();
+        let mut vars = ProblemVariables::new();
+        let x: Vec<Vec<Variable>> = classes
+            .iter()
+            .map(|cs| cs.iter().map(|_| vars.add(variable().binary())).collect())
+            .collect();
+        let u: Vec<Variable> = (0..n)
+            .map(|_| vars.add(variable().min(0.0).max(n as f64)))
+            .collect();
+        let big = n as f64 + 1.0;
+        let objective: Expression = classes
+            .iter()
+            .zip(&x)
+            .flat_map(|(cs, xs)| cs.iter().zip(xs).map(|(c, &v)| c.len() as f64 * v))
+            .sum();
+        let mut model = vars.minimise(objective).using(microlp);
+        if let Some(d) = limits.deadline {
+            let left = d
+                .saturating_duration_since(std::time::Instant::now())
+                .as_secs_f64();
+            model = model.with_time_limit(left.max(0.001));
+        }
+        for &i in &prob.movable {
+            let one: Expression = x[i].iter().map(|&v| Expression::from(v)).sum();
+            model = model.with(constraint!(one == 1.0));
+            for (c, &v) in classes[i].iter().zip(&x[i]) {
+                for p in c.iter() {
+                    if p < n {
+                        model = model.with(constraint!(u[p] + 1.0 <= u[i] + big * (1.0 - v)));
+                    } else if p < 2 * n {
+                        let j = p - n;
+                        model = model.with(constraint!(u[i] + 1.0 <= u[j] + big * (1.0 - v)));
+                    }
+                }
+            }
+        }
+        let stats = |o: Outcome| {
+            o.stat("classes", total)
+                .stat("enumeration_complete", complete)
+        };
+        let solution = match model.solve() {
+            Ok(s) => s,
+            Err(good_lp::ResolutionError::Infeasible) if complete => {
+                return stats(Outcome::unsolved(Status::NotMonotone));
+            }
+            Err(_) if limits.expired() => return stats(Outcome::unsolved(Status::Timeout)),
+            Err(_) => return stats(Outcome::unsolved(Status::Exhausted)),
+        };
+        let mut order = prob.movable.clone();
+        order.sort_by(|&a, &b| {
+            solution
+                .value(u[a])
+                .total_cmp(&solution.value(u[b]))
+                .then(a.cmp(&b))
+        });
+        let moves: Vec<_> = order.iter().map(|&o| (o, n + o)).collect();
+        match realize_moves(&graph.space, (0..n).collect(), &moves) {
+            Ok(actions) => stats(Outcome {
+                status: Status::Solved,
+                actions,
+                stats: Default::default(),
+            }),
+            Err(e) => {
+                stats(Outcome::unsolved(Status::Exhausted).stat("realize_error", e.to_string()))
+            }
+        }
+    }
+}

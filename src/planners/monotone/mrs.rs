@@ -1,0 +1,111 @@
+//! mRS, the monotone rearrangement solver of Stilman et al. (2007): backtracking
+//! over the orders in which objects move to their goals, with no memory of the
+//! arrangements already explored (so the same set of placed objects may be
+//! searched once per order that reaches it: O(n!) against DFS_DP's O(2^n)).
+
+use super::MonotoneProblem;
+use crate::bitset::{ObjSet, PosSet};
+use crate::plan::Status;
+use crate::planners::paths::PathDictionary;
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, realize_moves};
+use crate::regions::RegionGraph;
+use serde_json::{Value, json};
+
+/// Settings of mRS (none: the search is the published one).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Mrs {}
+
+struct Search<'a> {
+    graph: &'a RegionGraph,
+    prob: &'a MonotoneProblem,
+    dict: PathDictionary,
+    limits: &'a Limits,
+    nodes: u64,
+    order: Vec<usize>,
+}
+
+impl Search<'_> {
+    /// `Some(true)` solved, `Some(false)` no order from here, `None` stopped by a limit.
+    fn run(&mut self, state: ObjSet, occupied: PosSet, all: &ObjSet) -> Option<bool> {
+        if state == *all {
+            return Some(true);
+        }
+        self.nodes += 1;
+        if self.limits.expired() || self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
+            return None;
+        }
+        let n = self.prob.n;
+        for k in 0..self.prob.movable.len() {
+            let o = self.prob.movable[k];
+            if state.contains(o) {
+                continue;
+            }
+            let forbidden = occupied.without(o);
+            if !self.dict.reachable(self.graph, o, n + o, forbidden) {
+                continue;
+            }
+            self.order.push(o);
+            if self.run(state.with(o), forbidden.with(n + o), all)? {
+                return Some(true);
+            }
+            self.order.pop();
+        }
+        Some(false)
+    }
+}
+
+impl Planner for Mrs {
+    fn name(&self) -> &'static str {
+        "mrs"
+    }
+
+    fn specs(&self) -> Specs {
+        Specs {
+            monotone: true,
+            complete: true,
+            uses_buffers: false,
+            optimal: true,
+        }
+    }
+
+    fn config(&self) -> Value {
+        json!({})
+    }
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        let Some(graph) = ctx.graph(limits) else {
+            return Outcome::unsolved(Status::Timeout);
+        };
+        let prob = MonotoneProblem::new(ctx.instance);
+        let mut s = Search {
+            graph,
+            prob: &prob,
+            dict: PathDictionary::default(),
+            limits,
+            nodes: 0,
+            order: Vec::new(),
+        };
+        let res = s.run(ObjSet::EMPTY, prob.occupied(&ObjSet::EMPTY), &prob.all());
+        let nodes = s.nodes;
+        let out = match res {
+            None if limits.expired() => Outcome::unsolved(Status::Timeout),
+            None => Outcome::unsolved(Status::Exhausted),
+            Some(false) => Outcome::unsolved(Status::NotMonotone),
+            Some(true) => {
+                let n = prob.n;
+                let moves: Vec<_> = s.order.iter().map(|&o| (o, n + o)).collect();
+                match realize_moves(&graph.space, (0..n).collect(), &moves) {
+                    Ok(actions) => Outcome {
+                        status: Status::Solved,
+                        actions,
+                        stats: Default::default(),
+                    },
+                    Err(e) => {
+                        Outcome::unsolved(Status::Exhausted).stat("realize_error", e.to_string())
+                    }
+                }
+            }
+        };
+        out.stat("nodes", nodes)
+    }
+}
