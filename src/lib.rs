@@ -12,9 +12,11 @@
 //!   complete monotone solver DFS_DP (Sec. V, Alg. 2);
 //! - [`plan`]: plans and the independent plan checker;
 //! - [`instance`], [`generate`]: instances, their files and seeded generation;
-//! - [`render`]: SVG pictures of instances, regions and plans.
+//! - [`render`]: SVG pictures of instances, regions and plans;
+//! - [`bench`]: the experiments of Sec. VII (Fig. 4, 5, 6), rows, CSV and figures.
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod bitset;
 pub mod generate;
 pub mod geometry;

@@ -11,6 +11,9 @@ use rearrange::render::{RenderOptions, render};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+#[global_allocator]
+static ALLOC: rearrange::bench::memory::Counting = rearrange::bench::memory::Counting;
+
 #[derive(Parser)]
 #[command(
     name = "rearrange",
@@ -40,8 +43,48 @@ impl InstanceArg {
     }
 }
 
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// The reduced version: a few minutes.
+    #[arg(long)]
+    quick: bool,
+    /// Per-run time limit in seconds (default: the paper's).
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Folder for instances, CSV, tables and figures (default: a new folder here).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Comma-separated planners (default: the experiment's).
+    #[arg(long, value_delimiter = ',')]
+    planners: Option<Vec<String>>,
+    /// Comma-separated object counts (default: the experiment's).
+    #[arg(long, value_delimiter = ',')]
+    objects: Option<Vec<usize>>,
+    /// Comma-separated densities (default: the experiment's).
+    #[arg(long, value_delimiter = ',')]
+    densities: Option<Vec<f64>>,
+    /// Instances per cell (default: the experiment's).
+    #[arg(long)]
+    instances: Option<usize>,
+    /// Run only shard K of N (e.g. 3/8), for job arrays; merge the CSVs with `bench merge`.
+    #[arg(long)]
+    shard: Option<String>,
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Fig. 5: monotone planners, densities 0.1 and 0.2, n = 10, 20, 30.
+    Fig5(BenchArgs),
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// The paper's experiments.
+    #[command(subcommand)]
+    Bench(BenchCommand),
     /// Generate a seeded instance, solve it, check the plan, write the files.
     Demo {
         /// Folder for the files (default: a new folder under the current one).
@@ -265,6 +308,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             Ok(ExitCode::SUCCESS)
         }
         Command::Demo { out, seed } => demo(out, seed),
+        Command::Bench(b) => bench(b),
     }
 }
 
@@ -334,4 +378,78 @@ fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
         svg_path.display()
     );
     Ok(status_code(plan.status == Status::Solved && valid.is_ok()))
+}
+
+fn new_dir(prefix: &str) -> PathBuf {
+    let mut k = 1;
+    loop {
+        let d = PathBuf::from(format!("{prefix}-{k}"));
+        if !d.exists() {
+            return d;
+        }
+        k += 1;
+    }
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize)> {
+    let err = || bad(format!("--shard must be K/N with 1 <= K <= N, got {s:?}"));
+    let (k, n) = s.split_once('/').ok_or_else(err)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| err())?,
+        n.trim().parse().map_err(|_| err())?,
+    );
+    if k == 0 || k > n {
+        return Err(err());
+    }
+    Ok((k, n))
+}
+
+fn bench_options(name: &str, a: BenchArgs) -> Result<rearrange::bench::experiments::BenchOptions> {
+    if let Some(p) = a
+        .planners
+        .iter()
+        .flatten()
+        .find(|p| planners::by_name(p).is_none())
+    {
+        return Err(bad(format!(
+            "unknown planner {p:?}; known: {}",
+            planners::names().join(", ")
+        )));
+    }
+    if let Some(t) = a.time_limit.filter(|t| !(t.is_finite() && *t > 0.0)) {
+        return Err(bad(format!("--time-limit must be positive, got {t}")));
+    }
+    let out = a.out.unwrap_or_else(|| new_dir(&format!("bench-{name}")));
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    Ok(rearrange::bench::experiments::BenchOptions {
+        quick: a.quick,
+        time_limit: a.time_limit,
+        threads: a.threads,
+        out,
+        planners: a.planners,
+        objects: a.objects,
+        densities: a.densities,
+        instances: a.instances,
+        shard: a.shard.as_deref().map(parse_shard).transpose()?,
+        progress: std::io::IsTerminal::is_terminal(&std::io::stderr()),
+    })
+}
+
+fn bench(cmd: BenchCommand) -> Result<ExitCode> {
+    use rearrange::bench::experiments;
+    let t0 = std::time::Instant::now();
+    let report = match cmd {
+        BenchCommand::Fig5(a) => experiments::fig5(&bench_options("fig5", a)?),
+    }
+    .map_err(bad)?;
+    println!("{}", report.table);
+    println!(
+        "{} runs in {:.1} s",
+        report.rows.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    for f in &report.files {
+        println!("wrote {}", f.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }
