@@ -63,11 +63,7 @@ fn write_instance(dir: &Path, id: &str, inst: &Instance) -> std::io::Result<()> 
 /// I/O errors and instances that cannot be generated.
 pub fn fig5(opts: &BenchOptions) -> Result<Report, String> {
     let densities = opts.densities.clone().unwrap_or(vec![0.1, 0.2]);
-    let ns = opts.objects.clone().unwrap_or(if opts.quick {
-        vec![10, 20, 30]
-    } else {
-        vec![10, 20, 30]
-    });
+    let ns = opts.objects.clone().unwrap_or(vec![10, 20, 30]);
     let count = opts.instances.unwrap_or(if opts.quick { 5 } else { 20 });
     let limit = opts
         .time_limit
