@@ -3,7 +3,6 @@
 mod common;
 
 use common::fixture;
-use rearrange::bitset::ObjSet;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
 use rearrange::plan::{Status, check};
@@ -36,15 +35,9 @@ fn small_random() -> Vec<Instance> {
 fn dfs(inst: &Instance, g: &RegionGraph, prune: bool) -> Status {
     let prob = MonotoneProblem::new(inst);
     let mut dict = PathDictionary::default();
-    search(
-        g,
-        &prob,
-        ObjSet::EMPTY,
-        &mut dict,
-        &Limits::default(),
-        &DfsDp { prune },
-    )
-    .status
+    search(g, &prob, &mut dict, &Limits::default(), &DfsDp { prune })
+        .1
+        .status
 }
 
 #[test]

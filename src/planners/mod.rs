@@ -7,6 +7,7 @@
 
 pub mod monotone;
 pub mod paths;
+pub mod schedule;
 
 use crate::bitset::PosSet;
 use crate::instance::{Instance, PositionId};

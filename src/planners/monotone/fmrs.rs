@@ -23,15 +23,20 @@ pub fn dependency_graph(
     let n = prob.n;
     let mut before = vec![BTreeSet::new(); n];
     for &i in &prob.movable {
-        let own = PosSet::single(i).with(n + i);
-        let w = graph.min_constraint_walk(i, n + i, prob.fixed, own)?;
-        for p in w.interference.difference(&own).iter() {
-            if p < n {
-                // The path crosses start(j): j must have left first.
-                before[i].insert(p);
-            } else if p < 2 * n {
+        let own = PosSet::single(prob.from[i]).with(prob.to[i]);
+        let w = graph.min_constraint_walk(prob.from[i], prob.to[i], prob.fixed, own)?;
+        let crossed = w.interference.difference(&own);
+        for &j in &prob.movable {
+            if j == i {
+                continue;
+            }
+            if crossed.contains(prob.from[j]) {
+                // The path crosses j's current position: j must have left first.
+                before[i].insert(j);
+            }
+            if crossed.contains(prob.to[j]) {
                 // The path crosses goal(j): i must pass before j arrives.
-                before[p - n].insert(i);
+                before[j].insert(i);
             }
         }
     }
@@ -84,9 +89,8 @@ impl Planner for Fmrs {
         let Some(order) = topological_order(&prob.movable, &before) else {
             return Outcome::unsolved(Status::Exhausted).stat("reason", "dependency cycle");
         };
-        let n = prob.n;
-        let moves: Vec<_> = order.iter().map(|&o| (o, n + o)).collect();
-        match realize_moves(&graph.space, (0..n).collect(), &moves) {
+        let moves: Vec<_> = order.iter().map(|&o| (o, prob.to[o])).collect();
+        match realize_moves(&graph.space, prob.from.clone(), &moves) {
             Ok(actions) => Outcome {
                 status: Status::Solved,
                 actions,

@@ -112,11 +112,11 @@ impl Planner for Ip {
         let mut classes: Vec<Vec<PosSet>> = vec![Vec::new(); n];
         let mut complete = true;
         for &i in &prob.movable {
-            let own = PosSet::single(i).with(n + i);
+            let own = PosSet::single(prob.from[i]).with(prob.to[i]);
             let (c, done) = path_classes(
                 graph,
-                i,
-                n + i,
+                prob.from[i],
+                prob.to[i],
                 prob.fixed,
                 own,
                 self.max_searches_per_object,
@@ -158,11 +158,14 @@ impl Planner for Ip {
             let one: Expression = x[i].iter().map(|&v| Expression::from(v)).sum();
             model = model.with(constraint!(one == 1.0));
             for (c, &v) in classes[i].iter().zip(&x[i]) {
-                for p in c.iter() {
-                    if p < n {
-                        model = model.with(constraint!(u[p] + 1.0 <= u[i] + big * (1.0 - v)));
-                    } else if p < 2 * n {
-                        let j = p - n;
+                for &j in &prob.movable {
+                    if j == i {
+                        continue;
+                    }
+                    if c.contains(prob.from[j]) {
+                        model = model.with(constraint!(u[j] + 1.0 <= u[i] + big * (1.0 - v)));
+                    }
+                    if c.contains(prob.to[j]) {
                         model = model.with(constraint!(u[i] + 1.0 <= u[j] + big * (1.0 - v)));
                     }
                 }
@@ -187,8 +190,8 @@ impl Planner for Ip {
                 .total_cmp(&solution.value(u[b]))
                 .then(a.cmp(&b))
         });
-        let moves: Vec<_> = order.iter().map(|&o| (o, n + o)).collect();
-        match realize_moves(&graph.space, (0..n).collect(), &moves) {
+        let moves: Vec<_> = order.iter().map(|&o| (o, prob.to[o])).collect();
+        match realize_moves(&graph.space, prob.from.clone(), &moves) {
             Ok(actions) => stats(Outcome {
                 status: Status::Solved,
                 actions,

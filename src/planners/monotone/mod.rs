@@ -6,35 +6,72 @@ pub mod ip;
 pub mod mrs;
 
 use crate::bitset::{ObjSet, PosSet};
-use crate::instance::Instance;
+use crate::instance::{Instance, PositionId};
+use crate::planners::schedule::Schedule;
 
-/// The monotone view of an instance: which objects must move, and the positions
-/// occupied in an arrangement given by the set of objects already at their goals.
+/// The monotone view of a (sub)problem: each movable object goes from its
+/// current position straight to its goal; the others never move.
 #[derive(Clone, Debug)]
 pub struct MonotoneProblem {
     /// Number of objects.
     pub n: usize,
-    /// Objects whose start differs from their goal.
+    /// Objects that must move (current position differs from goal).
     pub movable: Vec<usize>,
-    /// Positions held by objects that never move (start equals goal): both ids.
+    /// Current position of every object.
+    pub from: Vec<PositionId>,
+    /// Goal position of every object.
+    pub to: Vec<PositionId>,
+    /// Positions held by objects that do not move.
     pub fixed: PosSet,
 }
 
 impl MonotoneProblem {
-    /// The monotone view of `inst`.
+    /// The monotone view of `inst` from its start arrangement. Objects whose start
+    /// equals their goal never move; both their position ids are fixed.
     pub fn new(inst: &Instance) -> Self {
         let n = inst.n();
+        let mut p = Self::from_arrangement(n, &(0..n).collect::<Vec<_>>());
+        for i in 0..n {
+            if inst.starts[i] == inst.goals[i] {
+                p.movable.retain(|&j| j != i);
+                p.fixed.insert(i);
+                p.fixed.insert(n + i);
+            }
+        }
+        p
+    }
+
+    /// The monotone view from an arbitrary arrangement (`at[i]`: position id of
+    /// object `i`), goals being the ids `n..2n`.
+    pub fn from_arrangement(n: usize, at: &[PositionId]) -> Self {
+        let to: Vec<PositionId> = (n..2 * n).collect();
         let mut movable = Vec::new();
         let mut fixed = PosSet::EMPTY;
         for i in 0..n {
-            if inst.starts[i] == inst.goals[i] {
-                fixed.insert(i);
-                fixed.insert(n + i);
+            if at[i] == to[i] {
+                fixed.insert(at[i]);
             } else {
                 movable.push(i);
             }
         }
-        MonotoneProblem { n, movable, fixed }
+        MonotoneProblem {
+            n,
+            movable,
+            from: at.to_vec(),
+            to,
+            fixed,
+        }
+    }
+
+    /// The DFS_DP schedule of this problem: one move per movable object.
+    pub fn schedule(&self) -> Schedule {
+        let mut immobile = ObjSet::EMPTY;
+        for i in 0..self.n {
+            if !self.movable.contains(&i) {
+                immobile.insert(i);
+            }
+        }
+        Schedule::monotone(&self.from, &self.to, &immobile)
     }
 
     /// The set of all movable objects: the goal arrangement.
@@ -42,13 +79,20 @@ impl MonotoneProblem {
         self.movable.iter().copied().collect()
     }
 
-    /// Positions occupied when the objects in `at_goal` are at their goals and the
-    /// other movable ones at their starts.
+    /// Positions occupied when the movable objects in `at_goal` are at their goals
+    /// and the others at their current positions.
     pub fn occupied(&self, at_goal: &ObjSet) -> PosSet {
         let mut occ = self.fixed;
         for &j in &self.movable {
-            occ.insert(if at_goal.contains(j) { self.n + j } else { j });
+            occ.insert(if at_goal.contains(j) { self.to[j] } else { self.from[j] });
         }
         occ
+    }
+
+    /// The arrangement (position per object) where `at_goal` have moved.
+    pub fn arrangement(&self, at_goal: &ObjSet) -> Vec<PositionId> {
+        (0..self.n)
+            .map(|i| if at_goal.contains(i) { self.to[i] } else { self.from[i] })
+            .collect()
     }
 }

@@ -34,18 +34,18 @@ impl Search<'_> {
         if self.limits.expired() || self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
             return None;
         }
-        let n = self.prob.n;
         for k in 0..self.prob.movable.len() {
             let o = self.prob.movable[k];
             if state.contains(o) {
                 continue;
             }
-            let forbidden = occupied.without(o);
-            if !self.dict.reachable(self.graph, o, n + o, forbidden) {
+            let (from, to) = (self.prob.from[o], self.prob.to[o]);
+            let forbidden = occupied.without(from);
+            if forbidden.contains(to) || !self.dict.reachable(self.graph, from, to, forbidden) {
                 continue;
             }
             self.order.push(o);
-            if self.run(state.with(o), forbidden.with(n + o), all)? {
+            if self.run(state.with(o), forbidden.with(to), all)? {
                 return Some(true);
             }
             self.order.pop();
@@ -92,9 +92,8 @@ impl Planner for Mrs {
             None => Outcome::unsolved(Status::Exhausted),
             Some(false) => Outcome::unsolved(Status::NotMonotone),
             Some(true) => {
-                let n = prob.n;
-                let moves: Vec<_> = s.order.iter().map(|&o| (o, n + o)).collect();
-                match realize_moves(&graph.space, (0..n).collect(), &moves) {
+                let moves: Vec<_> = s.order.iter().map(|&o| (o, prob.to[o])).collect();
+                match realize_moves(&graph.space, prob.from.clone(), &moves) {
                     Ok(actions) => Outcome {
                         status: Status::Solved,
                         actions,
