@@ -5,7 +5,9 @@
 //! turns those decisions into exact polylines, and [`solve`] replays the result
 //! through the independent checker before calling anything `solved`.
 
+pub mod buffers;
 pub mod monotone;
+pub mod nonmonotone;
 pub mod paths;
 pub mod schedule;
 
@@ -13,6 +15,7 @@ use crate::bitset::PosSet;
 use crate::instance::{Instance, PositionId};
 use crate::plan::{Action, Plan, Status, check};
 use crate::regions::{Interrupt, RealizeError, RegionGraph, RegionSettings, Space, realize};
+use buffers::{BufferSettings, BufferedGraph};
 use serde_json::{Map, Value, json};
 use std::cell::OnceCell;
 use std::time::{Duration, Instant};
@@ -95,9 +98,12 @@ pub struct Context<'a> {
     pub instance: &'a Instance,
     /// Decomposition settings.
     pub settings: RegionSettings,
-    /// Seed for planners that make random choices.
+    /// Seed for planners that make random choices (and for buffer sampling).
     pub seed: u64,
+    /// How candidate buffers are sampled for the non-monotone planners.
+    pub buffers: BufferSettings,
     graph: OnceCell<RegionGraph>,
+    buffered: OnceCell<BufferedGraph>,
 }
 
 impl<'a> Context<'a> {
@@ -112,8 +118,26 @@ impl<'a> Context<'a> {
             instance,
             settings,
             seed,
+            buffers: BufferSettings::default(),
             graph: OnceCell::new(),
+            buffered: OnceCell::new(),
         }
+    }
+
+    /// The region graph over starts, goals, the instance's buffers and sampled
+    /// candidate buffers (built once); `None` if the deadline passes meanwhile.
+    pub fn buffered(&self, limits: &Limits) -> Option<&BufferedGraph> {
+        if let Some(g) = self.buffered.get() {
+            return Some(g);
+        }
+        let g = BufferedGraph::build(
+            self.instance,
+            self.settings,
+            self.buffers,
+            self.seed,
+            limits,
+        )?;
+        Some(self.buffered.get_or_init(|| g))
     }
 
     /// The region graph of the instance's positions; `None` if the deadline
@@ -147,11 +171,18 @@ pub fn names() -> Vec<&'static str> {
 
 /// Every registered planner with its default configuration.
 pub fn registry() -> Vec<Box<dyn Planner>> {
+    use nonmonotone::rrt::{Local, Rrt};
     vec![
+        Box::new(nonmonotone::informed::Informed::default()),
         Box::new(monotone::dfs_dp::DfsDp::default()),
         Box::new(monotone::mrs::Mrs::default()),
         Box::new(monotone::fmrs::Fmrs::default()),
         Box::new(monotone::ip::Ip::default()),
+        Box::new(Rrt::new(Local::Mrs)),
+        Box::new(Rrt::new(Local::Fmrs)),
+        Box::new(Rrt::new(Local::DfsDp)),
+        Box::new(nonmonotone::informed::SupernodeRrt::default()),
+        Box::new(nonmonotone::optimal::Optimal::default()),
     ]
 }
 
@@ -162,7 +193,7 @@ pub fn by_name(name: &str) -> Option<Box<dyn Planner>> {
 
 /// The default planner's name.
 pub fn default_name() -> &'static str {
-    "dfs-dp"
+    "informed"
 }
 
 /// Runs `planner` and returns a plan that is `solved` only if it passes [`check`].
@@ -189,6 +220,10 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     stats.insert("time_s".into(), json!(t0.elapsed().as_secs_f64()));
     if let Some(g) = ctx.graph.get() {
         stats.insert("regions".into(), json!(g.len()));
+    }
+    if let Some(g) = ctx.buffered.get() {
+        stats.insert("regions".into(), json!(g.graph.len()));
+        stats.insert("candidate_buffers".into(), json!(g.buffers.len()));
     }
     stats.insert("config".into(), planner.config());
     stats.extend(out.stats);

@@ -110,7 +110,10 @@ impl Schedule {
             }
             *s.last.last_mut().unwrap() = true;
         }
-        assert!(s.moves.len() <= MAX_MOVES, "schedule exceeds {MAX_MOVES} moves");
+        assert!(
+            s.moves.len() <= MAX_MOVES,
+            "schedule exceeds {MAX_MOVES} moves"
+        );
         s
     }
 

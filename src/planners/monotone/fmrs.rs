@@ -57,6 +57,13 @@ pub fn topological_order(objects: &[usize], before: &[BTreeSet<usize>]) -> Optio
     Some(order)
 }
 
+/// fmRS on `prob`: an order of the movable objects, or why there is none
+/// ("an object has no path", "dependency cycle").
+pub fn order(graph: &RegionGraph, prob: &MonotoneProblem) -> Result<Vec<usize>, &'static str> {
+    let before = dependency_graph(graph, prob).ok_or("an object has no path")?;
+    topological_order(&prob.movable, &before).ok_or("dependency cycle")
+}
+
 impl Planner for Fmrs {
     fn name(&self) -> &'static str {
         "fmrs"

@@ -9,6 +9,13 @@ use crate::bitset::{ObjSet, PosSet};
 use crate::instance::{Instance, PositionId};
 use crate::planners::schedule::Schedule;
 
+/// Objects whose start equals their goal: obstacles that never move.
+pub fn immobile(inst: &Instance) -> ObjSet {
+    (0..inst.n())
+        .filter(|&i| inst.starts[i] == inst.goals[i])
+        .collect()
+}
+
 /// The monotone view of a (sub)problem: each movable object goes from its
 /// current position straight to its goal; the others never move.
 #[derive(Clone, Debug)]
@@ -30,25 +37,22 @@ impl MonotoneProblem {
     /// equals their goal never move; both their position ids are fixed.
     pub fn new(inst: &Instance) -> Self {
         let n = inst.n();
-        let mut p = Self::from_arrangement(n, &(0..n).collect::<Vec<_>>());
-        for i in 0..n {
-            if inst.starts[i] == inst.goals[i] {
-                p.movable.retain(|&j| j != i);
-                p.fixed.insert(i);
-                p.fixed.insert(n + i);
-            }
-        }
-        p
+        Self::from_arrangement(&(0..n).collect::<Vec<_>>(), &immobile(inst))
     }
 
     /// The monotone view from an arbitrary arrangement (`at[i]`: position id of
-    /// object `i`), goals being the ids `n..2n`.
-    pub fn from_arrangement(n: usize, at: &[PositionId]) -> Self {
+    /// object `i`), goals being the ids `n..2n`. `immobile` objects never move:
+    /// their current position and their goal id are both fixed.
+    pub fn from_arrangement(at: &[PositionId], immobile: &ObjSet) -> Self {
+        let n = at.len();
         let to: Vec<PositionId> = (n..2 * n).collect();
         let mut movable = Vec::new();
         let mut fixed = PosSet::EMPTY;
         for i in 0..n {
-            if at[i] == to[i] {
+            if immobile.contains(i) {
+                fixed.insert(at[i]);
+                fixed.insert(to[i]);
+            } else if at[i] == to[i] {
                 fixed.insert(at[i]);
             } else {
                 movable.push(i);
@@ -84,7 +88,11 @@ impl MonotoneProblem {
     pub fn occupied(&self, at_goal: &ObjSet) -> PosSet {
         let mut occ = self.fixed;
         for &j in &self.movable {
-            occ.insert(if at_goal.contains(j) { self.to[j] } else { self.from[j] });
+            occ.insert(if at_goal.contains(j) {
+                self.to[j]
+            } else {
+                self.from[j]
+            });
         }
         occ
     }
@@ -92,7 +100,13 @@ impl MonotoneProblem {
     /// The arrangement (position per object) where `at_goal` have moved.
     pub fn arrangement(&self, at_goal: &ObjSet) -> Vec<PositionId> {
         (0..self.n)
-            .map(|i| if at_goal.contains(i) { self.to[i] } else { self.from[i] })
+            .map(|i| {
+                if at_goal.contains(i) {
+                    self.to[i]
+                } else {
+                    self.from[i]
+                }
+            })
             .collect()
     }
 }

@@ -54,6 +54,33 @@ impl Search<'_> {
     }
 }
 
+/// mRS on `prob`: the status (`Solved`, `NotMonotone`, `Timeout`, `Exhausted`
+/// for the node budget), the order of objects when solved, and the nodes expanded.
+pub fn order(
+    graph: &RegionGraph,
+    prob: &MonotoneProblem,
+    dict: &mut PathDictionary,
+    limits: &Limits,
+) -> (Status, Vec<usize>, u64) {
+    let mut s = Search {
+        graph,
+        prob,
+        dict: std::mem::take(dict),
+        limits,
+        nodes: 0,
+        order: Vec::new(),
+    };
+    let res = s.run(ObjSet::EMPTY, prob.occupied(&ObjSet::EMPTY), &prob.all());
+    *dict = s.dict;
+    let status = match res {
+        None if limits.expired() => Status::Timeout,
+        None => Status::Exhausted,
+        Some(false) => Status::NotMonotone,
+        Some(true) => Status::Solved,
+    };
+    (status, s.order, s.nodes)
+}
+
 impl Planner for Mrs {
     fn name(&self) -> &'static str {
         "mrs"
@@ -77,22 +104,11 @@ impl Planner for Mrs {
             return Outcome::unsolved(Status::Timeout);
         };
         let prob = MonotoneProblem::new(ctx.instance);
-        let mut s = Search {
-            graph,
-            prob: &prob,
-            dict: PathDictionary::default(),
-            limits,
-            nodes: 0,
-            order: Vec::new(),
-        };
-        let res = s.run(ObjSet::EMPTY, prob.occupied(&ObjSet::EMPTY), &prob.all());
-        let nodes = s.nodes;
-        let out = match res {
-            None if limits.expired() => Outcome::unsolved(Status::Timeout),
-            None => Outcome::unsolved(Status::Exhausted),
-            Some(false) => Outcome::unsolved(Status::NotMonotone),
-            Some(true) => {
-                let moves: Vec<_> = s.order.iter().map(|&o| (o, prob.to[o])).collect();
+        let mut dict = PathDictionary::default();
+        let (status, order, nodes) = order(graph, &prob, &mut dict, limits);
+        let out = match status {
+            Status::Solved => {
+                let moves: Vec<_> = order.iter().map(|&o| (o, prob.to[o])).collect();
                 match realize_moves(&graph.space, prob.from.clone(), &moves) {
                     Ok(actions) => Outcome {
                         status: Status::Solved,
@@ -104,6 +120,7 @@ impl Planner for Mrs {
                     }
                 }
             }
+            other => Outcome::unsolved(other),
         };
         out.stat("nodes", nodes)
     }

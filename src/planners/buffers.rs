@@ -1,0 +1,195 @@
+//! Buffers (paper Sec. VI-C): candidate spots sampled before the search, the
+//! region graph over starts, goals and buffers, and the online ranking of
+//! buffers for one object in one arrangement.
+
+use crate::geometry::Point;
+use crate::instance::{Instance, PositionId, discs_collide};
+use crate::planners::paths::PathDictionary;
+use crate::regions::{Interrupt, RegionGraph, RegionSettings, Space};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// How candidate buffers are sampled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BufferSettings {
+    /// Buffers sampled before the search (on top of the instance's own).
+    pub count: usize,
+    /// Random spots drawn per buffer; the one overlapping the fewest positions wins.
+    pub samples: usize,
+}
+
+impl Default for BufferSettings {
+    fn default() -> Self {
+        BufferSettings {
+            count: 6,
+            samples: 300,
+        }
+    }
+}
+
+/// Samples `settings.count` buffer centres inside the conservative free space of
+/// `space`, each where it overlaps the fewest starts, goals, instance buffers and
+/// earlier sampled buffers. Deterministic for a given seed.
+pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u64) -> Vec<Point> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xB0FF_E125);
+    let (lo, hi) = crate::geometry::bbox(&inst.workspace.ring());
+    let mut taken: Vec<Point> = inst.positions();
+    let mut out = Vec::with_capacity(settings.count);
+    let r = inst.radius;
+    for _ in 0..settings.count {
+        let mut best: Option<(usize, Point)> = None;
+        let mut drawn = 0;
+        let mut tries = 0;
+        while drawn < settings.samples && tries < 50 * settings.samples.max(1) {
+            tries += 1;
+            let p = Point::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
+            if !space.in_free_space(p) || taken.iter().any(|&q| q.dist(p) < 1e-6 * r) {
+                continue;
+            }
+            drawn += 1;
+            let overlaps = taken.iter().filter(|&&q| discs_collide(p, q, r)).count();
+            if best.is_none_or(|(b, _)| overlaps < b) {
+                best = Some((overlaps, p));
+            }
+            if overlaps == 0 {
+                break;
+            }
+        }
+        let Some((_, p)) = best else { break };
+        taken.push(p);
+        out.push(p);
+    }
+    out
+}
+
+/// The region graph over starts, goals, the instance's buffers and sampled
+/// buffers, with what the ranking needs to know about each buffer.
+pub struct BufferedGraph {
+    /// The graph; positions `0..2n` are starts and goals, then buffers.
+    pub graph: RegionGraph,
+    /// Every buffer position id (the instance's first, then the sampled ones).
+    pub buffers: Vec<PositionId>,
+    /// For each position id, whether a disc there overlaps no start or goal.
+    pub clean: Vec<bool>,
+}
+
+impl BufferedGraph {
+    /// Samples buffers and builds the graph; `None` when interrupted.
+    pub fn build(
+        inst: &Instance,
+        region: RegionSettings,
+        buffers: BufferSettings,
+        seed: u64,
+        interrupt: &dyn Interrupt,
+    ) -> Option<Self> {
+        let plain = Space::new(inst, region);
+        let mut centres = inst.positions();
+        centres.extend(sample(inst, &plain, buffers, seed));
+        let space = Space::with_positions(inst, &centres, region);
+        let graph = RegionGraph::build_interruptible(&space, interrupt)?;
+        let n = inst.n();
+        let r = inst.radius;
+        let sg = &centres[..2 * n];
+        let clean = centres
+            .iter()
+            .map(|&p| !sg.iter().any(|&q| q != p && discs_collide(p, q, r)))
+            .collect();
+        let buffers = (2 * n..centres.len())
+            .filter(|&b| graph.position_region[b].is_some())
+            .collect();
+        Some(BufferedGraph {
+            graph,
+            buffers,
+            clean,
+        })
+    }
+
+    /// Number of objects.
+    pub fn n(&self) -> usize {
+        self.graph.space.n
+    }
+
+    /// Buffer candidates for object `o` in arrangement `at`, best first, at most
+    /// `keep` (paper Sec. VI-C): buffers overlapping no start or goal that `o` can
+    /// reach now; then starts of objects already at their goals; then goals not
+    /// occupied; then the other buffers. Positions that are occupied or overlap
+    /// an occupied position are left out; within a tier, reachable ones first.
+    pub fn rank(
+        &self,
+        at: &[PositionId],
+        goals: &[PositionId],
+        o: usize,
+        dict: &mut PathDictionary,
+        keep: usize,
+    ) -> Vec<PositionId> {
+        let n = self.n();
+        let space = &self.graph.space;
+        let r = space.radius;
+        let blocked = |p: PositionId| {
+            at.iter().enumerate().any(|(j, &q)| {
+                j != o && (q == p || discs_collide(space.centres[q], space.centres[p], r))
+            })
+        };
+        let forbidden = at
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != o)
+            .map(|(_, &q)| q)
+            .collect();
+        let mut tiers: [Vec<(bool, PositionId)>; 4] = Default::default();
+        let mut consider = |tier: usize, p: PositionId, dict: &mut PathDictionary| {
+            if p == at[o] || p == goals[o] || blocked(p) {
+                return;
+            }
+            let reach = dict.reachable(&self.graph, at[o], p, forbidden);
+            if tier == 0 && !reach {
+                tiers[3].push((false, p));
+            } else {
+                tiers[tier].push((!reach, p));
+            }
+        };
+        for &b in &self.buffers {
+            let tier = if self.clean[b] { 0 } else { 3 };
+            consider(tier, b, dict);
+        }
+        for j in 0..n {
+            if j != o && at[j] == goals[j] {
+                consider(1, j, dict);
+            }
+        }
+        for g in goals.iter().copied() {
+            if !at.contains(&g) {
+                consider(2, g, dict);
+            }
+        }
+        tiers
+            .iter_mut()
+            .flat_map(|t| {
+                t.sort_by_key(|&(unreachable, p)| (unreachable, p));
+                t.iter().map(|&(_, p)| p)
+            })
+            .take(keep)
+            .collect()
+    }
+
+    /// Every position `o` could be parked on in `at`: all buffers, starts and
+    /// goals other than its own goal that are neither occupied nor overlapping an
+    /// occupied position (for the random baselines and the exhaustive search).
+    pub fn all_candidates(
+        &self,
+        at: &[PositionId],
+        goals: &[PositionId],
+        o: usize,
+    ) -> Vec<PositionId> {
+        let space = &self.graph.space;
+        let r = space.radius;
+        (0..space.num_positions())
+            .filter(|&p| p != at[o] && p != goals[o] && self.graph.position_region[p].is_some())
+            .filter(|&p| {
+                !at.iter().enumerate().any(|(j, &q)| {
+                    j != o && (q == p || discs_collide(space.centres[q], space.centres[p], r))
+                })
+            })
+            .collect()
+    }
+}

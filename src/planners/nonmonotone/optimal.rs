@@ -1,0 +1,188 @@
+//! The exhaustive optimum (paper Sec. VII-B): the plan with the fewest actions
+//! whose objects park only on candidate positions (the sampled and given
+//! buffers, and every start and goal).
+//!
+//! Every object not at its goal needs at least one action, so a plan has
+//! `m + k` actions with `m` such objects and `k` *extra* actions: a move to a
+//! position other than the mover's goal costs one extra, taking an object off its
+//! goal costs two (it must come back). The search deepens `k = 0, 1, 2, ...`
+//! (iterative deepening A* with that admissible bound): within a budget it
+//! tries goal moves first, then parking moves, and remembers for each
+//! arrangement the largest budget with which it was proved to fail. With no
+//! budget left the remaining problem is monotone and the precedence analysis of
+//! DFS_DP cuts dead arrangements. The first plan found is optimal among the
+//! candidates; `exhausted` once the budget passes `max_extra`.
+
+use super::Problem;
+use crate::instance::PositionId;
+use crate::plan::Status;
+use crate::planners::schedule::{MoveSet, Precedence, Schedule};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use rustc_hash::FxHashMap;
+use serde_json::{Value, json};
+
+/// Settings of the exhaustive search.
+#[derive(Clone, Copy, Debug)]
+pub struct Optimal {
+    /// Largest number of extra actions tried before answering `exhausted`.
+    pub max_extra: u32,
+}
+
+impl Default for Optimal {
+    fn default() -> Self {
+        Optimal { max_extra: 4 }
+    }
+}
+
+enum Step {
+    Found,
+    Failed,
+    Stopped,
+}
+
+struct Search<'p, 'a> {
+    prob: &'p mut Problem<'a>,
+    limits: &'p Limits,
+    /// Largest budget each arrangement failed with.
+    failed: FxHashMap<Box<[u16]>, u32>,
+    path: Vec<(usize, PositionId)>,
+    nodes: u64,
+}
+
+impl Search<'_, '_> {
+    fn run(&mut self, at: &mut Vec<PositionId>, budget: u32) -> Step {
+        let key: Box<[u16]> = at.iter().map(|&p| p as u16).collect();
+        if self.failed.get(&key).is_some_and(|&b| b >= budget) {
+            return Step::Failed;
+        }
+        self.nodes += 1;
+        if self.nodes.is_multiple_of(64) && self.limits.expired() {
+            return Step::Stopped;
+        }
+        if self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
+            return Step::Stopped;
+        }
+        let pending = self.prob.pending(at);
+        if pending.is_empty() {
+            return Step::Found;
+        }
+        if budget == 0 {
+            let sched = Schedule::monotone(at, &self.prob.goals, &self.prob.immobile);
+            let graph = &self.prob.bg.graph;
+            if Precedence::analyse(graph, &sched, &MoveSet::EMPTY, &mut self.prob.dict).is_none() {
+                self.failed.insert(key, budget);
+                return Step::Failed;
+            }
+        }
+        // Goal moves (free), then parking moves (one extra each), then taking an
+        // object off its goal (two extra).
+        for &o in &pending {
+            let g = self.prob.goals[o];
+            if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, g, budget) {
+                return s;
+            }
+        }
+        if budget >= 1 {
+            for &o in &pending {
+                for p in self.prob.bg.all_candidates(at, &self.prob.goals, o) {
+                    if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, p, budget - 1) {
+                        return s;
+                    }
+                }
+            }
+        }
+        if budget >= 2 {
+            for o in 0..self.prob.n {
+                if at[o] != self.prob.goals[o] || self.prob.immobile.contains(o) {
+                    continue;
+                }
+                for p in self.prob.bg.all_candidates(at, &self.prob.goals, o) {
+                    if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, p, budget - 2) {
+                        return s;
+                    }
+                }
+            }
+        }
+        self.failed.insert(key, budget);
+        Step::Failed
+    }
+
+    fn try_move(
+        &mut self,
+        at: &mut Vec<PositionId>,
+        o: usize,
+        to: PositionId,
+        budget: u32,
+    ) -> Step {
+        if !self.prob.can_move(at, o, to) {
+            return Step::Failed;
+        }
+        let was = at[o];
+        at[o] = to;
+        self.path.push((o, to));
+        let s = self.run(at, budget);
+        if !matches!(s, Step::Found) {
+            self.path.pop();
+        }
+        at[o] = was;
+        s
+    }
+}
+
+impl Planner for Optimal {
+    fn name(&self) -> &'static str {
+        "optimal"
+    }
+
+    fn specs(&self) -> Specs {
+        Specs {
+            monotone: false,
+            complete: false,
+            uses_buffers: true,
+            optimal: true,
+        }
+    }
+
+    fn config(&self) -> Value {
+        json!({ "max_extra": self.max_extra })
+    }
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        let Some(bg) = ctx.buffered(limits) else {
+            return Outcome::unsolved(Status::Timeout);
+        };
+        let mut prob = Problem::new(ctx, bg);
+        let n = prob.n;
+        let mut s = Search {
+            prob: &mut prob,
+            limits,
+            failed: FxHashMap::default(),
+            path: Vec::new(),
+            nodes: 0,
+        };
+        let mut found = None;
+        let mut stopped = false;
+        for extra in 0..=self.max_extra {
+            let mut at: Vec<PositionId> = (0..n).collect();
+            match s.run(&mut at, extra) {
+                Step::Found => {
+                    found = Some(extra);
+                    break;
+                }
+                Step::Failed => {}
+                Step::Stopped => {
+                    stopped = true;
+                    break;
+                }
+            }
+        }
+        let nodes = s.nodes;
+        let path = std::mem::take(&mut s.path);
+        let out = match found {
+            Some(extra) => prob.finish(&path).stat("extra_actions", extra),
+            None if stopped && limits.expired() => Outcome::unsolved(Status::Timeout),
+            None => Outcome::unsolved(Status::Exhausted),
+        };
+        prob.stats(out).stat("nodes", nodes)
+    }
+}

@@ -1,0 +1,160 @@
+//! RRT-like baselines (paper Sec. VII-B): RRT(mRS), RRT(fmRS), RRT(DFS_DP).
+//!
+//! The tree of arrangements grows from the start: each step picks a random node,
+//! a random object not at its goal and a random free buffer; if the object can
+//! move there, the perturbed arrangement joins the tree and the monotone local
+//! planner tries to finish from it. DFS_DP adds every arrangement it reaches to
+//! the tree; mRS and fmRS only answer whether they finish. Duplicate arrangements
+//! are merged (the tree holds each arrangement once).
+
+use super::{Problem, Tree, solved_moves};
+use crate::instance::PositionId;
+use crate::plan::Status;
+use crate::planners::monotone::{MonotoneProblem, fmrs, mrs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use rand::seq::IndexedRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{Value, json};
+
+/// The monotone local planner of an RRT baseline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Local {
+    /// DFS_DP (Alg. 2, with pruning).
+    DfsDp,
+    /// mRS.
+    Mrs,
+    /// fmRS.
+    Fmrs,
+}
+
+/// An RRT baseline with its local planner.
+#[derive(Clone, Copy, Debug)]
+pub struct Rrt {
+    /// The local planner.
+    pub local: Local,
+    /// Perturbations tried before giving up with `exhausted`.
+    pub max_perturbations: u64,
+}
+
+impl Rrt {
+    /// The baseline with `local` and the default budget.
+    pub fn new(local: Local) -> Self {
+        Rrt {
+            local,
+            max_perturbations: 200_000,
+        }
+    }
+}
+
+/// Runs the local planner from tree node `node`; the moves from the start when
+/// it reaches the goals. DFS_DP grafts what it reached onto the tree.
+fn local_plan(
+    local: Local,
+    prob: &mut Problem,
+    tree: &mut Tree,
+    node: u32,
+    limits: &Limits,
+) -> Option<Vec<(usize, PositionId)>> {
+    let at = tree.arrangement(node);
+    match local {
+        Local::DfsDp => {
+            let (sched, res) = prob.edfs(&at, &[], limits);
+            if res.status == Status::Solved {
+                return Some(solved_moves(tree, node, &sched, &res));
+            }
+            tree.graft(node, &sched, &res);
+            None
+        }
+        Local::Mrs | Local::Fmrs => {
+            let mp = MonotoneProblem::from_arrangement(&at, &prob.immobile);
+            let order = if local == Local::Mrs {
+                let (status, order, _) = mrs::order(&prob.bg.graph, &mp, &mut prob.dict, limits);
+                (status == Status::Solved).then_some(order)?
+            } else {
+                fmrs::order(&prob.bg.graph, &mp).ok()?
+            };
+            // fmRS's order rests on one path per object: confirm every move.
+            let mut here = at.clone();
+            for &o in &order {
+                if !prob.can_move(&here, o, mp.to[o]) {
+                    return None;
+                }
+                here[o] = mp.to[o];
+            }
+            let mut moves = tree.moves_to(node);
+            moves.extend(order.iter().map(|&o| (o, mp.to[o])));
+            Some(moves)
+        }
+    }
+}
+
+impl Planner for Rrt {
+    fn name(&self) -> &'static str {
+        match self.local {
+            Local::DfsDp => "rrt-dfs-dp",
+            Local::Mrs => "rrt-mrs",
+            Local::Fmrs => "rrt-fmrs",
+        }
+    }
+
+    fn specs(&self) -> Specs {
+        Specs {
+            monotone: false,
+            complete: false,
+            uses_buffers: true,
+            optimal: false,
+        }
+    }
+
+    fn config(&self) -> Value {
+        json!({ "max_perturbations": self.max_perturbations })
+    }
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        let Some(bg) = ctx.buffered(limits) else {
+            return Outcome::unsolved(Status::Timeout);
+        };
+        let mut prob = Problem::new(ctx, bg);
+        let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed);
+        let start: Vec<usize> = (0..prob.n).collect();
+        let mut tree = Tree::new(&start, &prob.goals);
+        let mut calls = 1u64;
+        let done = |prob: &Problem, out: Outcome, tree: &Tree, calls: u64| {
+            prob.stats(out)
+                .stat("nodes", tree.len())
+                .stat("local_planner_calls", calls)
+        };
+        if let Some(moves) = local_plan(self.local, &mut prob, &mut tree, 0, limits) {
+            let out = prob.finish(&moves);
+            return done(&prob, out, &tree, calls);
+        }
+        for _ in 0..self.max_perturbations {
+            if limits.expired() {
+                return done(&prob, Outcome::unsolved(Status::Timeout), &tree, calls);
+            }
+            let node = rng.random_range(0..tree.len()) as u32;
+            let at = tree.arrangement(node);
+            let Some(&o) = prob.pending(&at).choose(&mut rng) else {
+                continue;
+            };
+            let Some(&b) = bg.all_candidates(&at, &prob.goals, o).choose(&mut rng) else {
+                continue;
+            };
+            if !prob.can_move(&at, o, b) {
+                continue;
+            }
+            let before = tree.len();
+            let child = tree.add(node, o, b);
+            if tree.len() == before {
+                continue; // already in the tree
+            }
+            calls += 1;
+            if let Some(moves) = local_plan(self.local, &mut prob, &mut tree, child, limits) {
+                let out = prob.finish(&moves);
+                return done(&prob, out, &tree, calls);
+            }
+        }
+        done(&prob, Outcome::unsolved(Status::Exhausted), &tree, calls)
+    }
+}
