@@ -226,18 +226,20 @@ struct WorkspaceJson {
 }
 
 #[derive(Deserialize)]
-#[serde(rename_all = "PascalCase")]
 #[allow(dead_code)]
 struct TrlbJson {
+    #[serde(rename = "Object_Radius")]
     object_radius: f64,
-    #[serde(default)]
+    #[serde(rename = "Object_Shape", default)]
     object_shape: Option<String>,
-    #[serde(default)]
+    #[serde(rename = "Workspace_Density", default)]
     workspace_density: Option<f64>,
+    #[serde(rename = "Workspace_Height")]
     workspace_height: f64,
+    #[serde(rename = "Workspace_Width")]
     workspace_width: f64,
-    #[serde(rename = "number_of_objects")]
-    number_of_objects: usize,
+    #[serde(rename = "number_of_objects", default)]
+    number_of_objects: Option<usize>,
     #[serde(rename = "point_list")]
     point_list: Vec<[f64; 2]>,
 }
@@ -366,6 +368,16 @@ impl Instance {
                 .map_err(|e| InstanceError::Json(format!("{}: {e}", p.display())))
         };
         let (s, g) = (read(start)?, read(goal)?);
+        for (f, a) in [(start, &s), (goal, &g)] {
+            if a.number_of_objects.is_some_and(|k| k != a.point_list.len()) {
+                return Err(InstanceError::Json(format!(
+                    "{}: number_of_objects is {} but point_list holds {} points",
+                    f.display(),
+                    a.number_of_objects.unwrap_or(0),
+                    a.point_list.len()
+                )));
+            }
+        }
         if s.object_radius != g.object_radius {
             return Err(InstanceError::TrlbMismatch("Object_Radius".into()));
         }
@@ -585,6 +597,35 @@ mod tests {
 
     const OK: &str = r#"{"radius": 1, "workspace": {"width": 10, "height": 8},
         "starts": [[2, 2], [5, 2]], "goals": [[2, 6], [5, 6]]}"#;
+
+    #[test]
+    fn trlb_files_make_one_instance() {
+        let dir = std::env::temp_dir().join(format!("rearrange-trlb-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = |name: &str, pts: &str, count: usize| {
+            let p = dir.join(name);
+            std::fs::write(
+                &p,
+                format!(
+                    r#"{{"Object_Radius": 10.0, "Object_Shape": "disc", "Workspace_Density": 0.1,
+                    "Workspace_Height": 100, "Workspace_Width": 100,
+                    "number_of_objects": {count}, "point_list": {pts}}}"#
+                ),
+            )
+            .unwrap();
+            p
+        };
+        let a = file("a.json", "[[20, 20], [60, 60]]", 2);
+        let b = file("b.json", "[[60, 20], [20, 60]]", 2);
+        let inst = Instance::load_trlb(&a, &b).unwrap();
+        assert_eq!(inst.n(), 2);
+        assert_eq!(inst.radius, 10.0);
+        assert_eq!(inst.goals[1], Point::new(20.0, 60.0));
+        let bad = file("c.json", "[[60, 20], [20, 60]]", 3);
+        let e = Instance::load_trlb(&a, &bad).unwrap_err().to_string();
+        assert!(e.contains("number_of_objects"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn round_trip() {

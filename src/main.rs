@@ -76,8 +76,29 @@ struct BenchArgs {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Fig. 4: share of monotone, non-monotone and failed instances against density.
+    Fig4(BenchArgs),
     /// Fig. 5: monotone planners, densities 0.1 and 0.2, n = 10, 20, 30.
     Fig5(BenchArgs),
+    /// Fig. 6: non-monotone planners on 1- and 2-buffer instances, density 0.225.
+    Fig6(BenchArgs),
+    /// The public TRLB arrangements: informed and dfs-dp per density and n.
+    Trlb {
+        #[command(flatten)]
+        args: BenchArgs,
+        /// The dataset folder.
+        #[arg(long, default_value = "../shared/datasets/trlb-disc-arrangements")]
+        dataset: PathBuf,
+    },
+    /// Merge the CSV files of sharded runs into one CSV, table and figure.
+    Merge {
+        /// The CSV files (e.g. fig5.shard*of8.csv).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Folder for the merged files (default: a new folder here).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 #[derive(Subcommand)]
@@ -439,7 +460,22 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
     use rearrange::bench::experiments;
     let t0 = std::time::Instant::now();
     let report = match cmd {
+        BenchCommand::Fig4(a) => experiments::fig4(&bench_options("fig4", a)?),
         BenchCommand::Fig5(a) => experiments::fig5(&bench_options("fig5", a)?),
+        BenchCommand::Fig6(a) => experiments::fig6(&bench_options("fig6", a)?),
+        BenchCommand::Trlb { args, dataset } => {
+            experiments::trlb(&bench_options("trlb", args)?, &dataset)
+        }
+        BenchCommand::Merge { files, out } => {
+            let out = out.unwrap_or_else(|| new_dir("bench-merged"));
+            std::fs::create_dir_all(&out)
+                .with_context(|| format!("cannot create {}", out.display()))?;
+            let opts = experiments::BenchOptions {
+                out,
+                ..Default::default()
+            };
+            experiments::merge(&opts, &files)
+        }
     }
     .map_err(bad)?;
     println!("{}", report.table);

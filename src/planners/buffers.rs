@@ -112,8 +112,9 @@ impl BufferedGraph {
     /// Buffer candidates for object `o` in arrangement `at`, best first, at most
     /// `keep` (paper Sec. VI-C): buffers overlapping no start or goal that `o` can
     /// reach now; then starts of objects already at their goals; then goals not
-    /// occupied; then the other buffers. Positions that are occupied or overlap
-    /// an occupied position are left out; within a tier, reachable ones first.
+    /// occupied; then every other free position (buffers overlapping starts or
+    /// goals, free starts). Positions that are occupied or overlap an occupied
+    /// position are left out; within a tier, reachable ones first.
     pub fn rank(
         &self,
         at: &[PositionId],
@@ -160,6 +161,14 @@ impl BufferedGraph {
         for g in goals.iter().copied() {
             if !at.contains(&g) {
                 consider(2, g, dict);
+            }
+        }
+        let mut listed: Vec<PositionId> = self.buffers.clone();
+        listed.extend((0..n).filter(|&j| j != o && at[j] == goals[j]));
+        listed.extend(goals.iter().copied().filter(|g| !at.contains(g)));
+        for p in self.all_candidates(at, goals, o) {
+            if !listed.contains(&p) {
+                consider(3, p, dict);
             }
         }
         tiers

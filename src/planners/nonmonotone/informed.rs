@@ -21,16 +21,27 @@ use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
 
 /// Settings of the informed search.
+///
+/// Expanding a node takes two passes over its perturbations (objects by
+/// `D_I + D_O`, buffers by rank): first every candidate buffer of every object
+/// with the pruned EDFS_DP alone, which finds a plan with one more perturbation
+/// from this node whenever the candidates hold one; then, when none does, the
+/// `buffers_per_object` best buffers of each object again, letting each failed
+/// call add up to `explore` reached arrangements to the tree (new super-node
+/// roots for later expansions).
 #[derive(Clone, Copy, Debug)]
 pub struct Informed {
-    /// Buffers tried per object when expanding a node.
+    /// Buffers per object whose failed calls grow the tree.
     pub buffers_per_object: usize,
+    /// Most arrangements one failed call adds to the tree.
+    pub explore: u64,
 }
 
 impl Default for Informed {
     fn default() -> Self {
         Informed {
             buffers_per_object: 3,
+            explore: 2000,
         }
     }
 }
@@ -51,14 +62,30 @@ impl Default for SupernodeRrt {
 }
 
 /// The paper's expansion-node rule: the unexpanded super-node root with the
-/// fewest perturbations, then the most objects at goal, then the oldest.
-fn select_expansion_node(tree: &Tree) -> Option<u32> {
-    tree.nodes
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| n.root && !n.expanded)
-        .min_by_key(|(i, n)| (n.perturbations, std::cmp::Reverse(n.at_goal), *i))
-        .map(|(i, _)| i as u32)
+/// fewest perturbations, then the most objects at goal, then the oldest. Roots
+/// wait in a priority queue, fed with the nodes added since the last call.
+#[derive(Default)]
+struct Frontier {
+    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u16, u16, u32)>>,
+    seen: usize,
+}
+
+impl Frontier {
+    fn select(&mut self, tree: &Tree) -> Option<u32> {
+        for (i, n) in tree.nodes.iter().enumerate().skip(self.seen) {
+            if n.root && !n.expanded {
+                let key = (n.perturbations, u16::MAX - n.at_goal, i as u32);
+                self.heap.push(std::cmp::Reverse(key));
+            }
+        }
+        self.seen = tree.len();
+        while let Some(std::cmp::Reverse((_, _, id))) = self.heap.pop() {
+            if !tree.nodes[id as usize].expanded {
+                return Some(id);
+            }
+        }
+        None
+    }
 }
 
 fn random_unexpanded(tree: &Tree, rng: &mut ChaCha8Rng) -> Option<u32> {
@@ -87,7 +114,7 @@ impl Planner for Informed {
     }
 
     fn config(&self) -> Value {
-        json!({ "buffers_per_object": self.buffers_per_object })
+        json!({ "buffers_per_object": self.buffers_per_object, "explore": self.explore })
     }
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
@@ -95,6 +122,7 @@ impl Planner for Informed {
             return Outcome::unsolved(Status::Timeout);
         };
         let mut prob = Problem::new(ctx, bg);
+        prob.explore = self.explore;
         let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed);
         let start: Vec<usize> = (0..prob.n).collect();
         let mut tree = Tree::new(&start, &prob.goals);
@@ -107,6 +135,10 @@ impl Planner for Informed {
                 .stat("local_planner_calls", calls)
                 .stat("expansions", exp)
                 .stat("random_expansions", rnd)
+                .stat(
+                    "best_at_goal",
+                    tree.nodes.iter().map(|n| n.at_goal).max().unwrap_or(0),
+                )
         };
         // Lines 2-4: DFS_DP from the start.
         let (sched, res) = prob.edfs(&start, &[], limits);
@@ -117,13 +149,14 @@ impl Planner for Informed {
             return result(&prob, out, &tree, calls, expansions, random_picks);
         }
         tree.graft(0, &sched, &res);
+        let mut frontier = Frontier::default();
         loop {
             if limits.expired() {
                 let out = Outcome::unsolved(Status::Timeout);
                 return result(&prob, out, &tree, calls, expansions, random_picks);
             }
             // Lines 6-7.
-            let node = match select_expansion_node(&tree) {
+            let node = match frontier.select(&tree) {
                 Some(id) => id,
                 None => match random_unexpanded(&tree, &mut rng) {
                     Some(id) => {
@@ -139,10 +172,15 @@ impl Planner for Informed {
             tree.nodes[node as usize].expanded = true;
             expansions += 1;
             let at = tree.arrangement(node);
-            // Lines 8-13.
-            for o in prob.rank_objects(&at) {
-                let buffers = bg.rank(&at, &prob.goals, o, &mut prob.dict, self.buffers_per_object);
-                for b in buffers {
+            // Lines 8-13, first pass: every candidate, no tree growth.
+            let objects = prob.rank_objects(&at);
+            let ranked: Vec<Vec<usize>> = objects
+                .iter()
+                .map(|&o| bg.rank(&at, &prob.goals, o, &mut prob.dict, usize::MAX))
+                .collect();
+            let explore = std::mem::replace(&mut prob.explore, 0);
+            for (&o, buffers) in objects.iter().zip(&ranked) {
+                for &b in buffers {
                     if limits.expired() {
                         break;
                     }
@@ -153,6 +191,17 @@ impl Planner for Informed {
                         let out = prob.finish(&moves);
                         return result(&prob, out, &tree, calls, expansions, random_picks);
                     }
+                }
+            }
+            prob.explore = explore;
+            // Second pass: the best buffers again, growing the tree.
+            for (&o, buffers) in objects.iter().zip(&ranked) {
+                for &b in buffers.iter().take(self.buffers_per_object) {
+                    if limits.expired() {
+                        break;
+                    }
+                    let (sched, res) = prob.edfs(&at, &[(o, vec![b])], limits);
+                    calls += 1;
                     tree.graft(node, &sched, &res);
                 }
             }
