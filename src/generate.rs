@@ -133,6 +133,59 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
     })
 }
 
+/// The kind of instance `rearrange generate --kind` asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Whatever the seed gives.
+    Any,
+    /// One that a monotone plan solves.
+    Monotone,
+    /// One that no monotone plan solves.
+    NonMonotone,
+}
+
+impl Kind {
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Any => "any",
+            Kind::Monotone => "monotone",
+            Kind::NonMonotone => "non-monotone",
+        }
+    }
+}
+
+/// Generates from seeds `spec.seed, spec.seed + 1, ...` (at most `tries`) until
+/// `is_monotone` (a complete monotone decision, `None` when undecided) says the
+/// instance is of `kind`; returns it with the seed that made it.
+///
+/// # Errors
+/// [`GenerateError::KindNotFound`] after `tries` instances, or the generation error.
+pub fn generate_kind(
+    spec: &GenerateSpec,
+    kind: Kind,
+    tries: usize,
+    is_monotone: impl Fn(&Instance) -> Option<bool>,
+) -> Result<(Instance, u64), GenerateError> {
+    for k in 0..tries.max(1) as u64 {
+        let seed = spec.seed.wrapping_add(k);
+        let inst = generate(&GenerateSpec { seed, ..*spec })?;
+        let wanted = match kind {
+            Kind::Any => true,
+            Kind::Monotone => is_monotone(&inst) == Some(true),
+            Kind::NonMonotone => is_monotone(&inst) == Some(false),
+        };
+        if wanted {
+            return Ok((inst, seed));
+        }
+    }
+    Err(GenerateError::KindNotFound {
+        kind: kind.name(),
+        tries,
+        seed: spec.seed,
+    })
+}
+
 /// Random sequential placement of `n` non-overlapping discs in `[r, w - r]^2`;
 /// `Err(i)` when disc `i` found no room in any restart.
 fn place(rng: &mut ChaCha8Rng, n: usize, w: f64, r: f64) -> Result<Vec<Point>, usize> {

@@ -12,7 +12,8 @@
 //!   complete monotone solver DFS_DP (Sec. V, Alg. 2);
 //! - [`plan`]: plans and the independent plan checker;
 //! - [`instance`], [`generate`]: instances, their files and seeded generation;
-//! - [`render`]: SVG pictures of instances, regions and plans;
+//! - [`render`]: SVG pictures of instances, regions and plans; [`viewer`]: an
+//!   HTML page that plays a plan step by step;
 //! - [`bench`]: the experiments of Sec. VII (Fig. 4, 5, 6), rows, CSV and figures.
 #![warn(missing_docs)]
 
@@ -25,3 +26,4 @@ pub mod plan;
 pub mod planners;
 pub mod regions;
 pub mod render;
+pub mod viewer;

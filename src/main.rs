@@ -2,12 +2,13 @@
 
 use anyhow::{Context as _, Result, anyhow};
 use clap::{Parser, Subcommand};
-use rearrange::generate::{GenerateSpec, generate};
+use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status, check};
 use rearrange::planners::{self, Context, Limits};
 use rearrange::regions::{RegionGraph, RegionSettings};
 use rearrange::render::{RenderOptions, render};
+use rearrange::viewer::viewer_html;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -74,6 +75,23 @@ struct BenchArgs {
     shard: Option<String>,
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum KindArg {
+    Any,
+    Monotone,
+    NonMonotone,
+}
+
+impl From<KindArg> for Kind {
+    fn from(k: KindArg) -> Kind {
+        match k {
+            KindArg::Any => Kind::Any,
+            KindArg::Monotone => Kind::Monotone,
+            KindArg::NonMonotone => Kind::NonMonotone,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum BenchCommand {
     /// Fig. 4: share of monotone, non-monotone and failed instances against density.
@@ -129,6 +147,10 @@ enum Command {
         /// Side of the square (the radius then follows from the density); default: radius 1.
         #[arg(long)]
         workspace_width: Option<f64>,
+        /// The kind of instance: seeds S, S+1, ... are tried (up to 1000) until
+        /// DFS_DP classifies one as asked.
+        #[arg(long, value_enum, default_value_t = KindArg::Any)]
+        kind: KindArg,
         /// Output file (default: stdout).
         #[arg(short, long)]
         o: Option<PathBuf>,
@@ -232,6 +254,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             density,
             seed,
             workspace_width,
+            kind,
             o,
         } => {
             let spec = GenerateSpec {
@@ -240,7 +263,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 seed,
                 workspace_width,
             };
-            let inst = generate(&spec).map_err(bad)?;
+            let decide =
+                |i: &Instance| planners::monotone_decision(i, &Limits::with_time(Some(60.0)));
+            let (inst, used) = generate_kind(&spec, kind.into(), 1000, decide).map_err(bad)?;
+            if used != seed {
+                eprintln!(
+                    "seed {used} gave the first {} instance",
+                    Kind::from(kind).name()
+                );
+            }
             emit(&o, &inst.to_json())?;
             Ok(ExitCode::SUCCESS)
         }
@@ -316,6 +347,20 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 }
                 None => None,
             };
+            if let Some(p) = &plan
+                && let Some((k, a)) = p
+                    .actions
+                    .iter()
+                    .enumerate()
+                    .find(|(_, a)| a.object >= instance.n() || a.path.is_empty())
+            {
+                return Err(bad(format!(
+                    "action {k} of the plan moves object {} along {} points; the instance has {} objects",
+                    a.object,
+                    a.path.len(),
+                    instance.n()
+                )));
+            }
             let graph = regions.then(|| RegionGraph::build(&instance, RegionSettings::default()));
             let svg = render(
                 &instance,
@@ -324,8 +369,15 @@ fn run(cli: Cli) -> Result<ExitCode> {
                     plan: plan.as_ref(),
                 },
             );
+            let html = plan
+                .as_ref()
+                .map(|p| (o.with_extension("html"), viewer_html(&instance, p)));
             write_file(&o, &svg)?;
             eprintln!("wrote {}", o.display());
+            if let Some((path, page)) = html {
+                write_file(&path, &page)?;
+                eprintln!("wrote {} (step-by-step viewer)", path.display());
+            }
             Ok(ExitCode::SUCCESS)
         }
         Command::Demo { out, seed } => demo(out, seed),
@@ -334,34 +386,28 @@ fn run(cli: Cli) -> Result<ExitCode> {
 }
 
 fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
-    let dir = match out {
-        Some(d) => d,
-        None => {
-            let mut k = 1;
-            loop {
-                let d = PathBuf::from(format!("rearrange-demo-{k}"));
-                if !d.exists() {
-                    break d;
-                }
-                k += 1;
-            }
-        }
-    };
+    let dir = out.unwrap_or_else(|| new_dir("rearrange-demo"));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    // The built-in default: 16 objects at the paper's non-monotone density 0.225,
+    // the first seed from `seed` on whose instance DFS_DP proves that no
+    // monotone plan exists.
     let spec = GenerateSpec {
-        objects: 12,
-        density: 0.2,
+        objects: 16,
+        density: 0.225,
         seed,
         workspace_width: None,
     };
-    let instance = generate(&spec).map_err(|e| anyhow!(e))?;
+    let decide = |i: &Instance| planners::monotone_decision(i, &Limits::with_time(Some(30.0)));
+    let (instance, used) =
+        generate_kind(&spec, Kind::NonMonotone, 100, decide).map_err(|e| anyhow!(e))?;
     let planner = planners::by_name(planners::default_name()).expect("default planner");
-    let ctx = Context::new(&instance, seed);
+    let ctx = Context::new(&instance, used);
     let plan = planners::solve(planner.as_ref(), &ctx, &Limits::with_time(Some(60.0)));
     let valid = check(&instance, &plan);
     let inst_path = dir.join("instance.json");
     let plan_path = dir.join("plan.json");
     let svg_path = dir.join("plan.svg");
+    let html_path = dir.join("viewer.html");
     write_file(&inst_path, &instance.to_json())?;
     write_file(&plan_path, &plan.to_json())?;
     let svg = render(
@@ -372,32 +418,40 @@ fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
         },
     );
     write_file(&svg_path, &svg)?;
+    write_file(&html_path, &viewer_html(&instance, &plan))?;
+    let moving = (0..instance.n())
+        .filter(|&i| instance.starts[i] != instance.goals[i])
+        .count();
     println!(
-        "instance: {} objects, density {:.3} (seed {seed})",
+        "instance: {} objects, density {:.3}, seed {used}: not monotone (DFS_DP proof)",
         instance.n(),
         instance.density()
     );
     println!(
-        "plan:     {} by {}: {} actions, {} buffers, {:.3} s, checker: {}",
+        "plan:     {} by {} in {:.3} s: {} actions for {} objects, {} buffers; checker: {}",
         plan.status,
         plan.planner,
-        plan.actions.len(),
-        plan.buffers_used(),
         plan.stats
             .get("time_s")
             .and_then(|v| v.as_f64())
             .unwrap_or(0.0),
+        plan.actions.len(),
+        moving,
+        plan.buffers_used(),
         match &valid {
             Ok(()) => "valid".to_string(),
             Err(e) => format!("INVALID ({e})"),
         }
     );
-    println!(
-        "files:    {}, {}, {}",
-        inst_path.display(),
-        plan_path.display(),
-        svg_path.display()
-    );
+    println!("files:    {}", dir.display());
+    for (what, p) in [
+        ("instance", &inst_path),
+        ("plan", &plan_path),
+        ("picture", &svg_path),
+        ("viewer (open in a browser)", &html_path),
+    ] {
+        println!("          {what}: {}", p.display());
+    }
     Ok(status_code(plan.status == Status::Solved && valid.is_ok()))
 }
 

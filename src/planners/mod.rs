@@ -246,6 +246,17 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     }
 }
 
+/// Whether `inst` has a monotone plan, decided by DFS_DP within `limits`
+/// (`None` when undecided: limit reached or no exact path realised).
+pub fn monotone_decision(inst: &Instance, limits: &Limits) -> Option<bool> {
+    let ctx = Context::new(inst, 0);
+    match solve(&monotone::dfs_dp::DfsDp::default(), &ctx, limits).status {
+        Status::Solved => Some(true),
+        Status::NotMonotone => Some(false),
+        _ => None,
+    }
+}
+
 /// Turns a sequence of `(object, target position)` decisions into exact actions.
 ///
 /// `at` holds each object's position id at the start; the positions occupied by

@@ -1,0 +1,289 @@
+//! A self-contained HTML plan viewer: the instance as SVG, the objects as discs
+//! that move one at a time along the plan's exact polylines, with play, pause,
+//! step and speed controls. No network access, no external files.
+
+use crate::instance::Instance;
+use crate::plan::Plan;
+use crate::render::{Frame, object_colour};
+use serde_json::json;
+
+/// The viewer page for `plan` on `inst`.
+pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
+    let f = Frame::new(inst);
+    let (w, h) = f.size();
+    let map = |p: crate::geometry::Point| {
+        let (x, y) = f.map(p);
+        [round2(x), round2(y)]
+    };
+    let objects: Vec<_> = (0..inst.n())
+        .map(|i| {
+            json!({
+                "start": map(inst.starts[i]),
+                "goal": map(inst.goals[i]),
+                "colour": object_colour(i),
+            })
+        })
+        .collect();
+    let moves: Vec<_> = plan
+        .actions
+        .iter()
+        .map(|a| {
+            let end = *a.path.last().expect("a path has points");
+            let to_goal = end.dist(inst.goals[a.object]) <= 1e-9 * inst.radius.max(1.0);
+            json!({
+                "object": a.object,
+                "path": a.path.iter().map(|&p| map(p)).collect::<Vec<_>>(),
+                "to_goal": to_goal,
+            })
+        })
+        .collect();
+    let data = json!({
+        "radius": round2(f.len(inst.radius)),
+        "objects": objects,
+        "moves": moves,
+        "status": plan.status.to_string(),
+        "planner": plan.planner,
+    });
+    let background = background_svg(inst, &f);
+    TEMPLATE
+        .replace("__WIDTH__", &format!("{w:.0}"))
+        .replace("__HEIGHT__", &format!("{h:.0}"))
+        .replace("__BACKGROUND__", &background)
+        .replace("__DATA__", &data.to_string())
+}
+
+fn round2(x: f64) -> f64 {
+    (x * 100.0).round() / 100.0
+}
+
+/// Workspace, obstacles, buffers and goal outlines (the static layer).
+fn background_svg(inst: &Instance, f: &Frame) -> String {
+    let mut s = String::new();
+    s.push_str(&format!(
+        r##"<polygon points="{}" fill="#f4f4f0" stroke="#333" stroke-width="2"/>"##,
+        f.points(&inst.workspace.ring())
+    ));
+    for o in &inst.obstacles {
+        s.push_str(&format!(
+            r##"<polygon points="{}" fill="#777" stroke="#333"/>"##,
+            f.points(o)
+        ));
+    }
+    let r = f.len(inst.radius);
+    for b in &inst.buffers {
+        let (x, y) = f.map(*b);
+        s.push_str(&format!(
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="none" stroke="#999" stroke-dasharray="2,3"/>"##
+        ));
+    }
+    let font = (r * 0.9).clamp(6.0, 24.0);
+    for (i, g) in inst.goals.iter().enumerate() {
+        let (x, y) = f.map(*g);
+        let c = object_colour(i);
+        s.push_str(&format!(
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="none" stroke="{c}" stroke-width="2" stroke-dasharray="5,4"/><text x="{x:.2}" y="{:.2}" font-size="{font:.1}" font-family="sans-serif" text-anchor="middle" fill="{c}">{i}'</text>"##,
+            y + font * 0.35
+        ));
+    }
+    s
+}
+
+const TEMPLATE: &str = r##"<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>rearrange plan viewer</title>
+<style>
+  body { font-family: sans-serif; margin: 16px; color: #222; }
+  #controls { margin: 8px 0; display: flex; gap: 8px; align-items: center; flex-wrap: wrap; }
+  button { font-size: 15px; padding: 4px 10px; }
+  #info { font-size: 15px; min-width: 24em; }
+  svg { border: 1px solid #ccc; max-width: 100%; height: auto; }
+</style>
+</head>
+<body>
+<div id="controls">
+  <button id="first" title="back to the start (Home)">&#x23EE;</button>
+  <button id="back" title="previous move (Left)">&#x23F4;</button>
+  <button id="play" title="play or pause (Space)">&#x25B6; play</button>
+  <button id="next" title="next move (Right)">&#x23F5;</button>
+  <button id="last" title="the end (End)">&#x23ED;</button>
+  <label>speed <input id="speed" type="range" min="0.25" max="4" step="0.25" value="1"></label>
+  <span id="info"></span>
+</div>
+<svg id="view" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 __WIDTH__ __HEIGHT__" width="__WIDTH__" height="__HEIGHT__">
+<rect width="__WIDTH__" height="__HEIGHT__" fill="white"/>
+<g id="background">__BACKGROUND__</g>
+<g id="trails"></g>
+<g id="discs"></g>
+</svg>
+<script>
+"use strict";
+const DATA = __DATA__;
+const NS = "http://www.w3.org/2000/svg";
+const discs = document.getElementById("discs");
+const trails = document.getElementById("trails");
+const info = document.getElementById("info");
+const playButton = document.getElementById("play");
+const speed = document.getElementById("speed");
+const r = DATA.radius;
+const font = Math.min(24, Math.max(6, r * 0.9));
+// Positions after each prefix of moves: positions[k][i] is object i after k moves.
+const positions = [DATA.objects.map(o => o.start)];
+for (const m of DATA.moves) {
+  const next = positions[positions.length - 1].slice();
+  next[m.object] = m.path[m.path.length - 1];
+  positions.push(next);
+}
+const nodes = DATA.objects.map((o, i) => {
+  const g = document.createElementNS(NS, "g");
+  const c = document.createElementNS(NS, "circle");
+  c.setAttribute("r", r);
+  c.setAttribute("fill", o.colour);
+  c.setAttribute("fill-opacity", "0.85");
+  c.setAttribute("stroke", "#222");
+  const t = document.createElementNS(NS, "text");
+  t.textContent = i;
+  t.setAttribute("font-size", font);
+  t.setAttribute("font-family", "sans-serif");
+  t.setAttribute("text-anchor", "middle");
+  t.setAttribute("fill", "white");
+  t.setAttribute("y", font * 0.35);
+  g.appendChild(c);
+  g.appendChild(t);
+  discs.appendChild(g);
+  return g;
+});
+function place(i, p) { nodes[i].setAttribute("transform", `translate(${p[0]},${p[1]})`); }
+function lengths(path) {
+  const acc = [0];
+  for (let k = 1; k < path.length; k++) {
+    acc.push(acc[k - 1] + Math.hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]));
+  }
+  return acc;
+}
+function along(path, acc, s) {
+  for (let k = 1; k < path.length; k++) {
+    if (s <= acc[k] || k === path.length - 1) {
+      const seg = acc[k] - acc[k - 1];
+      const t = seg > 0 ? Math.min(1, Math.max(0, (s - acc[k - 1]) / seg)) : 1;
+      return [path[k - 1][0] + t * (path[k][0] - path[k - 1][0]), path[k - 1][1] + t * (path[k][1] - path[k - 1][1])];
+    }
+  }
+  return path[path.length - 1];
+}
+function drawTrails(upto, current) {
+  trails.replaceChildren();
+  DATA.moves.forEach((m, k) => {
+    if (k > upto) return;
+    const pl = document.createElementNS(NS, "polyline");
+    pl.setAttribute("points", m.path.map(p => p.join(",")).join(" "));
+    pl.setAttribute("fill", "none");
+    pl.setAttribute("stroke", DATA.objects[m.object].colour);
+    pl.setAttribute("stroke-width", k === current ? 3 : 1.5);
+    pl.setAttribute("stroke-opacity", k === current ? 0.95 : 0.3);
+    if (!m.to_goal) pl.setAttribute("stroke-dasharray", "6,4");
+    trails.appendChild(pl);
+  });
+}
+let step = 0;          // moves completed
+let progress = 0;      // arc length travelled in the current move
+let playing = false;
+let last = null;
+function describe() {
+  const n = DATA.moves.length;
+  if (DATA.status !== "solved") {
+    info.textContent = `${DATA.planner}: ${DATA.status}, no moves to show`;
+    return;
+  }
+  if (step >= n) { info.textContent = `done: ${n} moves (${DATA.planner})`; return; }
+  const m = DATA.moves[step];
+  info.textContent = `move ${step + 1} of ${n}: object ${m.object} to ${m.to_goal ? "its goal" : "a buffer"}`;
+}
+function show() {
+  positions[step].forEach((p, i) => place(i, p));
+  if (step < DATA.moves.length && progress > 0) {
+    const m = DATA.moves[step];
+    place(m.object, along(m.path, lengths(m.path), progress));
+  }
+  drawTrails(Math.min(step, DATA.moves.length - 1), step < DATA.moves.length ? step : -1);
+  describe();
+}
+function setPlaying(p) {
+  playing = p && step < DATA.moves.length;
+  playButton.innerHTML = playing ? "&#x23F8; pause" : "&#x25B6; play";
+  last = null;
+  if (playing) requestAnimationFrame(tick);
+}
+function tick(now) {
+  if (!playing) return;
+  if (last !== null) {
+    const m = DATA.moves[step];
+    const acc = lengths(m.path);
+    progress += (now - last) / 1000 * 6 * r * Number(speed.value);
+    if (progress >= acc[acc.length - 1]) {
+      step += 1;
+      progress = 0;
+      if (step >= DATA.moves.length) { show(); setPlaying(false); return; }
+    }
+    show();
+  }
+  last = now;
+  requestAnimationFrame(tick);
+}
+document.getElementById("first").onclick = () => { setPlaying(false); step = 0; progress = 0; show(); };
+document.getElementById("last").onclick = () => { setPlaying(false); step = DATA.moves.length; progress = 0; show(); };
+document.getElementById("next").onclick = () => { setPlaying(false); step = Math.min(DATA.moves.length, step + 1); progress = 0; show(); };
+document.getElementById("back").onclick = () => { setPlaying(false); step = progress > 0 ? step : Math.max(0, step - 1); progress = 0; show(); };
+playButton.onclick = () => {
+  if (!playing && step >= DATA.moves.length) { step = 0; progress = 0; }
+  setPlaying(!playing);
+};
+document.addEventListener("keydown", e => {
+  const k = { " ": "play", ArrowRight: "next", ArrowLeft: "back", Home: "first", End: "last" }[e.key];
+  if (k) { e.preventDefault(); document.getElementById(k).click(); }
+});
+show();
+</script>
+</body>
+</html>
+"##;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Point;
+    use crate::plan::{Action, Status};
+
+    #[test]
+    fn the_page_embeds_every_move_and_needs_no_network() {
+        let inst = Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 10, "height": 4},
+                "starts": [[2, 2]], "goals": [[8, 2]]}"#,
+        )
+        .unwrap();
+        let plan = Plan {
+            status: Status::Solved,
+            planner: "informed".into(),
+            actions: vec![Action {
+                object: 0,
+                path: vec![
+                    Point::new(2.0, 2.0),
+                    Point::new(5.0, 2.5),
+                    Point::new(8.0, 2.0),
+                ],
+            }],
+            stats: Default::default(),
+        };
+        let html = viewer_html(&inst, &plan);
+        assert!(html.starts_with("<!DOCTYPE html>"));
+        assert!(!html.contains("__"), "a placeholder was left");
+        assert!(!html.contains("<script src") && !html.contains("<link"));
+        let data = html.split("const DATA = ").nth(1).unwrap();
+        let data = data.split(";\n").next().unwrap();
+        let v: serde_json::Value = serde_json::from_str(data).unwrap();
+        assert_eq!(v["moves"].as_array().unwrap().len(), 1);
+        assert_eq!(v["moves"][0]["path"].as_array().unwrap().len(), 3);
+        assert_eq!(v["moves"][0]["to_goal"], true);
+    }
+}
