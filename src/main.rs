@@ -171,6 +171,10 @@ enum Command {
         /// Stop with `exhausted` after this many search nodes.
         #[arg(long)]
         max_nodes: Option<u64>,
+        /// Leave wall-clock figures out of the plan's stats, so that the same
+        /// instance, planner and seed give byte-identical plan files.
+        #[arg(long)]
+        stable: bool,
         /// Output plan file (default: stdout).
         #[arg(short, long)]
         o: Option<PathBuf>,
@@ -281,6 +285,7 @@ fn run(cli: Cli) -> Result<ExitCode> {
             time_limit,
             seed,
             max_nodes,
+            stable,
             o,
         } => {
             let instance = inst.load().map_err(bad)?;
@@ -298,17 +303,22 @@ fn run(cli: Cli) -> Result<ExitCode> {
             let mut limits = Limits::with_time(time_limit);
             limits.max_nodes = max_nodes;
             let ctx = Context::new(&instance, seed);
-            let plan = planners::solve(p.as_ref(), &ctx, &limits);
+            let mut plan = planners::solve(p.as_ref(), &ctx, &limits);
+            let seconds = plan
+                .stats
+                .get("time_s")
+                .and_then(|v| v.as_f64())
+                .unwrap_or(0.0);
+            if stable {
+                plan.stats.remove("time_s");
+            }
             emit(&o, &plan.to_json())?;
             eprintln!(
-                "{}: {} ({} actions, {:.3} s)",
+                "{}: {} ({} actions, {} buffers, {seconds:.3} s)",
                 plan.planner,
                 plan.status,
                 plan.actions.len(),
-                plan.stats
-                    .get("time_s")
-                    .and_then(|v| v.as_f64())
-                    .unwrap_or(0.0)
+                plan.buffers_used(),
             );
             Ok(status_code(plan.status == Status::Solved))
         }

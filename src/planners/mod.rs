@@ -42,6 +42,11 @@ impl Limits {
     pub fn expired(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
+
+    /// Whether `nodes` search nodes exceed the node budget.
+    pub fn over_budget(&self, nodes: usize) -> bool {
+        self.max_nodes.is_some_and(|m| nodes as u64 > m)
+    }
 }
 
 impl Interrupt for Limits {
@@ -203,6 +208,12 @@ pub fn default_name() -> &'static str {
 pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     let t0 = Instant::now();
     let mut out = planner.solve(ctx, limits);
+    if out.status == Status::NotMonotone
+        && let Some(reason) = ctx.graph.get().and_then(|g| unmapped(ctx.instance, g))
+    {
+        // The proof ran on a decomposition that cannot see this position.
+        out = Outcome::unsolved(Status::Exhausted).stat("reason", reason);
+    }
     if out.status == Status::Solved {
         let draft = Plan {
             status: Status::Solved,
@@ -244,6 +255,22 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         actions: Vec::new(),
         stats,
     }
+}
+
+/// A start or goal of a moving object that no region holds (its clearance is
+/// below the decomposition's margin), which makes "no walk" answers unproven.
+fn unmapped(inst: &Instance, g: &RegionGraph) -> Option<String> {
+    let n = inst.n();
+    (0..n)
+        .filter(|&i| inst.starts[i] != inst.goals[i])
+        .flat_map(|i| [(i, "start", i), (i, "goal", n + i)])
+        .find(|&(_, _, p)| g.position_region[p].is_none() || g.space.pinched[p])
+        .map(|(i, kind, _)| {
+            format!(
+                "the {kind} of object {i} is pinched or has less clearance than the \
+                 decomposition's margin; no proof is possible there"
+            )
+        })
 }
 
 /// Whether `inst` has a monotone plan, decided by DFS_DP within `limits`

@@ -57,6 +57,10 @@ pub struct Space {
     pub discs: Vec<IntRing>,
     /// Where walks and paths of each position begin (see [`Space::anchor`]).
     pub anchors: Vec<Point>,
+    /// Positions that needed an anchor and found none (e.g. a disc pinched
+    /// between touching discs): the decomposition may miss their ways out, so no
+    /// proof that rests on them is sound.
+    pub pinched: Vec<bool>,
     /// The workspace boundary and the obstacles, for exact clearance checks.
     pub walls: Vec<Vec<Point>>,
     /// Number of objects (positions `0..n` are starts, `n..2n` goals).
@@ -98,11 +102,14 @@ impl Space {
             centres: centres.to_vec(),
             discs,
             anchors: Vec::new(),
+            pinched: Vec::new(),
             walls,
             n: inst.n(),
             disc_radius,
         };
-        space.anchors = (0..centres.len()).map(|p| space.anchor(p)).collect();
+        let anchored: Vec<(Point, bool)> = (0..centres.len()).map(|p| space.anchor(p)).collect();
+        space.anchors = anchored.iter().map(|a| a.0).collect();
+        space.pinched = anchored.iter().map(|a| a.1).collect();
         space
     }
 
@@ -164,7 +171,8 @@ impl Space {
     /// are occupied. Touching discs and discs touching a wall get anchors this way; a
     /// position with no such point (e.g. a disc pinched between two touching discs)
     /// keeps itself as anchor and is then treated as blocked by its neighbours.
-    fn anchor(&self, p: PositionId) -> Point {
+    /// The second value is whether an anchor was needed and none was found.
+    fn anchor(&self, p: PositionId) -> (Point, bool) {
         let c = self.centres[p];
         let r = self.radius;
         let reach = 2.0 * self.disc_radius + r;
@@ -176,20 +184,20 @@ impl Space {
             self.in_free_space(a) && near.iter().all(|&q| self.outside_disc_polygon(a, q))
         };
         if good(c) {
-            return c;
+            return (c, false);
         }
         let mut t = 8.0 * self.grid.step().max(self.margin * 0.25);
-        while t < 0.05 * r {
+        while t < 0.35 * r {
             for j in 0..64 {
                 let ang = std::f64::consts::TAU * j as f64 / 64.0;
                 let a = c.plus(Point::new(t * ang.cos(), t * ang.sin()));
                 if good(a) && self.segment_clear(c, a, near.iter().map(|&q| self.centres[q])) {
-                    return a;
+                    return (a, false);
                 }
             }
             t *= 2.0;
         }
-        c
+        (c, true)
     }
 }
 

@@ -119,7 +119,9 @@ impl Planner for Ip {
                 prob.to[i],
                 prob.fixed,
                 own,
-                self.max_searches_per_object,
+                limits.max_nodes.map_or(self.max_searches_per_object, |m| {
+                    self.max_searches_per_object.min(m as usize)
+                }),
                 limits,
             );
             if limits.expired() {

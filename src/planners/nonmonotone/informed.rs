@@ -155,6 +155,10 @@ impl Planner for Informed {
                 let out = Outcome::unsolved(Status::Timeout);
                 return result(&prob, out, &tree, calls, expansions, random_picks);
             }
+            if limits.over_budget(tree.len()) {
+                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
+                return result(&prob, out, &tree, calls, expansions, random_picks);
+            }
             // Lines 6-7.
             let node = match frontier.select(&tree) {
                 Some(id) => id,
@@ -247,6 +251,10 @@ impl Planner for SupernodeRrt {
         for _ in 0..self.max_perturbations {
             if limits.expired() {
                 return done(&prob, Outcome::unsolved(Status::Timeout), &tree, calls);
+            }
+            if limits.over_budget(tree.len()) {
+                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
+                return done(&prob, out, &tree, calls);
             }
             let node = roots[rng.random_range(0..roots.len())];
             let at = tree.arrangement(node);

@@ -133,6 +133,10 @@ impl Planner for Rrt {
             if limits.expired() {
                 return done(&prob, Outcome::unsolved(Status::Timeout), &tree, calls);
             }
+            if limits.over_budget(tree.len()) {
+                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
+                return done(&prob, out, &tree, calls);
+            }
             let node = rng.random_range(0..tree.len()) as u32;
             let at = tree.arrangement(node);
             let Some(&o) = prob.pending(&at).choose(&mut rng) else {

@@ -1,0 +1,346 @@
+//! Hostile and degenerate input, limits and reproducibility (see README,
+//! "Reliability"): no planner panics, every `solved` plan passes the checker,
+//! no proof is claimed where the decomposition cannot see, limits hold.
+
+mod common;
+
+use proptest::prelude::*;
+use rearrange::generate::{GenerateSpec, generate};
+use rearrange::geometry::Point;
+use rearrange::instance::{Instance, Workspace};
+use rearrange::plan::{Plan, Status, check};
+use rearrange::planners::{self, Context, Limits};
+use std::process::Command;
+use std::time::Instant;
+
+fn inst(text: &str) -> Instance {
+    Instance::from_json(text).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn all_planners(inst: &Instance, seconds: f64) -> Vec<Plan> {
+    planners::registry()
+        .iter()
+        .map(|p| {
+            let ctx = Context::new(inst, 3);
+            let plan = planners::solve(p.as_ref(), &ctx, &Limits::with_time(Some(seconds)));
+            check(inst, &plan).unwrap_or_else(|e| panic!("{}: {e}", p.name()));
+            plan
+        })
+        .collect()
+}
+
+fn status_of<'a>(plans: &'a [Plan], name: &str) -> &'a Plan {
+    plans.iter().find(|p| p.planner == name).unwrap()
+}
+
+/// Every planner on `inst`: checked plans; `dfs-dp` answers `expected`.
+fn degenerate(inst: &Instance, expected: Status, actions: Option<usize>) {
+    let plans = all_planners(inst, 5.0);
+    let dfs = status_of(&plans, "dfs-dp");
+    assert_eq!(dfs.status, expected, "dfs-dp: {:?}", dfs.stats);
+    if let Some(a) = actions {
+        assert_eq!(dfs.actions.len(), a);
+        let opt = status_of(&plans, "optimal");
+        assert_eq!(opt.actions.len(), a, "optimal");
+    }
+}
+
+#[test]
+fn tangent_discs_in_a_row_move_away_from_each_other() {
+    let i = inst(
+        r#"{"radius": 1, "workspace": {"width": 8, "height": 8},
+            "starts": [[2, 2], [4, 2], [6, 2]], "goals": [[2, 6], [4, 6], [6, 6]]}"#,
+    );
+    degenerate(&i, Status::Solved, Some(3));
+}
+
+#[test]
+fn discs_touching_walls_move() {
+    let i = inst(
+        r#"{"radius": 1, "workspace": {"width": 8, "height": 8},
+            "starts": [[1, 4], [7, 1]], "goals": [[7, 7], [1, 1]]}"#,
+    );
+    degenerate(&i, Status::Solved, Some(2));
+}
+
+#[test]
+fn a_start_equal_to_another_goal_and_a_fixed_object() {
+    let i = inst(
+        r#"{"radius": 1, "workspace": {"width": 12, "height": 6},
+            "starts": [[2, 2], [5, 2], [9, 4]], "goals": [[5, 2], [8, 2], [9, 4]]}"#,
+    );
+    // Object 1 must leave before 0 arrives; object 2 never moves.
+    degenerate(&i, Status::Solved, Some(2));
+}
+
+#[test]
+fn collinear_and_coincident_candidate_buffers() {
+    let ring = common::fixture("ring5.json");
+    let mut i = ring.clone();
+    i.buffers = vec![
+        Point::new(17.0, 17.0),
+        Point::new(17.0, 17.0),
+        Point::new(17.0, 15.0),
+        Point::new(17.0, 13.0),
+        Point::new(17.0, 11.0),
+    ];
+    i.validate().unwrap();
+    degenerate(&i, Status::NotMonotone, None);
+    let plans = all_planners(&i, 5.0);
+    assert_eq!(status_of(&plans, "informed").actions.len(), 6);
+}
+
+#[test]
+fn tiny_and_huge_scales_give_the_same_answers() {
+    let ring = common::fixture("ring5.json");
+    for k in [1e-3, 1e6] {
+        let scale = |p: &Point| Point::new(p.x * k, p.y * k);
+        let i = Instance {
+            radius: ring.radius * k,
+            workspace: Workspace::Rect {
+                width: 20.0 * k,
+                height: 20.0 * k,
+            },
+            obstacles: Vec::new(),
+            starts: ring.starts.iter().map(scale).collect(),
+            goals: ring.goals.iter().map(scale).collect(),
+            buffers: Vec::new(),
+        };
+        i.validate().unwrap();
+        let plans = all_planners(&i, 5.0);
+        assert_eq!(
+            status_of(&plans, "dfs-dp").status,
+            Status::NotMonotone,
+            "scale {k}"
+        );
+        assert_eq!(status_of(&plans, "optimal").actions.len(), 6, "scale {k}");
+        assert_eq!(status_of(&plans, "informed").actions.len(), 6, "scale {k}");
+    }
+}
+
+#[test]
+fn a_workspace_barely_larger_than_one_disc() {
+    // Standing still: solved with no action.
+    let still = inst(
+        r#"{"radius": 1, "workspace": {"width": 2.000001, "height": 2.000001},
+            "starts": [[1.0000005, 1.0000005]], "goals": [[1.0000005, 1.0000005]]}"#,
+    );
+    degenerate(&still, Status::Solved, Some(0));
+    // A move of 8e-7 r exists in exact geometry but is below the decomposition's
+    // margin: no planner may claim a proof, none may print an invalid path.
+    let nudge = inst(
+        r#"{"radius": 1, "workspace": {"width": 2.000001, "height": 2.000001},
+            "starts": [[1.0000001, 1.0000005]], "goals": [[1.0000009, 1.0000005]]}"#,
+    );
+    for plan in all_planners(&nudge, 2.0) {
+        assert!(
+            matches!(
+                plan.status,
+                Status::Solved | Status::Exhausted | Status::Timeout
+            ),
+            "{}: {:?}",
+            plan.planner,
+            plan.status
+        );
+    }
+}
+
+#[test]
+fn an_empty_instance_is_solved_with_no_action() {
+    let i =
+        inst(r#"{"radius": 1, "workspace": {"width": 5, "height": 5}, "starts": [], "goals": []}"#);
+    for plan in all_planners(&i, 5.0) {
+        assert_eq!(plan.status, Status::Solved, "{}", plan.planner);
+        assert!(plan.actions.is_empty());
+    }
+}
+
+#[test]
+fn the_time_limit_holds_while_a_large_region_graph_is_built() {
+    let big = generate(&GenerateSpec {
+        objects: 200,
+        density: 0.3,
+        seed: 2,
+        workspace_width: Some(100.0),
+    })
+    .unwrap();
+    for name in ["informed", "dfs-dp", "optimal", "rrt-dfs-dp"] {
+        let p = planners::by_name(name).unwrap();
+        let ctx = Context::new(&big, 0);
+        let t0 = Instant::now();
+        let plan = planners::solve(p.as_ref(), &ctx, &Limits::with_time(Some(0.3)));
+        // Generous margin: this checks that the limit is honoured at all, not speed.
+        assert!(t0.elapsed().as_secs_f64() < 5.0, "{name} overran its limit");
+        assert_eq!(plan.status, Status::Timeout, "{name}");
+    }
+}
+
+#[test]
+fn a_node_budget_stops_every_search_with_exhausted() {
+    let i = common::fixture("two_rings.json");
+    for p in planners::registry() {
+        if p.name() == "fmrs" {
+            continue; // a single pass, no search to budget
+        }
+        let ctx = Context::new(&i, 0);
+        let limits = Limits {
+            deadline: None,
+            max_nodes: Some(1),
+        };
+        let plan = planners::solve(p.as_ref(), &ctx, &limits);
+        assert!(
+            matches!(plan.status, Status::Exhausted | Status::NotMonotone),
+            "{}: {:?}",
+            p.name(),
+            plan.status
+        );
+    }
+}
+
+fn cli(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rearrange"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn too_many_objects_is_a_clear_error_with_status_2() {
+    let dir = std::env::temp_dir().join(format!("rearrange-rel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let starts: Vec<[f64; 2]> = (0..201).map(|k| [3.0 * k as f64 + 2.0, 2.0]).collect();
+    let goals: Vec<[f64; 2]> = (0..201).map(|k| [3.0 * k as f64 + 2.0, 6.0]).collect();
+    let text = serde_json::json!({
+        "radius": 1.0,
+        "workspace": {"width": 700.0, "height": 8.0},
+        "starts": starts,
+        "goals": goals,
+    });
+    let f = dir.join("big.json");
+    std::fs::write(&f, text.to_string()).unwrap();
+    let out_file = dir.join("plan.json");
+    let out = cli(&[
+        "solve",
+        f.to_str().unwrap(),
+        "-o",
+        out_file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&out.stderr);
+    assert!(msg.contains("200"), "{msg}");
+    assert!(!out_file.exists(), "no partial output file");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_same_seed_gives_byte_identical_plan_files() {
+    let dir = std::env::temp_dir().join(format!("rearrange-repro-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("inst.json");
+    let i = generate(&GenerateSpec {
+        objects: 14,
+        density: 0.25,
+        seed: 8,
+        workspace_width: None,
+    })
+    .unwrap();
+    std::fs::write(&f, i.to_json()).unwrap();
+    for planner in [
+        "informed",
+        "supernode-rrt",
+        "rrt-dfs-dp",
+        "dfs-dp",
+        "optimal",
+    ] {
+        let run = |k: usize| {
+            let o = dir.join(format!("{planner}-{k}.json"));
+            let args = [
+                "solve",
+                f.to_str().unwrap(),
+                "--planner",
+                planner,
+                "--seed",
+                "4",
+                "--stable",
+                "-o",
+                o.to_str().unwrap(),
+            ];
+            let out = cli(&args);
+            assert!(out.status.code().is_some_and(|c| c < 2), "{planner}");
+            std::fs::read(&o).unwrap()
+        };
+        assert_eq!(run(1), run(2), "{planner}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn benchmark_rows_do_not_depend_on_the_thread_count() {
+    use rearrange::bench::{Task, run};
+    use std::sync::Arc;
+    let tasks: Vec<Task> = (0..4u64)
+        .flat_map(|seed| {
+            let inst = Arc::new(
+                generate(&GenerateSpec {
+                    objects: 8,
+                    density: 0.22,
+                    seed,
+                    workspace_width: None,
+                })
+                .unwrap(),
+            );
+            ["informed", "dfs-dp"].map(|p| Task {
+                experiment: "test".into(),
+                instance_id: format!("s{seed}"),
+                instance: inst.clone(),
+                class: String::new(),
+                seed,
+                planner: p.into(),
+            })
+        })
+        .collect();
+    let key = |threads| {
+        run(&tasks, 60.0, threads, false)
+            .into_iter()
+            .map(|r| (r.instance, r.planner, r.status, r.actions, r.buffers))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(key(1), key(2));
+}
+
+fn small_instance() -> impl Strategy<Value = Instance> {
+    (1usize..6, any::<u64>(), 0.1f64..0.3).prop_map(|(n, seed, density)| {
+        generate(&GenerateSpec {
+            objects: n,
+            density,
+            seed,
+            workspace_width: None,
+        })
+        .unwrap()
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+    #[test]
+    fn random_small_instances_never_break_a_planner(i in small_instance()) {
+        let plans = all_planners(&i, 3.0);
+        let dfs = status_of(&plans, "dfs-dp").status;
+        let mrs = status_of(&plans, "mrs").status;
+        prop_assert_eq!(dfs, mrs);
+        let ip = status_of(&plans, "ip").status;
+        if matches!(ip, Status::Solved | Status::NotMonotone) {
+            prop_assert_eq!(dfs, ip);
+        }
+        if status_of(&plans, "fmrs").status == Status::Solved {
+            prop_assert_eq!(dfs, Status::Solved);
+        }
+        let opt = status_of(&plans, "optimal");
+        for p in &plans {
+            if p.status == Status::Solved && opt.status == Status::Solved {
+                prop_assert!(p.actions.len() >= opt.actions.len(), "{} beat the optimum", p.planner);
+            }
+        }
+    }
+}
