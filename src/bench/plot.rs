@@ -47,6 +47,16 @@ fn text(x: f64, y: f64, s: &str, size: f64, anchor: &str) -> Text {
         .set("text-anchor", anchor)
 }
 
+/// The smallest of 1, 2, 2.5, 5 times a power of ten at least `raw`.
+fn nice_step(raw: f64) -> f64 {
+    let e = 10f64.powf(raw.log10().floor());
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * e)
+        .find(|&s| s >= raw * (1.0 - 1e-9))
+        .unwrap_or(10.0 * e)
+}
+
 fn chart_group(c: &Chart) -> Group {
     let pts: Vec<(f64, f64)> = c
         .series
@@ -75,7 +85,8 @@ fn chart_group(c: &Chart) -> Group {
         y1 = y1.ceil().max(y0 + 1.0);
     } else {
         y0 = y0.min(0.0);
-        y1 = if y1 <= y0 { y0 + 1.0 } else { y1 * 1.05 };
+        let top = if y1 <= y0 { y0 + 1.0 } else { y1 };
+        y1 = y0 + nice_step((top - y0) / 5.0) * 5.0;
     }
     let pw = W - ML - MR;
     let ph = H - MT - MB;
