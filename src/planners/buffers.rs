@@ -114,7 +114,9 @@ impl BufferedGraph {
     /// reach now; then starts of objects already at their goals; then goals not
     /// occupied; then every other free position (buffers overlapping starts or
     /// goals, free starts). Positions that are occupied or overlap an occupied
-    /// position are left out; within a tier, reachable ones first.
+    /// position are left out; within a tier, reachable ones first. With `later`,
+    /// the starts that objects still stand on come last: EDFS_DP parks `o` there
+    /// only once they are free.
     pub fn rank(
         &self,
         at: &[PositionId],
@@ -122,6 +124,7 @@ impl BufferedGraph {
         o: usize,
         dict: &mut PathDictionary,
         keep: usize,
+        later: bool,
     ) -> Vec<PositionId> {
         let n = self.n();
         let space = &self.graph.space;
@@ -137,48 +140,50 @@ impl BufferedGraph {
             .filter(|&(j, _)| j != o)
             .map(|(_, &q)| q)
             .collect();
-        let mut tiers: [Vec<(bool, PositionId)>; 4] = Default::default();
-        let mut consider = |tier: usize, p: PositionId, dict: &mut PathDictionary| {
-            if p == at[o] || p == goals[o] || blocked(p) {
+        // (tier, unreachable now, position)
+        let mut ranked: Vec<(u8, bool, PositionId)> = Vec::new();
+        let mut listed = vec![false; space.num_positions()];
+        let mut consider = |tier: u8, p: PositionId, dict: &mut PathDictionary| {
+            if listed[p] || p == at[o] || p == goals[o] || blocked(p) {
                 return;
             }
+            listed[p] = true;
             let reach = dict.reachable(&self.graph, at[o], p, forbidden);
             if tier == 0 && !reach {
-                tiers[3].push((false, p));
+                ranked.push((3, true, p));
             } else {
-                tiers[tier].push((!reach, p));
+                ranked.push((tier, !reach, p));
             }
         };
         for &b in &self.buffers {
-            let tier = if self.clean[b] { 0 } else { 3 };
-            consider(tier, b, dict);
+            if self.clean[b] {
+                consider(0, b, dict);
+            }
         }
         for j in 0..n {
             if j != o && at[j] == goals[j] {
                 consider(1, j, dict);
             }
         }
-        for g in goals.iter().copied() {
+        for &g in goals {
             if !at.contains(&g) {
                 consider(2, g, dict);
             }
         }
-        let mut listed: Vec<PositionId> = self.buffers.clone();
-        listed.extend((0..n).filter(|&j| j != o && at[j] == goals[j]));
-        listed.extend(goals.iter().copied().filter(|g| !at.contains(g)));
         for p in self.all_candidates(at, goals, o) {
-            if !listed.contains(&p) {
-                consider(3, p, dict);
+            consider(3, p, dict);
+        }
+        if later {
+            for j in 0..n {
+                if j != o && at[j] == j && space.centres[j] != space.centres[goals[j]] && !listed[j]
+                {
+                    listed[j] = true;
+                    ranked.push((4, true, j));
+                }
             }
         }
-        tiers
-            .iter_mut()
-            .flat_map(|t| {
-                t.sort_by_key(|&(unreachable, p)| (unreachable, p));
-                t.iter().map(|&(_, p)| p)
-            })
-            .take(keep)
-            .collect()
+        ranked.sort_unstable();
+        ranked.into_iter().take(keep).map(|(_, _, p)| p).collect()
     }
 
     /// Every position `o` could be parked on in `at`: all buffers, starts and

@@ -107,16 +107,17 @@ impl RegionGraph {
         }
         // Dijkstra with the cost of entering a region = 1 + size of its interference set.
         let cost = |r: RegionId| 1 + self.regions[r as usize].interference.len() as u32;
-        let mut dist: FxHashMap<RegionId, u32> = Default::default();
-        let mut parent: FxHashMap<RegionId, RegionId> = Default::default();
+        let none = RegionId::MAX;
+        let mut dist = vec![u32::MAX; self.regions.len()];
+        let mut parent = vec![none; self.regions.len()];
         let mut heap = BinaryHeap::new();
-        dist.insert(s, 0);
+        dist[s as usize] = 0;
         heap.push(std::cmp::Reverse((0u32, s)));
         while let Some(std::cmp::Reverse((d, r))) = heap.pop() {
             if r == t {
                 break;
             }
-            if dist.get(&r).is_some_and(|&best| d > best) {
+            if d > dist[r as usize] {
                 continue;
             }
             for &nb in &self.adjacency[r as usize] {
@@ -124,19 +125,21 @@ impl RegionGraph {
                     continue;
                 }
                 let nd = d + cost(nb);
-                if dist.get(&nb).is_none_or(|&old| nd < old) {
-                    dist.insert(nb, nd);
-                    parent.insert(nb, r);
+                if nd < dist[nb as usize] {
+                    dist[nb as usize] = nd;
+                    parent[nb as usize] = r;
                     heap.push(std::cmp::Reverse((nd, nb)));
                 }
             }
         }
-        if !dist.contains_key(&t) {
+        if dist[t as usize] == u32::MAX {
             return None;
         }
         let mut regions = vec![t];
-        while let Some(&p) = parent.get(regions.last().unwrap()) {
-            regions.push(p);
+        let mut r = t;
+        while parent[r as usize] != none {
+            r = parent[r as usize];
+            regions.push(r);
         }
         regions.reverse();
         let interference = regions.iter().fold(PosSet::EMPTY, |acc, &r| {

@@ -35,13 +35,19 @@ pub struct Informed {
     pub buffers_per_object: usize,
     /// Most arrangements one failed call adds to the tree.
     pub explore: u64,
+    /// Extra actions the bounded exhaustive search at the start may use (0: off).
+    pub exact_extra: u32,
+    /// Nodes that bounded search may expand.
+    pub exact_nodes: u64,
 }
 
 impl Default for Informed {
     fn default() -> Self {
         Informed {
             buffers_per_object: 3,
-            explore: 2000,
+            explore: 50,
+            exact_extra: 2,
+            exact_nodes: 20_000,
         }
     }
 }
@@ -114,7 +120,12 @@ impl Planner for Informed {
     }
 
     fn config(&self) -> Value {
-        json!({ "buffers_per_object": self.buffers_per_object, "explore": self.explore })
+        json!({
+            "buffers_per_object": self.buffers_per_object,
+            "explore": self.explore,
+            "exact_extra": self.exact_extra,
+            "exact_nodes": self.exact_nodes,
+        })
     }
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
@@ -180,10 +191,18 @@ impl Planner for Informed {
             let objects = prob.rank_objects(&at);
             let ranked: Vec<Vec<usize>> = objects
                 .iter()
-                .map(|&o| bg.rank(&at, &prob.goals, o, &mut prob.dict, usize::MAX))
+                .map(|&o| bg.rank(&at, &prob.goals, o, &mut prob.dict, usize::MAX, true))
                 .collect();
             let explore = std::mem::replace(&mut prob.explore, 0);
             for (&o, buffers) in objects.iter().zip(&ranked) {
+                // The precedence analysis of the root leaves `o` out whatever its
+                // buffer: when it proves the root dead, no buffer of `o` helps.
+                if buffers
+                    .first()
+                    .is_some_and(|&b| !prob.root_alive(&at, o, b))
+                {
+                    continue;
+                }
                 for &b in buffers {
                     if limits.expired() {
                         break;
@@ -195,6 +214,25 @@ impl Planner for Informed {
                         let out = prob.finish(&moves);
                         return result(&prob, out, &tree, calls, expansions, random_picks);
                     }
+                }
+            }
+            // Beyond the paper: at the start arrangement, before any tree growth,
+            // a bounded exhaustive search for plans with at most `exact_extra`
+            // extra actions (any objects, any candidate positions, in any order).
+            if node == 0 && self.exact_extra > 0 {
+                let bounded = Limits {
+                    max_nodes: Some(
+                        limits
+                            .max_nodes
+                            .map_or(self.exact_nodes, |m| m.min(self.exact_nodes)),
+                    ),
+                    ..*limits
+                };
+                if let Some(moves) =
+                    super::optimal::fewest_actions(&mut prob, self.exact_extra, &bounded)
+                {
+                    let out = prob.finish(&moves);
+                    return result(&prob, out, &tree, calls, expansions, random_picks);
                 }
             }
             prob.explore = explore;

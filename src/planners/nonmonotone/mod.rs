@@ -265,6 +265,25 @@ impl<'a> Problem<'a> {
         (sched, res)
     }
 
+    /// Whether the precedence analysis leaves the root of EDFS_DP with `P(o, b)`
+    /// alive. Object `o` has two moves left there, so the analysis ignores it and
+    /// the answer is the same for every buffer `b`.
+    pub fn root_alive(&mut self, at: &[PositionId], o: usize, b: PositionId) -> bool {
+        self.root_alive_with(at, &[(o, vec![b])])
+    }
+
+    /// [`Problem::root_alive`] for any visits: the analysis ignores every object
+    /// given a visit, whatever its buffers.
+    pub fn root_alive_with(
+        &mut self,
+        at: &[PositionId],
+        visits: &[(usize, Vec<PositionId>)],
+    ) -> bool {
+        let sched = Schedule::with_visits(at, &self.goals, &self.immobile, visits);
+        let root = schedule::MoveSet::EMPTY;
+        schedule::Precedence::analyse(&self.bg.graph, &sched, &root, &mut self.dict).is_some()
+    }
+
     /// Turns decided moves from the start arrangement into an outcome with exact
     /// paths.
     pub fn finish(&self, moves: &[(usize, PositionId)]) -> Outcome {

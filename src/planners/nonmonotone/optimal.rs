@@ -152,37 +152,53 @@ impl Planner for Optimal {
             return Outcome::unsolved(Status::Timeout);
         };
         let mut prob = Problem::new(ctx, bg);
-        let n = prob.n;
-        let mut s = Search {
-            prob: &mut prob,
-            limits,
-            failed: FxHashMap::default(),
-            path: Vec::new(),
-            nodes: 0,
-        };
-        let mut found = None;
-        let mut stopped = false;
-        for extra in 0..=self.max_extra {
-            let mut at: Vec<PositionId> = (0..n).collect();
-            match s.run(&mut at, extra) {
-                Step::Found => {
-                    found = Some(extra);
-                    break;
-                }
-                Step::Failed => {}
-                Step::Stopped => {
-                    stopped = true;
-                    break;
-                }
-            }
-        }
-        let nodes = s.nodes;
-        let path = std::mem::take(&mut s.path);
+        let (found, path, nodes) = deepen(&mut prob, self.max_extra, limits);
         let out = match found {
-            Some(extra) => prob.finish(&path).stat("extra_actions", extra),
-            None if stopped && limits.expired() => Outcome::unsolved(Status::Timeout),
-            None => Outcome::unsolved(Status::Exhausted),
+            Ok(extra) => prob.finish(&path).stat("extra_actions", extra),
+            Err(true) if limits.expired() => Outcome::unsolved(Status::Timeout),
+            Err(_) => Outcome::unsolved(Status::Exhausted),
         };
         prob.stats(out).stat("nodes", nodes)
+    }
+}
+
+/// Iterative deepening from the start arrangement up to `max_extra` extra
+/// actions: `Ok(extra)` with the moves, or `Err(stopped by a limit)`; and the
+/// nodes expanded.
+fn deepen(
+    prob: &mut Problem,
+    max_extra: u32,
+    limits: &Limits,
+) -> (Result<u32, bool>, Vec<(usize, PositionId)>, u64) {
+    let n = prob.n;
+    let mut s = Search {
+        prob,
+        limits,
+        failed: FxHashMap::default(),
+        path: Vec::new(),
+        nodes: 0,
+    };
+    for extra in 0..=max_extra {
+        let mut at: Vec<PositionId> = (0..n).collect();
+        match s.run(&mut at, extra) {
+            Step::Found => return (Ok(extra), std::mem::take(&mut s.path), s.nodes),
+            Step::Failed => {}
+            Step::Stopped => return (Err(true), Vec::new(), s.nodes),
+        }
+    }
+    (Err(false), Vec::new(), s.nodes)
+}
+
+/// The moves of a plan with the fewest actions among those with at most
+/// `max_extra` extra actions, if the search finds one within `limits` (its node
+/// budget included).
+pub fn fewest_actions(
+    prob: &mut Problem,
+    max_extra: u32,
+    limits: &Limits,
+) -> Option<Vec<(usize, PositionId)>> {
+    match deepen(prob, max_extra, limits) {
+        (Ok(_), path, _) => Some(path),
+        _ => None,
     }
 }
