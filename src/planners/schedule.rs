@@ -248,12 +248,14 @@ impl Precedence {
                 return None;
             }
         }
-        let mut out: Vec<usize> = (0..n)
+        // Objects that others wait for first: they open the most of the search.
+        let waiting = |o: usize| single.iter().filter(|&&i| before[i].contains(o)).count();
+        let mut out: Vec<(usize, usize)> = (0..n)
             .filter(|&o| pending[o] > 1 || (pending[o] == 1 && before[o].is_empty()))
-            .map(|o| next_move[o])
+            .map(|o| (usize::MAX - waiting(o), next_move[o]))
             .collect();
         out.sort_unstable();
-        Some(out)
+        Some(out.into_iter().map(|(_, k)| k).collect())
     }
 }
 
