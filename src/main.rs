@@ -100,6 +100,8 @@ enum BenchCommand {
     Fig5(BenchArgs),
     /// Fig. 6: non-monotone planners on 1- and 2-buffer instances, density 0.225.
     Fig6(BenchArgs),
+    /// Beyond the paper: informed at density 0.3 with n = 30 and 50 (or as given).
+    Sweep(BenchArgs),
     /// The public TRLB arrangements: informed and dfs-dp per density and n.
     Trlb {
         #[command(flatten)]
@@ -527,6 +529,7 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
         BenchCommand::Fig4(a) => experiments::fig4(&bench_options("fig4", a)?),
         BenchCommand::Fig5(a) => experiments::fig5(&bench_options("fig5", a)?),
         BenchCommand::Fig6(a) => experiments::fig6(&bench_options("fig6", a)?),
+        BenchCommand::Sweep(a) => experiments::sweep(&bench_options("sweep", a)?),
         BenchCommand::Trlb { args, dataset } => {
             experiments::trlb(&bench_options("trlb", args)?, &dataset)
         }

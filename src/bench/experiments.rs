@@ -166,6 +166,64 @@ fn shard_suffix(opts: &BenchOptions) -> String {
         .unwrap_or_default()
 }
 
+/// Beyond the paper's sizes: planners (default `informed`) on generated
+/// instances at the given densities (default 0.3) and object counts (default 30
+/// and 50), `instances` each (default 10), 60 s per run.
+///
+/// # Errors
+/// I/O errors and instances that cannot be generated.
+pub fn sweep(opts: &BenchOptions) -> Result<Report, String> {
+    let densities = opts.densities.clone().unwrap_or(vec![0.3]);
+    let ns = opts
+        .objects
+        .clone()
+        .unwrap_or(if opts.quick { vec![30] } else { vec![30, 50] });
+    let count = opts.instances.unwrap_or(if opts.quick { 4 } else { 10 });
+    let limit = opts
+        .time_limit
+        .unwrap_or(if opts.quick { 20.0 } else { 60.0 });
+    let planners = opts
+        .planners
+        .clone()
+        .unwrap_or(vec!["informed".to_string()]);
+    let inst_dir = opts.out.join("instances");
+    let mut tasks = Vec::new();
+    for &d in &densities {
+        for &n in &ns {
+            for k in 0..count {
+                let seed = cell_seed(7, d, n, k);
+                let inst = generate(&GenerateSpec {
+                    objects: n,
+                    density: d,
+                    seed,
+                    workspace_width: None,
+                })
+                .map_err(|e| e.to_string())?;
+                let id = format!("sweep_d{d}_n{n}_{k:02}");
+                write_instance(&inst_dir, &id, &inst).map_err(|e| e.to_string())?;
+                let inst = Arc::new(inst);
+                for p in &planners {
+                    tasks.push(Task {
+                        experiment: "sweep".into(),
+                        instance_id: id.clone(),
+                        instance: inst.clone(),
+                        class: String::new(),
+                        seed,
+                        planner: p.clone(),
+                    });
+                }
+            }
+        }
+    }
+    finish("sweep", opts, tasks, limit, true, |rows| {
+        per_density_figure(
+            "Beyond the paper: larger and denser instances",
+            rows,
+            &planners,
+        )
+    })
+}
+
 /// Fig. 6 instance classes, by the exhaustive optimum's extra actions.
 fn buffer_class(inst: &Instance, row: &Row) -> Option<&'static str> {
     if row.status != "solved" {

@@ -113,8 +113,9 @@ fn chart_group(c: &Chart) -> Group {
         let mut v: Vec<f64> = pts.iter().map(|p| p.0).collect();
         v.sort_by(f64::total_cmp);
         v.dedup();
-        if v.len() > 12 {
-            v = v.into_iter().step_by(2).collect();
+        if v.len() > 8 {
+            let step = v.len().div_ceil(8);
+            v = v.into_iter().step_by(step).collect();
         }
         v
     };

@@ -1,0 +1,87 @@
+//! The experiment pipeline on tiny settings: files written, rows complete,
+//! shards that merge back into the whole run.
+
+use rearrange::bench::experiments::{self, BenchOptions};
+use rearrange::bench::read_csv;
+use std::path::PathBuf;
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("rearrange-bench-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn tiny(out: PathBuf) -> BenchOptions {
+    BenchOptions {
+        time_limit: Some(20.0),
+        threads: 2,
+        out,
+        planners: Some(vec!["informed".into(), "dfs-dp".into()]),
+        objects: Some(vec![6, 8]),
+        densities: Some(vec![0.2]),
+        instances: Some(3),
+        ..Default::default()
+    }
+}
+
+fn key(rows: &[rearrange::bench::Row]) -> Vec<(String, String, String, usize)> {
+    let mut v: Vec<_> = rows
+        .iter()
+        .map(|r| {
+            (
+                r.instance.clone(),
+                r.planner.clone(),
+                r.status.clone(),
+                r.actions,
+            )
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn shards_merge_back_into_the_whole_run() {
+    let whole_dir = dir("whole");
+    let whole = experiments::sweep(&tiny(whole_dir.clone())).unwrap();
+    assert_eq!(whole.rows.len(), 2 * 2 * 3);
+    for f in &whole.files {
+        assert!(f.is_file(), "{}", f.display());
+    }
+    assert!(whole_dir.join("instances/sweep_d0.2_n6_00.json").is_file());
+    assert_eq!(read_csv(&whole_dir.join("sweep.csv")).unwrap(), whole.rows);
+    let parts = dir("parts");
+    let mut files = Vec::new();
+    for k in 1..=2 {
+        let opts = BenchOptions {
+            shard: Some((k, 2)),
+            ..tiny(parts.clone())
+        };
+        experiments::sweep(&opts).unwrap();
+        files.push(parts.join(format!("sweep.shard{k}of2.csv")));
+    }
+    let merged = experiments::merge(&tiny(dir("merged")), &files).unwrap();
+    assert_eq!(key(&merged.rows), key(&whole.rows));
+    assert!(merged.table.contains("| informed |"));
+}
+
+#[test]
+fn fig4_classifies_instances_and_counts_failures() {
+    let out = dir("fig4");
+    let opts = BenchOptions {
+        densities: Some(vec![0.1, 0.85]),
+        instances: Some(4),
+        ..tiny(out)
+    };
+    let report = experiments::fig4(&opts).unwrap();
+    let failed = report.rows.iter().filter(|r| r.class == "F").count();
+    assert_eq!(failed, 4, "density 0.85 cannot be generated");
+    assert!(
+        report
+            .rows
+            .iter()
+            .filter(|r| r.density == 0.1)
+            .all(|r| r.class == "M" || r.class == "Non-M")
+    );
+}
