@@ -191,6 +191,7 @@ impl Planner for Informed {
             let objects = prob.rank_objects(&at);
             let ranked: Vec<Vec<usize>> = objects
                 .iter()
+                .take_while(|_| !limits.expired())
                 .map(|&o| bg.rank(&at, &prob.goals, o, &mut prob.dict, usize::MAX, true))
                 .collect();
             let explore = std::mem::replace(&mut prob.explore, 0);
