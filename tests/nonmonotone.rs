@@ -110,9 +110,20 @@ fn the_same_seed_gives_the_same_plan() {
         workspace_width: None,
     })
     .unwrap();
+    // A node budget instead of a deadline: the outcome may not depend on speed.
+    let budget = |p: &str| {
+        let planner = planners::by_name(p).unwrap();
+        let ctx = Context::new(&inst, 9);
+        let limits = Limits {
+            deadline: None,
+            max_nodes: Some(3000),
+        };
+        planners::solve(planner.as_ref(), &ctx, &limits)
+    };
     for p in NON_MONOTONE {
-        let a = run(&inst, p, 30.0, 9);
-        let b = run(&inst, p, 30.0, 9);
+        let a = budget(p);
+        let b = budget(p);
+        check(&inst, &a).unwrap();
         assert_eq!(a.status, b.status, "{p}");
         assert_eq!(
             serde_json::to_string(&a.actions).unwrap(),

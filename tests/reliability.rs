@@ -168,10 +168,19 @@ fn the_time_limit_holds_while_a_large_region_graph_is_built() {
         let p = planners::by_name(name).unwrap();
         let ctx = Context::new(&big, 0);
         let t0 = Instant::now();
-        let plan = planners::solve(p.as_ref(), &ctx, &Limits::with_time(Some(0.3)));
+        // 10 ms: far less than building the graph of 400 positions takes.
+        let plan = planners::solve(p.as_ref(), &ctx, &Limits::with_time(Some(0.01)));
+        let took = t0.elapsed().as_secs_f64();
         // Generous margin: this checks that the limit is honoured at all, not speed.
-        assert!(t0.elapsed().as_secs_f64() < 5.0, "{name} overran its limit");
-        assert_eq!(plan.status, Status::Timeout, "{name}");
+        assert!(took < 5.0, "{name} overran its limit: {took} s");
+        if plan.status != Status::Timeout {
+            // Only an answer found before the deadline may be anything else.
+            assert!(
+                took <= 0.01 + 0.05,
+                "{name}: {:?} after {took} s",
+                plan.status
+            );
+        }
     }
 }
 
