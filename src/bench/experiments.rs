@@ -106,24 +106,34 @@ pub fn fig5(opts: &BenchOptions) -> Result<Report, String> {
     })
 }
 
+/// One line per planner of `f(cell)` against the number of objects, over the
+/// cells whose (density, class) `keep` accepts.
+fn by_objects(
+    cells: &std::collections::BTreeMap<(String, usize, String, String), super::Cell>,
+    planners: &[String],
+    keep: impl Fn(&String, &String) -> bool,
+    f: &dyn Fn(&super::Cell) -> f64,
+) -> Vec<Series> {
+    planners
+        .iter()
+        .map(|p| Series {
+            name: p.clone(),
+            points: cells
+                .iter()
+                .filter(|((d, _, class, pp), _)| pp == p && keep(d, class))
+                .map(|((_, n, _, _), c)| (*n as f64, f(c)))
+                .collect(),
+        })
+        .collect()
+}
+
 fn fig5_figure(rows: &[Row], densities: &[f64], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut charts = Vec::new();
     for &d in densities {
         let key = format!("{d:.3}");
-        let series = |f: &dyn Fn(&super::Cell) -> f64| -> Vec<Series> {
-            planners
-                .iter()
-                .map(|p| Series {
-                    name: p.clone(),
-                    points: cells
-                        .iter()
-                        .filter(|((dd, _, _, pp), _)| *dd == key && pp == p)
-                        .map(|((_, n, _, _), c)| (*n as f64, f(c)))
-                        .collect(),
-                })
-                .collect()
-        };
+        let series =
+            |f: &dyn Fn(&super::Cell) -> f64| by_objects(&cells, planners, |dd, _| *dd == key, f);
         charts.push(Chart {
             title: format!("success rate, density {d}"),
             x_label: "objects".into(),
@@ -355,19 +365,8 @@ pub fn fig6_figure(rows: &[Row], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut charts = Vec::new();
     for class in ["1-buffer", "2-buffer"] {
-        let series = |f: &dyn Fn(&super::Cell) -> f64| -> Vec<Series> {
-            planners
-                .iter()
-                .map(|p| Series {
-                    name: p.clone(),
-                    points: cells
-                        .iter()
-                        .filter(|((_, _, c, pp), _)| c == class && pp == p)
-                        .map(|((_, n, _, _), c)| (*n as f64, f(c)))
-                        .collect(),
-                })
-                .collect()
-        };
+        let series =
+            |f: &dyn Fn(&super::Cell) -> f64| by_objects(&cells, planners, |_, c| c == class, f);
         charts.push(Chart {
             title: format!("success rate, {class}"),
             x_label: "objects".into(),
@@ -608,19 +607,8 @@ pub fn per_density_figure(title: &str, rows: &[Row], planners: &[String]) -> Str
     densities.dedup();
     let mut charts = Vec::new();
     for d in densities {
-        let series = |f: &dyn Fn(&super::Cell) -> f64| -> Vec<Series> {
-            planners
-                .iter()
-                .map(|p| Series {
-                    name: p.clone(),
-                    points: cells
-                        .iter()
-                        .filter(|((dd, _, _, pp), _)| *dd == d && pp == p)
-                        .map(|((_, n, _, _), c)| (*n as f64, f(c)))
-                        .collect(),
-                })
-                .collect()
-        };
+        let series =
+            |f: &dyn Fn(&super::Cell) -> f64| by_objects(&cells, planners, |dd, _| *dd == d, f);
         charts.push(Chart {
             title: format!("solved share, density {d}"),
             x_label: "objects".into(),

@@ -128,18 +128,8 @@ impl BufferedGraph {
     ) -> Vec<PositionId> {
         let n = self.n();
         let space = &self.graph.space;
-        let r = space.radius;
-        let blocked = |p: PositionId| {
-            at.iter().enumerate().any(|(j, &q)| {
-                j != o && (q == p || discs_collide(space.centres[q], space.centres[p], r))
-            })
-        };
-        let forbidden = at
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != o)
-            .map(|(_, &q)| q)
-            .collect();
+        let blocked = |p: PositionId| !self.free_for(at, o, p);
+        let forbidden = crate::planners::held_by_others(at, o);
         // (tier, unreachable now, position)
         let mut ranked: Vec<(u8, bool, PositionId)> = Vec::new();
         let mut listed = vec![false; space.num_positions()];
@@ -195,15 +185,18 @@ impl BufferedGraph {
         goals: &[PositionId],
         o: usize,
     ) -> Vec<PositionId> {
-        let space = &self.graph.space;
-        let r = space.radius;
-        (0..space.num_positions())
+        (0..self.graph.space.num_positions())
             .filter(|&p| p != at[o] && p != goals[o] && self.graph.position_region[p].is_some())
-            .filter(|&p| {
-                !at.iter().enumerate().any(|(j, &q)| {
-                    j != o && (q == p || discs_collide(space.centres[q], space.centres[p], r))
-                })
-            })
+            .filter(|&p| self.free_for(at, o, p))
             .collect()
+    }
+
+    /// Whether position `p` is neither held by an object other than `o` in `at`
+    /// nor overlapping one that is.
+    fn free_for(&self, at: &[PositionId], o: usize, p: PositionId) -> bool {
+        let space = &self.graph.space;
+        !at.iter().enumerate().any(|(j, &q)| {
+            j != o && (q == p || discs_collide(space.centres[q], space.centres[p], space.radius))
+        })
     }
 }

@@ -284,6 +284,16 @@ pub fn monotone_decision(inst: &Instance, limits: &Limits) -> Option<bool> {
     }
 }
 
+/// The positions held in arrangement `at` by every object but `o`: what `o`'s
+/// walks must avoid.
+pub fn held_by_others(at: &[PositionId], o: usize) -> PosSet {
+    at.iter()
+        .enumerate()
+        .filter(|&(j, _)| j != o)
+        .map(|(_, &p)| p)
+        .collect()
+}
+
 /// Turns a sequence of `(object, target position)` decisions into exact actions.
 ///
 /// `at` holds each object's position id at the start; the positions occupied by
@@ -298,13 +308,7 @@ pub fn realize_moves(
 ) -> Result<Vec<Action>, RealizeError> {
     let mut actions = Vec::with_capacity(moves.len());
     for &(o, to) in moves {
-        let occupied: PosSet = at
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != o)
-            .map(|(_, &p)| p)
-            .collect();
-        let path = realize(space, at[o], to, occupied)?;
+        let path = realize(space, at[o], to, held_by_others(&at, o))?;
         actions.push(Action { object: o, path });
         at[o] = to;
     }

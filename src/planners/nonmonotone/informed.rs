@@ -12,7 +12,7 @@
 //! - `supernode-rrt` picks a random root, a random object not at its goal and a
 //!   random free buffer each time.
 
-use super::{Problem, Tree, solved_moves};
+use super::{Problem, Tree, solved_moves, stopped, tree_stats};
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs};
 use rand::seq::IndexedRandom;
@@ -141,9 +141,7 @@ impl Planner for Informed {
         let mut expansions = 0u64;
         let mut random_picks = 0u64;
         let result = |prob: &Problem, out: Outcome, tree: &Tree, calls, exp, rnd| {
-            prob.stats(out)
-                .stat("nodes", tree.len())
-                .stat("local_planner_calls", calls)
+            tree_stats(prob, out, tree, calls)
                 .stat("expansions", exp)
                 .stat("random_expansions", rnd)
                 .stat(
@@ -162,12 +160,7 @@ impl Planner for Informed {
         tree.graft(0, &sched, &res);
         let mut frontier = Frontier::default();
         loop {
-            if limits.expired() {
-                let out = Outcome::unsolved(Status::Timeout);
-                return result(&prob, out, &tree, calls, expansions, random_picks);
-            }
-            if limits.over_budget(tree.len()) {
-                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
+            if let Some(out) = stopped(limits, &tree) {
                 return result(&prob, out, &tree, calls, expansions, random_picks);
             }
             // Lines 6-7.
@@ -275,25 +268,16 @@ impl Planner for SupernodeRrt {
         let mut tree = Tree::new(&start, &prob.goals);
         let (sched, res) = prob.edfs(&start, &[], limits);
         let mut calls = 1u64;
-        let done = |prob: &Problem, out: Outcome, tree: &Tree, calls: u64| {
-            prob.stats(out)
-                .stat("nodes", tree.len())
-                .stat("local_planner_calls", calls)
-        };
         if res.status == Status::Solved {
             let out = prob.finish(&solved_moves(&tree, 0, &sched, &res));
-            return done(&prob, out, &tree, calls);
+            return tree_stats(&prob, out, &tree, calls);
         }
         tree.graft(0, &sched, &res);
         let mut roots: Vec<u32> = vec![0];
         let mut known = tree.len();
         for _ in 0..self.max_perturbations {
-            if limits.expired() {
-                return done(&prob, Outcome::unsolved(Status::Timeout), &tree, calls);
-            }
-            if limits.over_budget(tree.len()) {
-                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
-                return done(&prob, out, &tree, calls);
+            if let Some(out) = stopped(limits, &tree) {
+                return tree_stats(&prob, out, &tree, calls);
             }
             let node = roots[rng.random_range(0..roots.len())];
             let at = tree.arrangement(node);
@@ -309,7 +293,7 @@ impl Planner for SupernodeRrt {
             calls += 1;
             if res.status == Status::Solved {
                 let out = prob.finish(&solved_moves(&tree, node, &sched, &res));
-                return done(&prob, out, &tree, calls);
+                return tree_stats(&prob, out, &tree, calls);
             }
             tree.graft(node, &sched, &res);
             roots.extend(
@@ -319,6 +303,6 @@ impl Planner for SupernodeRrt {
             );
             known = tree.len();
         }
-        done(&prob, Outcome::unsolved(Status::Exhausted), &tree, calls)
+        tree_stats(&prob, Outcome::unsolved(Status::Exhausted), &tree, calls)
     }
 }

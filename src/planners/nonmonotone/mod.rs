@@ -218,12 +218,7 @@ impl<'a> Problem<'a> {
 
     /// Whether `o` can move from where it stands in `at` to `to` now.
     pub fn can_move(&mut self, at: &[PositionId], o: usize, to: PositionId) -> bool {
-        let forbidden: crate::bitset::PosSet = at
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != o)
-            .map(|(_, &p)| p)
-            .collect();
+        let forbidden = crate::planners::held_by_others(at, o);
         !forbidden.contains(to) && self.dict.reachable(&self.bg.graph, at[o], to, forbidden)
     }
 
@@ -302,6 +297,25 @@ impl<'a> Problem<'a> {
         out.stat("graph_searches", self.dict.searches)
             .stat("dictionary_hits", self.dict.hits)
     }
+}
+
+/// The outcome a tree search stops with when a limit is reached: `timeout` past
+/// the deadline, `exhausted` past the node budget (the tree's size).
+pub fn stopped(limits: &Limits, tree: &Tree) -> Option<Outcome> {
+    if limits.expired() {
+        Some(Outcome::unsolved(Status::Timeout))
+    } else if limits.over_budget(tree.len()) {
+        Some(Outcome::unsolved(Status::Exhausted).stat("reason", "node budget"))
+    } else {
+        None
+    }
+}
+
+/// Adds the figures every tree search reports to an outcome.
+pub fn tree_stats(prob: &Problem, out: Outcome, tree: &Tree, calls: u64) -> Outcome {
+    prob.stats(out)
+        .stat("nodes", tree.len())
+        .stat("local_planner_calls", calls)
 }
 
 /// The moves of a solved schedule search, appended to the moves reaching its root.

@@ -7,7 +7,7 @@
 //! the tree; mRS and fmRS only answer whether they finish. Duplicate arrangements
 //! are merged (the tree holds each arrangement once).
 
-use super::{Problem, Tree, solved_moves};
+use super::{Problem, Tree, solved_moves, stopped, tree_stats};
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::{MonotoneProblem, fmrs, mrs};
@@ -120,22 +120,13 @@ impl Planner for Rrt {
         let start: Vec<usize> = (0..prob.n).collect();
         let mut tree = Tree::new(&start, &prob.goals);
         let mut calls = 1u64;
-        let done = |prob: &Problem, out: Outcome, tree: &Tree, calls: u64| {
-            prob.stats(out)
-                .stat("nodes", tree.len())
-                .stat("local_planner_calls", calls)
-        };
         if let Some(moves) = local_plan(self.local, &mut prob, &mut tree, 0, limits) {
             let out = prob.finish(&moves);
-            return done(&prob, out, &tree, calls);
+            return tree_stats(&prob, out, &tree, calls);
         }
         for _ in 0..self.max_perturbations {
-            if limits.expired() {
-                return done(&prob, Outcome::unsolved(Status::Timeout), &tree, calls);
-            }
-            if limits.over_budget(tree.len()) {
-                let out = Outcome::unsolved(Status::Exhausted).stat("reason", "node budget");
-                return done(&prob, out, &tree, calls);
+            if let Some(out) = stopped(limits, &tree) {
+                return tree_stats(&prob, out, &tree, calls);
             }
             let node = rng.random_range(0..tree.len()) as u32;
             let at = tree.arrangement(node);
@@ -156,9 +147,9 @@ impl Planner for Rrt {
             calls += 1;
             if let Some(moves) = local_plan(self.local, &mut prob, &mut tree, child, limits) {
                 let out = prob.finish(&moves);
-                return done(&prob, out, &tree, calls);
+                return tree_stats(&prob, out, &tree, calls);
             }
         }
-        done(&prob, Outcome::unsolved(Status::Exhausted), &tree, calls)
+        tree_stats(&prob, Outcome::unsolved(Status::Exhausted), &tree, calls)
     }
 }
