@@ -111,7 +111,7 @@ impl Default for Lazy {
             exact_nodes: 200_000,
             exact_extra: 6,
             exact_objects: 24,
-            exhaustive_objects: 12,
+            exhaustive_objects: 20,
             backtracks: 64,
             noise: 1.5,
             lookahead: 3,
