@@ -80,14 +80,20 @@ def test_a_time_limit_gives_timeout():
 def test_an_interrupt_stops_a_solve_and_leaves_the_interpreter_usable():
     # The paper's informed search does not finish this table within a minute.
     inst = rearrange.generate(50, 0.3, seed=7)
+    # Python keeps SIGINT ignored when it starts ignored (a background job of a
+    # shell): give it the handler an interactive session has.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     main = threading.main_thread().ident
     timer = threading.Timer(0.5, lambda: signal.pthread_kill(main, signal.SIGINT))
     timer.start()
     t0 = time.monotonic()
-    with pytest.raises(KeyboardInterrupt):
-        rearrange.solve(inst, planner="informed", time_limit=120)
-    stopped = time.monotonic() - t0
-    timer.join()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            rearrange.solve(inst, planner="informed", time_limit=120)
+    finally:
+        stopped = time.monotonic() - t0
+        timer.join()
+        signal.signal(signal.SIGINT, previous)
     assert stopped < 0.5 + 0.5, f"stopped after {stopped:.2f} s"
     # Still usable.
     assert rearrange.solve(fixture("ring5.json"), planner="optimal").status == "solved"
