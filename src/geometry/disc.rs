@@ -18,16 +18,7 @@ pub fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point>
     assert!(k >= 3, "a polygon needs at least three sides");
     let half = std::f64::consts::PI / k as f64;
     // Round the vertex radius up by a few ulps so rounding never cuts into the disc.
-    let vertex_radius = radius / half.cos() * (1.0 + 4.0 * f64::EPSILON);
-    (0..k)
-        .map(|j| {
-            let a = (2 * j + 1) as f64 * half;
-            Point::new(
-                centre.x + vertex_radius * a.cos(),
-                centre.y + vertex_radius * a.sin(),
-            )
-        })
-        .collect()
+    regular_polygon(centre, radius / half.cos() * (1.0 + 4.0 * f64::EPSILON), k)
 }
 
 /// The regular `k`-gon inscribed in the circle of radius `radius` around
@@ -39,8 +30,13 @@ pub fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point>
 /// When `k < 3`.
 pub fn inscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
     assert!(k >= 3, "a polygon needs at least three sides");
+    regular_polygon(centre, radius * (1.0 - 4.0 * f64::EPSILON), k)
+}
+
+/// The regular `k`-gon with its vertices at `vertex_radius` from `centre`, at
+/// the odd multiples of `pi / k` (the orientation both polygons above share).
+fn regular_polygon(centre: Point, vertex_radius: f64, k: usize) -> Vec<Point> {
     let half = std::f64::consts::PI / k as f64;
-    let vertex_radius = radius * (1.0 - 4.0 * f64::EPSILON);
     (0..k)
         .map(|j| {
             let a = (2 * j + 1) as f64 * half;
