@@ -258,6 +258,7 @@ pub struct Context<'a> {
     buffered: RefCell<Vec<(BufferSettings, Rc<BufferedGraph>)>>,
     /// The candidate setting of the last buffered graph asked for.
     last_buffers: RefCell<Option<BufferSettings>>,
+    lower_bound: OnceCell<bounds::LowerBound>,
 }
 
 impl<'a> Context<'a> {
@@ -277,7 +278,16 @@ impl<'a> Context<'a> {
             refined: RefCell::new(Vec::new()),
             buffered: RefCell::new(Vec::new()),
             last_buffers: RefCell::new(None),
+            lower_bound: OnceCell::new(),
         }
+    }
+
+    /// The instance's lower bound on the actions of every plan (see
+    /// [`bounds::lower_bound`]), computed once.
+    pub fn lower_bound(&self) -> bounds::LowerBound {
+        *self
+            .lower_bound
+            .get_or_init(|| bounds::lower_bound(self.instance))
     }
 
     /// The region graph over starts, goals, the instance's buffers and the
@@ -483,7 +493,7 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         stats.candidate_buffers = Some(g.buffers.len());
     }
     stats.config = Some(config_of(&ctx.run_config(planner)));
-    stats.lower_bound = Some(bounds::lower_bound(ctx.instance).actions);
+    stats.lower_bound = Some(ctx.lower_bound().actions);
     let mut plan = Plan {
         status: out.status,
         planner: planner.name().into(),

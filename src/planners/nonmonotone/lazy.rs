@@ -50,7 +50,6 @@ use crate::geometry::disc::overshoot;
 use crate::geometry::{Point, point_polyline_distance};
 use crate::instance::{PositionId, discs_collide};
 use crate::plan::{Action, Status};
-use crate::planners::bounds::lower_bound;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, held_by_others, realize_moves};
@@ -884,7 +883,7 @@ impl Anytime<'_> {
     }
 
     fn search(&mut self) {
-        let bound = lower_bound(self.ctx.instance).actions;
+        let bound = self.ctx.lower_bound().actions;
         let moving = self
             .start
             .iter()
