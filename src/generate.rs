@@ -139,7 +139,18 @@ pub enum Kind {
     NonMonotone,
 }
 
+/// Seeds tried by `rearrange generate --kind` (and the Python `generate`)
+/// before giving up on a kind: a kind rarer than one seed in a thousand at
+/// these settings is better asked for at another density.
+pub const KIND_TRIES: usize = 1000;
+
+/// The time limit of the monotone decision that classifies each try.
+pub const KIND_DECISION_SECONDS: f64 = 60.0;
+
 impl Kind {
+    /// Every kind.
+    pub const ALL: [Kind; 3] = [Kind::Any, Kind::Monotone, Kind::NonMonotone];
+
     /// The name used on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -147,6 +158,11 @@ impl Kind {
             Kind::Monotone => "monotone",
             Kind::NonMonotone => "non-monotone",
         }
+    }
+
+    /// The kind of that name (see [`Kind::name`]).
+    pub fn from_name(name: &str) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.name() == name)
     }
 }
 

@@ -3,7 +3,7 @@
 use anyhow::{Context as _, Result, anyhow};
 use clap::{Parser, Subcommand};
 use rearrange::bench::experiments::{self, BenchOptions};
-use rearrange::generate::{GenerateSpec, Kind, generate_kind};
+use rearrange::generate::{GenerateSpec, KIND_DECISION_SECONDS, KIND_TRIES, Kind, generate_kind};
 use rearrange::instance::{Instance, InstanceError};
 use rearrange::output::write_atomic;
 use rearrange::plan::{Plan, Status, check, check_shape};
@@ -431,9 +431,11 @@ fn run(cli: Cli) -> Result<ExitCode> {
                 seed,
                 workspace_width,
             };
-            let decide =
-                |i: &Instance| planners::monotone_decision(i, &Limits::with_time(Some(60.0)));
-            let (inst, used) = generate_kind(&spec, kind.into(), 1000, decide).map_err(bad)?;
+            let decide = |i: &Instance| {
+                planners::monotone_decision(i, &Limits::with_time(Some(KIND_DECISION_SECONDS)))
+            };
+            let (inst, used) =
+                generate_kind(&spec, kind.into(), KIND_TRIES, decide).map_err(bad)?;
             if used != seed {
                 eprintln!(
                     "seed {used} gave the first {} instance",

@@ -12,7 +12,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rearrange::generate::{GenerateSpec, Kind, generate_kind};
+use rearrange::generate::{GenerateSpec, KIND_DECISION_SECONDS, KIND_TRIES, Kind, generate_kind};
 use rearrange::geometry::Point;
 use rearrange::plan::{Plan as CorePlan, check as core_check};
 use rearrange::planners::{self, Context, Limits};
@@ -468,15 +468,10 @@ fn generate(
     kind: &str,
     workspace_width: Option<f64>,
 ) -> PyResult<Instance> {
-    let kind = match kind {
-        "any" => Kind::Any,
-        "monotone" => Kind::Monotone,
-        "non-monotone" => Kind::NonMonotone,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "kind must be 'any', 'monotone' or 'non-monotone', got {other:?}"
-            )));
-        }
+    let Some(kind) = Kind::from_name(kind) else {
+        return Err(PyValueError::new_err(format!(
+            "kind must be 'any', 'monotone' or 'non-monotone', got {kind:?}"
+        )));
     };
     let spec = GenerateSpec {
         objects,
@@ -486,9 +481,9 @@ fn generate(
     };
     let made = py.detach(|| {
         let decide = |i: &rearrange::instance::Instance| {
-            planners::monotone_decision(i, &Limits::with_time(Some(60.0)))
+            planners::monotone_decision(i, &Limits::with_time(Some(KIND_DECISION_SECONDS)))
         };
-        generate_kind(&spec, kind, 1000, decide)
+        generate_kind(&spec, kind, KIND_TRIES, decide)
     });
     match made {
         Ok((inner, _)) => Ok(Instance {
