@@ -259,6 +259,7 @@ pub struct Context<'a> {
     /// The candidate setting of the last buffered graph asked for.
     last_buffers: RefCell<Option<BufferSettings>>,
     lower_bound: OnceCell<bounds::LowerBound>,
+    infeasibility: OnceCell<Option<String>>,
 }
 
 impl<'a> Context<'a> {
@@ -279,6 +280,7 @@ impl<'a> Context<'a> {
             buffered: RefCell::new(Vec::new()),
             last_buffers: RefCell::new(None),
             lower_bound: OnceCell::new(),
+            infeasibility: OnceCell::new(),
         }
     }
 
@@ -353,7 +355,14 @@ impl<'a> Context<'a> {
     /// the workspace and the obstacles alone (taken on the outer side, which
     /// contains the true free space, so the parts are really apart; no other
     /// disc can join them). A rectangle with no obstacle has one part.
+    /// Computed once per context.
     pub fn infeasibility(&self) -> Option<String> {
+        self.infeasibility
+            .get_or_init(|| self.find_infeasibility())
+            .clone()
+    }
+
+    fn find_infeasibility(&self) -> Option<String> {
         let inst = self.instance;
         if inst.obstacles.is_empty()
             && matches!(inst.workspace, crate::instance::Workspace::Rect { .. })
