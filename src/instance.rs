@@ -12,6 +12,42 @@ use std::path::Path;
 /// Index of a position: starts are `0..n`, goals `n..2n`, buffers `2n..`.
 pub type PositionId = usize;
 
+/// What position `id` is among the positions of `n` objects, and the index of
+/// its object (or buffer).
+pub(crate) fn kind_of(n: usize, id: PositionId) -> (PositionKind, usize) {
+    if id < n {
+        (PositionKind::Start, id)
+    } else if id < 2 * n {
+        (PositionKind::Goal, id - n)
+    } else {
+        (PositionKind::Buffer, id - 2 * n)
+    }
+}
+
+/// Id of object `i`'s goal among the positions of `n` objects.
+pub(crate) fn goal_id(n: usize, i: usize) -> PositionId {
+    n + i
+}
+
+/// Ids of the goals of `n` objects, object by object.
+pub(crate) fn goal_ids(n: usize) -> std::ops::Range<PositionId> {
+    n..first_buffer_id(n)
+}
+
+/// Id of the first buffer among the positions of `n` objects (the starts and
+/// goals come before it).
+pub(crate) fn first_buffer_id(n: usize) -> PositionId {
+    2 * n
+}
+
+/// The object whose goal position `id` is, if it is a goal.
+pub(crate) fn goal_object(n: usize, id: PositionId) -> Option<usize> {
+    match kind_of(n, id) {
+        (PositionKind::Goal, i) => Some(i),
+        _ => None,
+    }
+}
+
 /// The region objects move in.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Workspace {
@@ -202,15 +238,14 @@ struct WorkspaceJson {
     polygon: Option<Vec<[f64; 2]>>,
 }
 
+/// A TRLB arrangement file; its other fields (`Workspace_Density`) follow from
+/// these and are not read.
 #[derive(Deserialize)]
-#[allow(dead_code)]
 struct TrlbJson {
     #[serde(rename = "Object_Radius")]
     object_radius: f64,
     #[serde(rename = "Object_Shape", default)]
     object_shape: Option<String>,
-    #[serde(rename = "Workspace_Density", default)]
-    workspace_density: Option<f64>,
     #[serde(rename = "Workspace_Height")]
     workspace_height: f64,
     #[serde(rename = "Workspace_Width")]
@@ -240,18 +275,15 @@ impl Instance {
 
     /// Number of positions: starts, goals and buffers.
     pub fn num_positions(&self) -> usize {
-        2 * self.n() + self.buffers.len()
+        first_buffer_id(self.n()) + self.buffers.len()
     }
 
     /// The centre of a position.
     pub fn position(&self, id: PositionId) -> Point {
-        let n = self.n();
-        if id < n {
-            self.starts[id]
-        } else if id < 2 * n {
-            self.goals[id - n]
-        } else {
-            self.buffers[id - 2 * n]
+        match kind_of(self.n(), id) {
+            (PositionKind::Start, i) => self.starts[i],
+            (PositionKind::Goal, i) => self.goals[i],
+            (PositionKind::Buffer, b) => self.buffers[b],
         }
     }
 
@@ -262,26 +294,14 @@ impl Instance {
             .collect()
     }
 
-    /// What a position is and which object (or buffer) it belongs to.
-    pub fn position_kind(&self, id: PositionId) -> (PositionKind, usize) {
-        let n = self.n();
-        if id < n {
-            (PositionKind::Start, id)
-        } else if id < 2 * n {
-            (PositionKind::Goal, id - n)
-        } else {
-            (PositionKind::Buffer, id - 2 * n)
-        }
-    }
-
-    /// Id of object `i`'s start.
-    pub fn start_id(&self, i: usize) -> PositionId {
-        i
-    }
-
     /// Id of object `i`'s goal.
     pub fn goal_id(&self, i: usize) -> PositionId {
-        self.n() + i
+        goal_id(self.n(), i)
+    }
+
+    /// Ids of the objects' goals, object by object.
+    pub fn goal_ids(&self) -> std::ops::Range<PositionId> {
+        goal_ids(self.n())
     }
 
     /// The paper's density: `n pi r^2 / area of the workspace`.
@@ -346,6 +366,14 @@ impl Instance {
         };
         let (s, g) = (read(start)?, read(goal)?);
         for (f, a) in [(start, &s), (goal, &g)] {
+            if let Some(shape) = a.object_shape.as_deref()
+                && !matches!(shape, "disc" | "disk")
+            {
+                return Err(InstanceError::Json(format!(
+                    "{}: Object_Shape is {shape:?}; only discs are supported",
+                    f.display()
+                )));
+            }
             if a.number_of_objects.is_some_and(|k| k != a.point_list.len()) {
                 return Err(InstanceError::Json(format!(
                     "{}: number_of_objects is {} but point_list holds {} points",
@@ -457,13 +485,6 @@ impl Instance {
             }
         }
         Ok(())
-    }
-
-    /// Whether a disc of the instance's radius centred at `p` lies inside the
-    /// workspace and outside every obstacle (touching allowed).
-    pub fn disc_fits(&self, p: Point) -> bool {
-        self.check_disc_placement(PositionKind::Buffer, 0, p)
-            .is_ok()
     }
 
     fn check_disc_placement(

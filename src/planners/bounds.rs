@@ -11,6 +11,7 @@
 //! past the budget the bound keeps the size proved impossible plus one, which
 //! is still a valid (weaker) bound.
 
+use crate::geometry::Point;
 use crate::instance::{Instance, discs_collide};
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::DiGraph;
@@ -50,15 +51,7 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
     let moving: Vec<usize> = (0..n)
         .filter(|&i| inst.starts[i] != inst.goals[i])
         .collect();
-    let mut g: DiGraph<usize, ()> = DiGraph::new();
-    let nodes: Vec<_> = moving.iter().map(|&i| g.add_node(i)).collect();
-    for (a, &j) in moving.iter().enumerate() {
-        for (b, &i) in moving.iter().enumerate() {
-            if i != j && discs_collide(inst.goals[i], inst.starts[j], inst.radius) {
-                g.add_edge(nodes[a], nodes[b], ());
-            }
-        }
-    }
+    let g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
     let mut fvs = 0;
     let mut exact = true;
     for part in tarjan_scc(&g) {
@@ -85,6 +78,29 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
         fvs,
         exact,
     }
+}
+
+/// The dependency graph of `objects` between two arrangements: node `k`
+/// stands for `objects[k]`, and an edge `a -> b` says that the target of
+/// `objects[b]` overlaps where `objects[a]` stands now (`objects[a]` must leave
+/// before `objects[b]` arrives). `here` and `target` give each object's centre
+/// in the two arrangements; `r` is the discs' radius.
+pub(crate) fn dependency_graph(
+    here: impl Fn(usize) -> Point,
+    target: impl Fn(usize) -> Point,
+    objects: &[usize],
+    r: f64,
+) -> DiGraph<usize, ()> {
+    let mut g: DiGraph<usize, ()> = DiGraph::new();
+    let nodes: Vec<_> = objects.iter().map(|&i| g.add_node(i)).collect();
+    for (a, &j) in objects.iter().enumerate() {
+        for (b, &i) in objects.iter().enumerate() {
+            if i != j && discs_collide(target(i), here(j), r) {
+                g.add_edge(nodes[a], nodes[b], ());
+            }
+        }
+    }
+    g
 }
 
 /// The size of a minimum feedback vertex set of the digraph `adj`, and whether

@@ -99,6 +99,20 @@ impl PathDictionary {
         out
     }
 
+    /// Whether object `o` can move now from where it stands in arrangement `at`
+    /// to position `to`: no other object holds `to`, and some walk joins them
+    /// avoiding every position the others hold.
+    pub fn can_move(
+        &mut self,
+        graph: &RegionGraph,
+        at: &[PositionId],
+        o: usize,
+        to: PositionId,
+    ) -> bool {
+        let forbidden = crate::planners::held_by_others(at, o);
+        !forbidden.contains(to) && self.reachable(graph, at[o], to, &forbidden)
+    }
+
     /// Whether some walk joins `from` and `to` avoiding every `forbidden` position.
     pub fn reachable(
         &mut self,

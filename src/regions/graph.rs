@@ -505,11 +505,6 @@ impl RegionGraph {
         }
         false
     }
-
-    /// Number of edges.
-    pub fn num_edges(&self) -> usize {
-        self.adjacency.iter().map(Vec::len).sum::<usize>() / 2
-    }
 }
 
 /// Region pairs that share boundary of length at least `min_shared * r`, for

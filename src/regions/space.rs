@@ -60,6 +60,19 @@ pub enum Bound {
 /// true boundary.
 const OUTER_STEPS: f64 = 4.0;
 
+/// Fewest sides a disc polygon is given whatever the settings say: below it
+/// the polygons' overshoot (or undershoot) grows past a tenth of the radius.
+pub(crate) const MIN_SIDES: usize = 8;
+
+/// Grid steps of rounding between a disc polygon as built and as it lies on
+/// the grid, allowed for when a point must stay clear of a polygon.
+const ROUNDING_STEPS: f64 = 4.0;
+
+/// Sides of the disc polygons under `settings`.
+fn sides(settings: RegionSettings) -> usize {
+    settings.segments.max(MIN_SIDES)
+}
+
 /// How far (relative to `r`) an anchor may lie from its position: enough to
 /// leave the polygons of tangent neighbours (whose overshoot is far smaller),
 /// small enough that the short straight move to the anchor stays clear of every
@@ -126,7 +139,7 @@ impl Space {
         let (lo, hi) = crate::geometry::bbox(&ring);
         let pad = Point::new(3.0 * r, 3.0 * r);
         let grid = Grid::new(lo.minus(pad), hi.plus(pad), r);
-        let k = settings.segments.max(8);
+        let k = sides(settings);
         // The outer side may drop nothing: no sliver (it holds true free
         // space) and no short shared boundary (a true way may cross it).
         let settings = match bound {
@@ -176,7 +189,7 @@ impl Space {
 
     /// The radii between which every disc polygon lies (around its centre).
     pub fn polygon_radii(&self) -> (f64, f64) {
-        let k = self.settings.segments.max(8);
+        let k = self.sides();
         match self.bound {
             Bound::Inner => (self.disc_radius, self.disc_radius * (1.0 + overshoot(k))),
             Bound::Outer => (self.disc_radius * (1.0 - undershoot(k)), self.disc_radius),
@@ -193,7 +206,7 @@ impl Space {
     /// every position that does not touch them, and a new position meant to be
     /// occupied is placed clear of those it does not touch).
     pub fn push_position(&mut self, centre: Point) -> PositionId {
-        let k = self.settings.segments.max(8);
+        let k = self.sides();
         self.centres.push(centre);
         let polygon = match self.bound {
             Bound::Inner => circumscribed_polygon(centre, self.disc_radius, k),
@@ -209,13 +222,25 @@ impl Space {
     /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a
     /// safety band of a few grid steps, tested exactly against the polygon's edges.
     pub fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
-        let k = self.settings.segments.max(8);
+        let k = self.sides();
         let d = p.minus(self.centres[q]);
         let band = self.disc_radius + 4.0 * self.grid.step();
         (0..k).any(|j| {
             let a = 2.0 * std::f64::consts::PI * j as f64 / k as f64;
             d.x * a.cos() + d.y * a.sin() > band
         })
+    }
+
+    /// Sides of the disc polygons.
+    pub fn sides(&self) -> usize {
+        sides(self.settings)
+    }
+
+    /// How far from a position's centre its polygon may reach, rounding
+    /// included: a point farther than this from a path is the centre of a disc
+    /// whose polygon leaves the path free.
+    pub fn blocking_reach(&self) -> f64 {
+        self.polygon_radii().1 + ROUNDING_STEPS * self.grid.step()
     }
 
     /// Whether the grid point of `p` lies in the conservative free space.

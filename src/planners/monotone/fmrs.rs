@@ -5,7 +5,7 @@
 use super::MonotoneProblem;
 use crate::bitset::PosSet;
 use crate::plan::Status;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs, realize_moves};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings, realize_moves};
 use crate::regions::RegionGraph;
 use serde::Serialize;
 use std::collections::BTreeSet;
@@ -71,22 +71,7 @@ pub(crate) fn order(
 }
 
 impl Planner for Fmrs {
-    fn name(&self) -> &'static str {
-        "fmrs"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs {
-            monotone: true,
-            complete: false,
-            uses_buffers: false,
-            optimal: true,
-        }
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
+    planner_settings!(name: "fmrs", specs: Specs::INCOMPLETE_MONOTONE);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let Some(graph) = ctx.graph(limits) else {

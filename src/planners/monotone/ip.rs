@@ -11,7 +11,7 @@ use super::MonotoneProblem;
 use super::proof::{Verdict, decide};
 use crate::bitset::PosSet;
 use crate::plan::Status;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use crate::regions::RegionGraph;
 use good_lp::{
     Expression, ProblemVariables, Solution, SolverModel, Variable, WithTimeLimit, constraint,
@@ -90,24 +90,7 @@ fn minimal(sets: Vec<PosSet>) -> Vec<PosSet> {
 }
 
 impl Planner for Ip {
-    fn name(&self) -> &'static str {
-        "ip"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs {
-            monotone: true,
-            // Its enumeration of path classes stops at a budget, and then it
-            // answers `exhausted`: it does not always decide.
-            complete: false,
-            uses_buffers: false,
-            optimal: true,
-        }
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
+    planner_settings!(name: "ip", specs: Specs::INCOMPLETE_MONOTONE);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let prob = MonotoneProblem::new(ctx.instance);

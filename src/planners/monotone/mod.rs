@@ -47,7 +47,7 @@ impl MonotoneProblem {
     /// their current position and their goal id are both fixed.
     pub fn from_arrangement(at: &[PositionId], immobile: &ObjSet) -> Self {
         let n = at.len();
-        let to: Vec<PositionId> = (n..2 * n).collect();
+        let to: Vec<PositionId> = crate::instance::goal_ids(n).collect();
         let mut movable = Vec::new();
         let mut fixed = PosSet::new();
         for i in 0..n {

@@ -8,7 +8,7 @@ use super::proof::{Verdict, decide};
 use crate::bitset::{ObjSet, PosSet};
 use crate::plan::Status;
 use crate::planners::dictionary::PathDictionary;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use crate::regions::RegionGraph;
 use serde::Serialize;
 
@@ -83,22 +83,7 @@ pub(crate) fn order(
 }
 
 impl Planner for Mrs {
-    fn name(&self) -> &'static str {
-        "mrs"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs {
-            monotone: true,
-            complete: true,
-            uses_buffers: false,
-            optimal: true,
-        }
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
+    planner_settings!(name: "mrs", specs: Specs::COMPLETE_MONOTONE);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let prob = MonotoneProblem::new(ctx.instance);

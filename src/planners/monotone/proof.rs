@@ -13,6 +13,7 @@ use crate::geometry::disc::{overshoot, undershoot};
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, realize_moves};
+use crate::regions::space::MIN_SIDES;
 use crate::regions::{Bound, RegionGraph, RegionSettings};
 use std::rc::Rc;
 
@@ -103,7 +104,7 @@ impl Decision {
 /// tolerance.
 pub(crate) fn levels(settings: &RegionSettings) -> Vec<usize> {
     let band = |k: usize| overshoot(k) + undershoot(k) + settings.margin / 2.0;
-    let mut k = settings.segments.max(8);
+    let mut k = settings.segments.max(MIN_SIDES);
     let mut out = vec![k];
     while band(k) > settings.proof_tolerance && k < MAX_SEGMENTS {
         k *= 4;
@@ -138,7 +139,7 @@ pub(crate) fn decide(
     // A coarse outer decomposition first: cheap to build, and enough for the
     // proofs of almost every instance (a passage must be within a few percent
     // of a disc's width for it to disagree).
-    let coarse = (levels[0] / COARSE_FACTOR).max(8);
+    let coarse = (levels[0] / COARSE_FACTOR).max(MIN_SIDES);
     if coarse < levels[0] {
         let Some(outer) = ctx.graph_at(coarse, Bound::Outer, limits) else {
             return Decision::Stopped(Status::Timeout);

@@ -8,7 +8,7 @@
 //! sample may miss), the least constrained regions first.
 
 use crate::geometry::Point;
-use crate::instance::{Instance, PositionId, discs_collide};
+use crate::instance::{Instance, PositionId, discs_collide, first_buffer_id, goal_id, goal_ids};
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::{Interrupt, RegionGraph, Space};
 use rand::{Rng, SeedableRng};
@@ -74,13 +74,11 @@ pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
     let space = &graph.space;
     let (n, r) = (space.n, space.radius);
     let ways: Vec<Vec<Point>> = (0..n)
-        .filter(|&i| space.centres[i] != space.centres[n + i])
-        .filter_map(|i| crate::regions::realize(space, i, n + i, &Default::default()).ok())
+        .filter(|&i| space.centres[i] != space.centres[goal_id(n, i)])
+        .filter_map(|i| crate::regions::realize(space, i, goal_id(n, i), &Default::default()).ok())
         .collect();
-    let k = space.settings.segments.max(8);
-    // A spot whose polygon reaches a way blocks it (see the lazy planner).
-    let keep =
-        space.disc_radius * (1.0 + crate::geometry::disc::overshoot(k)) + 4.0 * space.grid.step();
+    // A spot whose polygon reaches a way blocks it.
+    let keep = space.blocking_reach();
     let spacing = SPOT_SPACING * r;
     let mut scored: Vec<((usize, usize, usize), Point)> = Vec::new();
     for reg in 0..graph.len() as crate::regions::RegionId {
@@ -89,7 +87,7 @@ pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
                 .iter()
                 .filter(|w| crate::geometry::point_polyline_distance(x, w) <= keep)
                 .count();
-            let goals = (n..2 * n)
+            let goals = goal_ids(n)
                 .filter(|&g| discs_collide(space.centres[g], x, r))
                 .count();
             let starts = (0..n)
@@ -213,12 +211,12 @@ impl BufferedGraph {
         let graph = RegionGraph::build_interruptible(&space, interrupt)?;
         let n = inst.n();
         let r = inst.radius;
-        let sg = &centres[..2 * n];
+        let sg = &centres[..first_buffer_id(n)];
         let clean = centres
             .iter()
             .map(|&p| !sg.iter().any(|&q| q != p && discs_collide(p, q, r)))
             .collect();
-        let buffers = (2 * n..centres.len())
+        let buffers = (first_buffer_id(n)..centres.len())
             .filter(|&b| graph.position_region[b].is_some())
             .collect();
         Some(BufferedGraph {
@@ -233,22 +231,19 @@ impl BufferedGraph {
         self.graph.space.n
     }
 
-    /// Buffer candidates for object `o` in arrangement `at`, best first, at most
-    /// `keep` (paper Sec. VI-C): buffers overlapping no start or goal that `o` can
-    /// reach now; then starts of objects already at their goals; then goals not
-    /// occupied; then every other free position (buffers overlapping starts or
-    /// goals, free starts). Positions that are occupied or overlap an occupied
-    /// position are left out; within a tier, reachable ones first. With `later`,
-    /// the starts that objects still stand on come last: EDFS_DP parks `o` there
-    /// only once they are free.
+    /// Buffer candidates for object `o` in arrangement `at`, best first (paper
+    /// Sec. VI-C): buffers overlapping no start or goal that `o` can reach now;
+    /// then starts of objects already at their goals; then goals not occupied;
+    /// then every other free position (buffers overlapping starts or goals, free
+    /// starts). Positions that are occupied or overlap an occupied position are
+    /// left out; within a tier, reachable ones first. Last come the starts that
+    /// objects still stand on: EDFS_DP parks `o` there only once they are free.
     pub fn rank(
         &self,
         at: &[PositionId],
         goals: &[PositionId],
         o: usize,
         dict: &mut PathDictionary,
-        keep: usize,
-        later: bool,
     ) -> Vec<PositionId> {
         let n = self.n();
         let space = &self.graph.space;
@@ -288,17 +283,14 @@ impl BufferedGraph {
         for p in self.all_candidates(at, goals, o) {
             consider(Tier::Other, p, dict);
         }
-        if later {
-            for j in 0..n {
-                if j != o && at[j] == j && space.centres[j] != space.centres[goals[j]] && !listed[j]
-                {
-                    listed[j] = true;
-                    ranked.push((Tier::LaterStart, true, j));
-                }
+        for j in 0..n {
+            if j != o && at[j] == j && space.centres[j] != space.centres[goals[j]] && !listed[j] {
+                listed[j] = true;
+                ranked.push((Tier::LaterStart, true, j));
             }
         }
         ranked.sort_unstable();
-        ranked.into_iter().take(keep).map(|(_, _, p)| p).collect()
+        ranked.into_iter().map(|(_, _, p)| p).collect()
     }
 
     /// Every position `o` could be parked on in `at`: all buffers, starts and
@@ -350,10 +342,10 @@ mod tests {
         let base = RegionGraph::build(&inst, RegionSettings::default());
         let bg = BufferedGraph::build(&inst, &base, none, 0, &()).unwrap();
         let (n, buffer) = (3, 6);
-        let goals: Vec<PositionId> = (n..2 * n).collect();
+        let goals: Vec<PositionId> = goal_ids(n).collect();
         let at = vec![0, goals[1], 2];
         let mut dict = PathDictionary::default();
-        let ranked = bg.rank(&at, &goals, 0, &mut dict, usize::MAX, true);
+        let ranked = bg.rank(&at, &goals, 0, &mut dict);
         let place = |p: PositionId| ranked.iter().position(|&q| q == p);
         // Tier 0: the clean buffer; tier 1: the start of object 1 (at its goal);
         // tier 2: the free goal of object 2; object 0's own goal and every
@@ -363,9 +355,5 @@ mod tests {
         assert_eq!(place(goals[0]), None);
         assert_eq!(place(goals[1]), None);
         assert_eq!(ranked.last(), Some(&2), "{ranked:?}");
-        // Without `later`, starts still held are left out; `keep` truncates.
-        let now = bg.rank(&at, &goals, 0, &mut dict, usize::MAX, false);
-        assert!(!now.contains(&2));
-        assert_eq!(bg.rank(&at, &goals, 0, &mut dict, 2, true), ranked[..2]);
     }
 }

@@ -20,11 +20,12 @@
 use super::Problem;
 use super::buffers::BufferSettings;
 use super::edfs_dp::{Exploration, Perturbation, edfs_dp, root_alive};
+use super::optimal::Deepening;
 use super::tree::Tree;
 use crate::geometry::CONTACT_TOLERANCE;
 use crate::instance::PositionId;
 use crate::plan::Status;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use rand::SeedableRng;
 use rand::seq::IndexedRandom;
 use rand_chacha::ChaCha8Rng;
@@ -186,14 +187,9 @@ impl Search<'_, '_> {
             .iter()
             .take_while(|_| !self.limits.expired())
             .map(|&o| {
-                self.prob.bg.rank(
-                    &at,
-                    &self.prob.goals,
-                    o,
-                    &mut self.prob.dict,
-                    usize::MAX,
-                    true,
-                )
+                self.prob
+                    .bg
+                    .rank(&at, &self.prob.goals, o, &mut self.prob.dict)
             })
             .collect();
         // First pass: every candidate, no tree growth.
@@ -217,8 +213,8 @@ impl Search<'_, '_> {
         }
         if node == 0 && self.cfg.exact_extra > 0 {
             let bounded = self.limits.capped(self.cfg.exact_nodes);
-            if let Some(moves) =
-                super::optimal::fewest_actions(&mut self.prob, self.cfg.exact_extra, &bounded)
+            if let (Deepening::Found { moves, .. }, _) =
+                super::optimal::deepen(&mut self.prob, self.cfg.exact_extra, &bounded)
             {
                 return Step::Found(moves);
             }
@@ -275,21 +271,7 @@ impl Search<'_, '_> {
 }
 
 impl Planner for Informed {
-    fn name(&self) -> &'static str {
-        "informed"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs::NON_MONOTONE
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
-
-    fn buffers(&self) -> Option<BufferSettings> {
-        Some(self.buffers)
-    }
+    planner_settings!(name: "informed", specs: Specs::NON_MONOTONE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let Some(bg) = ctx.buffered(self.buffers, limits) else {

@@ -23,7 +23,7 @@ pub mod rrt;
 pub mod supernode_rrt;
 pub(crate) mod tree;
 
-use crate::instance::PositionId;
+use crate::instance::{PositionId, goal_id, goal_ids};
 use crate::plan::Status;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::{Context, Limits, Outcome, realize_moves};
@@ -59,7 +59,7 @@ impl<'a> Problem<'a> {
         let n = ctx.instance.n();
         Problem {
             bg,
-            goals: (n..2 * n).collect(),
+            goals: goal_ids(n).collect(),
             n,
             dict: PathDictionary::default(),
             progress: ctx.progress.clone(),
@@ -85,8 +85,7 @@ impl<'a> Problem<'a> {
 
     /// Whether `o` can move from where it stands in `at` to `to` now.
     pub fn can_move(&mut self, at: &[PositionId], o: usize, to: PositionId) -> bool {
-        let forbidden = crate::planners::held_by_others(at, o);
-        !forbidden.contains(to) && self.dict.reachable(&self.bg.graph, at[o], to, &forbidden)
+        self.dict.can_move(&self.bg.graph, at, o, to)
     }
 
     /// Turns decided moves from the start arrangement into an outcome with exact
@@ -111,7 +110,8 @@ impl<'a> Problem<'a> {
 
     /// Adds the figures every tree search reports to an outcome.
     pub fn report(&self, out: Outcome, tree: &Tree, calls: u64) -> Outcome {
-        out.stat("graph_searches", self.dict.searches)
+        out.on_graph(self.bg)
+            .stat("graph_searches", self.dict.searches)
             .stat("dictionary_hits", self.dict.hits)
             .nodes(tree.len() as u64)
             .stat("local_planner_calls", calls)
@@ -125,8 +125,8 @@ pub(crate) fn start_arrangement(space: &crate::regions::Space) -> Vec<PositionId
     let n = space.n;
     (0..n)
         .map(|i| {
-            if space.centres[i] == space.centres[n + i] {
-                n + i
+            if space.centres[i] == space.centres[goal_id(n, i)] {
+                goal_id(n, i)
             } else {
                 i
             }

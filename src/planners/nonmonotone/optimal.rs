@@ -20,7 +20,7 @@ use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::dfs_dp::precedence;
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use rustc_hash::FxHashMap;
 use serde::Serialize;
 
@@ -148,52 +148,52 @@ impl Search<'_, '_> {
 }
 
 impl Planner for Optimal {
-    fn name(&self) -> &'static str {
-        "optimal"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs {
-            monotone: false,
-            complete: false,
-            uses_buffers: true,
-            optimal: true,
-        }
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
-
-    fn buffers(&self) -> Option<BufferSettings> {
-        Some(self.buffers)
-    }
+    planner_settings!(name: "optimal", specs: Specs::EXHAUSTIVE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let Some(bg) = ctx.buffered(self.buffers, limits) else {
             return Outcome::unsolved(Status::Timeout);
         };
         let mut prob = Problem::new(ctx, &bg);
-        let (found, path, nodes) = deepen(&mut prob, self.max_extra, limits);
-        let out = match found {
-            Ok(extra) => prob.finish(&path).stat("extra_actions", extra),
-            Err(true) if limits.expired() => Outcome::unsolved(Status::Timeout),
-            Err(_) => Outcome::unsolved(Status::Exhausted),
+        let (result, nodes) = deepen(&mut prob, self.max_extra, limits);
+        let out = match result {
+            Deepening::Found { extra, moves } => prob.finish(&moves).stat("extra_actions", extra),
+            Deepening::Stopped if limits.expired() => Outcome::unsolved(Status::Timeout),
+            Deepening::Stopped => Outcome::unsolved(Status::Exhausted).reason("node budget"),
+            Deepening::NoneWithin => Outcome::unsolved(Status::Exhausted).reason(format!(
+                "no plan with at most {} extra actions among the candidate spots",
+                self.max_extra
+            )),
         };
-        out.stat("graph_searches", prob.dict.searches)
+        out.on_graph(&bg)
+            .stat("graph_searches", prob.dict.searches)
             .stat("dictionary_hits", prob.dict.hits)
             .nodes(nodes)
     }
 }
 
+/// How an iterative deepening ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Deepening {
+    /// The moves of a plan with `extra` extra actions, the fewest of any plan
+    /// over the candidates.
+    Found {
+        /// Extra actions beyond one per object away from its goal.
+        extra: u32,
+        /// The plan's (object, position) decisions.
+        moves: Vec<(usize, PositionId)>,
+    },
+    /// Proved: no plan with at most the given extra actions exists among the
+    /// candidates.
+    NoneWithin,
+    /// A limit (deadline, stop request or node budget) ended the search.
+    Stopped,
+}
+
 /// Iterative deepening from the start arrangement up to `max_extra` extra
-/// actions: `Ok(extra)` with the moves, or `Err(stopped by a limit)`; and the
+/// actions, within `limits` (its node budget included); how it ended, and the
 /// nodes expanded.
-pub(crate) fn deepen(
-    prob: &mut Problem,
-    max_extra: u32,
-    limits: &Limits,
-) -> (Result<u32, bool>, Vec<(usize, PositionId)>, u64) {
+pub(crate) fn deepen(prob: &mut Problem, max_extra: u32, limits: &Limits) -> (Deepening, u64) {
     let mut s = Search {
         prob,
         limits,
@@ -204,24 +204,13 @@ pub(crate) fn deepen(
     for extra in 0..=max_extra {
         let mut at = s.prob.start();
         match s.run(&mut at, extra) {
-            Step::Found => return (Ok(extra), std::mem::take(&mut s.path), s.nodes),
+            Step::Found => {
+                let moves = std::mem::take(&mut s.path);
+                return (Deepening::Found { extra, moves }, s.nodes);
+            }
             Step::Failed => {}
-            Step::Stopped => return (Err(true), Vec::new(), s.nodes),
+            Step::Stopped => return (Deepening::Stopped, s.nodes),
         }
     }
-    (Err(false), Vec::new(), s.nodes)
-}
-
-/// The moves of a plan with the fewest actions among those with at most
-/// `max_extra` extra actions, if the search finds one within `limits` (its node
-/// budget included).
-pub(crate) fn fewest_actions(
-    prob: &mut Problem,
-    max_extra: u32,
-    limits: &Limits,
-) -> Option<Vec<(usize, PositionId)>> {
-    match deepen(prob, max_extra, limits) {
-        (Ok(_), path, _) => Some(path),
-        _ => None,
-    }
+    (Deepening::NoneWithin, s.nodes)
 }

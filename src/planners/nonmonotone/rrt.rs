@@ -15,7 +15,7 @@ use crate::bitset::ObjSet;
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::{MonotoneProblem, fmrs, mrs};
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -112,17 +112,7 @@ impl Planner for Rrt {
         }
     }
 
-    fn specs(&self) -> Specs {
-        Specs::NON_MONOTONE
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
-
-    fn buffers(&self) -> Option<BufferSettings> {
-        Some(self.buffers)
-    }
+    planner_settings!(specs: Specs::NON_MONOTONE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let Some(bg) = ctx.buffered(self.buffers, limits) else {

@@ -8,7 +8,7 @@ use super::edfs_dp::{Exploration, Perturbation, edfs_dp};
 use super::tree::Tree;
 use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, Problem};
 use crate::plan::Status;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,21 +36,7 @@ impl Default for SupernodeRrt {
 }
 
 impl Planner for SupernodeRrt {
-    fn name(&self) -> &'static str {
-        "supernode-rrt"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs::NON_MONOTONE
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
-
-    fn buffers(&self) -> Option<BufferSettings> {
-        Some(self.buffers)
-    }
+    planner_settings!(name: "supernode-rrt", specs: Specs::NON_MONOTONE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let Some(bg) = ctx.buffered(self.buffers, limits) else {

@@ -20,7 +20,7 @@ use super::MonotoneProblem;
 use super::proof::{Verdict, decide};
 use crate::plan::Status;
 use crate::planners::dictionary::PathDictionary;
-use crate::planners::{Context, Limits, Outcome, Planner, Specs};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use crate::regions::RegionGraph;
 use rustc_hash::FxHashSet;
 use schedule::{MoveSet, Schedule};
@@ -180,22 +180,7 @@ pub(crate) fn solve_problem(
 }
 
 impl Planner for DfsDp {
-    fn name(&self) -> &'static str {
-        "dfs-dp"
-    }
-
-    fn specs(&self) -> Specs {
-        Specs {
-            monotone: true,
-            complete: true,
-            uses_buffers: false,
-            optimal: true,
-        }
-    }
-
-    fn config(&self) -> serde_json::Value {
-        crate::planners::config_of(self)
-    }
+    planner_settings!(name: "dfs-dp", specs: Specs::COMPLETE_MONOTONE);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let prob = MonotoneProblem::new(ctx.instance);

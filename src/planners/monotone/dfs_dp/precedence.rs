@@ -128,7 +128,7 @@ mod tests {
     fn root(inst: &Instance, g: &RegionGraph) -> Option<Vec<usize>> {
         let n = inst.n();
         let at: Vec<usize> = (0..n).collect();
-        let goals: Vec<usize> = (n..2 * n).collect();
+        let goals: Vec<usize> = crate::instance::goal_ids(n).collect();
         let sched = Schedule::monotone(&at, &goals, &ObjSet::new());
         analyse(g, &sched, &MoveSet::new(), &mut PathDictionary::default())
     }

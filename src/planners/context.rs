@@ -1,0 +1,160 @@
+//! The shared state of one instance: region graphs, buffered graphs, the lower
+//! bound and the infeasibility check, each built once on first use and reused
+//! by every planner run on the context.
+
+use super::bounds;
+use super::infeasibility;
+use super::nonmonotone::buffers::{BufferSettings, BufferedGraph};
+use super::{Limits, Planner, Progress};
+use crate::instance::Instance;
+use crate::regions::{Bound, RegionGraph, RegionSettings, Space};
+use serde::Serialize;
+use serde_json::Value;
+use std::cell::{OnceCell, RefCell};
+use std::rc::Rc;
+use std::sync::Arc;
+
+/// The settings of one run, as recorded in plan stats and benchmark rows: the
+/// planner's own and those of the geometry it works on.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunConfig {
+    /// The planner's settings.
+    pub planner: Value,
+    /// The region decomposition's settings.
+    pub regions: RegionSettings,
+    /// The candidate buffers, for planners that use them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub buffers: Option<BufferSettings>,
+}
+
+/// A decomposition built for a proof: its sides, its bound, the graph.
+type RefinedGraph = ((usize, Bound), Rc<RegionGraph>);
+
+/// The shared state of one instance: the region graphs of its positions, built
+/// once on first use and reused by every planner.
+pub struct Context<'a> {
+    /// The instance.
+    pub instance: &'a Instance,
+    /// Decomposition settings.
+    pub settings: RegionSettings,
+    /// Seed for planners that make random choices (and for buffer sampling).
+    pub seed: u64,
+    /// What the planner has done so far (for a progress display).
+    pub progress: Arc<Progress>,
+    graph: OnceCell<RegionGraph>,
+    /// Outer and refined decompositions built for proofs, by sides and bound.
+    refined: RefCell<Vec<RefinedGraph>>,
+    /// The buffered graphs built so far, one per candidate setting.
+    buffered: RefCell<Vec<(BufferSettings, Rc<BufferedGraph>)>>,
+    lower_bound: OnceCell<bounds::LowerBound>,
+    infeasibility: OnceCell<Option<String>>,
+}
+
+impl<'a> Context<'a> {
+    /// A context with default decomposition settings.
+    pub fn new(instance: &'a Instance, seed: u64) -> Self {
+        Self::with_settings(instance, RegionSettings::default(), seed)
+    }
+
+    /// A context with explicit settings.
+    pub fn with_settings(instance: &'a Instance, settings: RegionSettings, seed: u64) -> Self {
+        Context {
+            instance,
+            settings,
+            seed,
+            progress: Arc::new(Progress::default()),
+            graph: OnceCell::new(),
+            refined: RefCell::new(Vec::new()),
+            buffered: RefCell::new(Vec::new()),
+            lower_bound: OnceCell::new(),
+            infeasibility: OnceCell::new(),
+        }
+    }
+
+    /// The instance's lower bound on the actions of every plan (see
+    /// [`bounds::lower_bound`]), computed once.
+    pub fn lower_bound(&self) -> bounds::LowerBound {
+        *self
+            .lower_bound
+            .get_or_init(|| bounds::lower_bound(self.instance))
+    }
+
+    /// The region graph over starts, goals, the instance's buffers and the
+    /// candidate buffers of `buffers` (built once per setting); `None` if the
+    /// deadline passes meanwhile.
+    pub(crate) fn buffered(
+        &self,
+        buffers: BufferSettings,
+        limits: &Limits,
+    ) -> Option<Rc<BufferedGraph>> {
+        if let Some((_, g)) = self.buffered.borrow().iter().find(|(b, _)| *b == buffers) {
+            return Some(g.clone());
+        }
+        let base = self.graph(limits)?;
+        let g = Rc::new(BufferedGraph::build(
+            self.instance,
+            base,
+            buffers,
+            self.seed,
+            limits,
+        )?);
+        self.buffered.borrow_mut().push((buffers, g.clone()));
+        Some(g)
+    }
+
+    /// The region graph of the instance's positions, if it was built.
+    pub(crate) fn built_graph(&self) -> Option<&RegionGraph> {
+        self.graph.get()
+    }
+
+    /// The region graph of the instance's positions; `None` if the deadline
+    /// passes while it is built.
+    pub fn graph(&self, limits: &Limits) -> Option<&RegionGraph> {
+        if let Some(g) = self.graph.get() {
+            return Some(g);
+        }
+        let space = Space::new(self.instance, self.settings);
+        let g = RegionGraph::build_interruptible(&space, limits)?;
+        Some(self.graph.get_or_init(|| g))
+    }
+
+    /// The region graph of the instance's positions with polygons of `segments`
+    /// sides on the given side of the true geometry (built once each); `None`
+    /// if the deadline passes while it is built.
+    pub fn graph_at(
+        &self,
+        segments: usize,
+        bound: Bound,
+        limits: &Limits,
+    ) -> Option<Rc<RegionGraph>> {
+        let key = (segments, bound);
+        if let Some((_, g)) = self.refined.borrow().iter().find(|(k, _)| *k == key) {
+            return Some(g.clone());
+        }
+        let settings = RegionSettings {
+            segments,
+            ..self.settings
+        };
+        let space = Space::bounded(self.instance, &self.instance.positions(), settings, bound);
+        let g = Rc::new(RegionGraph::build_interruptible(&space, limits)?);
+        self.refined.borrow_mut().push((key, g.clone()));
+        Some(g)
+    }
+
+    /// Why no plan exists at all, when that is cheap to prove (see
+    /// [`infeasibility::find`]); computed once per context.
+    pub fn infeasibility(&self) -> Option<String> {
+        self.infeasibility
+            .get_or_init(|| infeasibility::find(self.instance, &self.settings))
+            .clone()
+    }
+
+    /// The settings `planner` runs with in this context.
+    pub fn run_config(&self, planner: &dyn Planner) -> RunConfig {
+        RunConfig {
+            planner: planner.config(),
+            regions: self.settings,
+            buffers: planner.buffers(),
+        }
+    }
+}

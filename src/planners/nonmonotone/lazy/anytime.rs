@@ -1,0 +1,366 @@
+//! The anytime loop of one solve: runs, then the exhaustive search for fewer
+//! actions, until the plan is known to be good enough or the work budget is
+//! spent.
+//!
+//! The first run is greedy (a fast first plan), the second uses the lookahead,
+//! later ones add noise with and without it in turn. Once a plan exists, on
+//! instances with at most [`Lazy::exhaustive_objects`] objects away from their
+//! goals, the exhaustive search of `optimal` over the candidate positions of
+//! [`Lazy::buffers`] looks for a plan with fewer extra actions (a capped
+//! attempt); on instances with at most [`Lazy::final_exhaustive_objects`] such
+//! objects it runs again with a larger budget when the runs stop. The loop
+//! stops at the lower bound (the plan is then optimal), when the exhaustive
+//! search proves that no plan with fewer actions exists among its candidates,
+//! after [`Lazy::patience`] runs without a better plan, after [`Lazy::runs`]
+//! runs, at the node budget or at the deadline.
+//!
+//! Every budget that steers the loop counts nodes (see [`Run::nodes`] and the
+//! exhaustive search's nodes): a run after the first may make [`RUN_SHARE`]
+//! times the first run's nodes. The deadline only ends the solve, so the same
+//! instance and seed give the same plan whenever the deadline is not what
+//! stopped it.
+
+use super::Lazy;
+use super::run::{Run, Stuck, Style, World};
+use super::shorten::shorten;
+use crate::instance::PositionId;
+use crate::plan::{Action, Status};
+use crate::planners::nonmonotone::buffers::BufferedGraph;
+use crate::planners::nonmonotone::optimal::{self, Deepening};
+use crate::planners::nonmonotone::{Problem, start_arrangement};
+use crate::planners::{Context, Limits, Outcome, realize_moves};
+use crate::regions::{RealizeError, RegionGraph};
+use std::rc::Rc;
+use std::time::Instant;
+
+/// A run after the first may make this many times the first run's nodes ...
+const RUN_SHARE: u64 = 5;
+/// ... and at least this many: on small tables the first run is a few dozen
+/// nodes, and a run that backtracks needs room.
+const MIN_RUN_NODES: u64 = 2_000;
+
+/// A plan with exact paths.
+struct Found {
+    actions: Vec<Action>,
+}
+
+/// Why a run gave no plan.
+#[derive(Debug)]
+enum Failure {
+    /// The run got stuck.
+    Stuck(Stuck),
+    /// The run's moves had no exact path.
+    NoExactPath(RealizeError),
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Stuck(s) => s.fmt(f),
+            Failure::NoExactPath(e) => write!(f, "no exact path: {e}"),
+        }
+    }
+}
+
+/// Why the loop stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stop {
+    /// The plan meets the lower bound: it is optimal.
+    LowerBound,
+    /// The exhaustive search proved that no plan with fewer actions exists
+    /// among its candidates.
+    OptimalAmongCandidates,
+    /// [`Lazy::patience`] runs in a row found no better plan.
+    Patience,
+    /// [`Lazy::runs`] runs were made.
+    Runs,
+    /// The node budget was spent.
+    NodeBudget,
+    /// The deadline passed.
+    Deadline,
+}
+
+impl Stop {
+    fn as_str(self) -> &'static str {
+        match self {
+            Stop::LowerBound => "the plan meets the lower bound",
+            Stop::OptimalAmongCandidates => "no plan with fewer actions among the candidate spots",
+            Stop::Patience => "no better plan in the last runs",
+            Stop::Runs => "every run was made",
+            Stop::NodeBudget => "the node budget was spent",
+            Stop::Deadline => "the time limit was reached",
+        }
+    }
+}
+
+/// The anytime search of one solve.
+pub(super) struct Anytime<'c> {
+    cfg: &'c Lazy,
+    ctx: &'c Context<'c>,
+    base: &'c RegionGraph,
+    limits: &'c Limits,
+    goals: Vec<PositionId>,
+    start: Vec<PositionId>,
+    started: Instant,
+    best: Option<Found>,
+    first_plan_s: Option<f64>,
+    final_plan_s: Option<f64>,
+    first_run_nodes: Option<u64>,
+    runs: u32,
+    /// Nodes of every run and every exhaustive search so far.
+    nodes: u64,
+    failures: Vec<Failure>,
+    optimal: bool,
+    stop: Option<Stop>,
+    /// The graph of the exhaustive search, once it ran.
+    buffered: Option<Rc<BufferedGraph>>,
+}
+
+impl<'c> Anytime<'c> {
+    /// The search of the context's instance; `None` if the deadline passes
+    /// while the region graph is built.
+    pub fn new(cfg: &'c Lazy, ctx: &'c Context<'c>, limits: &'c Limits) -> Option<Self> {
+        let started = Instant::now();
+        let base = ctx.graph(limits)?;
+        Some(Anytime {
+            cfg,
+            ctx,
+            base,
+            limits,
+            goals: ctx.instance.goal_ids().collect(),
+            start: start_arrangement(&base.space),
+            started,
+            best: None,
+            first_plan_s: None,
+            final_plan_s: None,
+            first_run_nodes: None,
+            runs: 0,
+            nodes: 0,
+            failures: Vec::new(),
+            optimal: false,
+            stop: None,
+            buffered: None,
+        })
+    }
+
+    /// The limits of the next run: what is left of the node budget, and for
+    /// runs after the first a share of the first run's nodes, so that one long
+    /// search does not take the budget of all the others.
+    fn run_limits(&self) -> Limits {
+        let limits = self.limits.after(self.nodes);
+        match self.first_run_nodes {
+            Some(first) => limits.capped((RUN_SHARE * first).max(MIN_RUN_NODES)),
+            None => limits,
+        }
+    }
+
+    /// How the next run chooses: the first greedy (a fast first plan), the
+    /// second with the lookahead, later ones with noise, with and without it.
+    fn style(&self) -> Style {
+        let (noise, lookahead) = match self.runs {
+            0 => (0.0, 1),
+            1 => (0.0, self.cfg.lookahead),
+            k if k % 2 == 0 => (self.cfg.noise, 1),
+            _ => (self.cfg.noise, self.cfg.lookahead),
+        };
+        Style {
+            noise,
+            lookahead,
+            seed: self.ctx.seed.wrapping_add(self.runs as u64),
+        }
+    }
+
+    /// One run from a fresh copy of the graph of the instance's positions; the
+    /// plan with exact paths, or why there is none.
+    fn one_run(&mut self, limits: &Limits) -> Result<Found, Failure> {
+        let mut world = World::new(self.base);
+        let mut run = Run::new(
+            &mut world,
+            self.cfg,
+            self.start.clone(),
+            self.goals.clone(),
+            self.style(),
+            limits,
+        );
+        let result = run.run();
+        let moves = run.decisions();
+        let nodes = run.nodes;
+        self.nodes += nodes;
+        self.first_run_nodes.get_or_insert(nodes);
+        self.ctx.progress.set_nodes(self.nodes);
+        result.map_err(Failure::Stuck)?;
+        let moves = shorten(&world.graph, &mut world.dict, &self.start, moves);
+        realize_moves(&world.graph.space, self.start.clone(), &moves)
+            .map(|actions| Found { actions })
+            .map_err(Failure::NoExactPath)
+    }
+
+    /// Keeps `found` when it is the best so far; whether it was.
+    fn offer(&mut self, found: Found) -> bool {
+        if self
+            .best
+            .as_ref()
+            .is_some_and(|b| found.actions.len() >= b.actions.len())
+        {
+            return false;
+        }
+        let elapsed = self.started.elapsed().as_secs_f64();
+        self.ctx.progress.offer_plan(found.actions.len());
+        self.first_plan_s.get_or_insert(elapsed);
+        self.final_plan_s = Some(elapsed);
+        self.best = Some(found);
+        true
+    }
+
+    fn best_len(&self) -> Option<usize> {
+        self.best.as_ref().map(|b| b.actions.len())
+    }
+
+    /// Why the loop must stop now, if it must.
+    fn limit_reached(&self) -> Option<Stop> {
+        if self.limits.expired() {
+            Some(Stop::Deadline)
+        } else if self.limits.max_nodes.is_some_and(|m| self.nodes >= m) {
+            Some(Stop::NodeBudget)
+        } else {
+            None
+        }
+    }
+
+    /// The loop (see the module doc).
+    pub fn search(&mut self) {
+        let bound = self.ctx.lower_bound().actions;
+        let moving = self.goals.len()
+            - self
+                .start
+                .iter()
+                .zip(&self.goals)
+                .filter(|(a, g)| a == g)
+                .count();
+        let mut exhaustive_tried = false;
+        let mut stale = 0u32;
+        let stop = loop {
+            if let Some(stop) = self.limit_reached() {
+                break stop;
+            }
+            if self.runs >= self.cfg.runs {
+                break Stop::Runs;
+            }
+            let limits = self.run_limits();
+            let result = self.one_run(&limits);
+            self.runs += 1;
+            stale += 1;
+            match result {
+                Ok(found) => {
+                    if self.offer(found) {
+                        stale = 0;
+                    }
+                }
+                Err(why) => self.failures.push(why),
+            }
+            let Some(best) = self.best_len() else {
+                continue;
+            };
+            if best <= bound {
+                break Stop::LowerBound;
+            }
+            if stale >= self.cfg.patience {
+                break Stop::Patience;
+            }
+            // Once a plan exists, look for one with fewer extra actions among the
+            // exhaustive search's candidates, on instances small enough for it:
+            // its cost grows steeply with the objects and the extra actions.
+            if !exhaustive_tried
+                && self.cfg.exhaustive_nodes > 0
+                && moving <= self.cfg.exhaustive_objects
+            {
+                exhaustive_tried = true;
+                if self.exhaustive(best, moving, self.cfg.exhaustive_nodes) {
+                    break Stop::OptimalAmongCandidates;
+                }
+            }
+        };
+        self.stop = Some(stop);
+        // On small instances the exhaustive search runs again, with more nodes.
+        if let Some(best) = self.best_len()
+            && matches!(stop, Stop::Patience | Stop::Runs)
+            && self.cfg.final_exhaustive_nodes > 0
+            && moving <= self.cfg.final_exhaustive_objects
+        {
+            self.stop = Some(
+                if self.exhaustive(best, moving, self.cfg.final_exhaustive_nodes) {
+                    Stop::OptimalAmongCandidates
+                } else {
+                    self.limit_reached().unwrap_or(stop)
+                },
+            );
+        }
+    }
+
+    /// The exhaustive search for a plan with fewer actions than `best` (and at
+    /// most [`Lazy::exhaustive_extra`] extra actions) among the candidate
+    /// positions of [`Lazy::buffers`], with at most `nodes` nodes; keeps the
+    /// plan it finds. Whether the best plan is then known to be optimal among
+    /// those candidates (the search ran to completion).
+    fn exhaustive(&mut self, best: usize, moving: usize, nodes: u64) -> bool {
+        let limits = self.limits.after(self.nodes).capped(nodes);
+        let Some(bg) = self.ctx.buffered(self.cfg.buffers, &limits) else {
+            return false;
+        };
+        let extra = (best - moving) as u32;
+        let cap = extra.saturating_sub(1).min(self.cfg.exhaustive_extra);
+        self.buffered = Some(bg.clone());
+        let mut prob = Problem::new(self.ctx, &bg);
+        let (result, used) = optimal::deepen(&mut prob, cap, &limits);
+        self.nodes += used;
+        self.ctx.progress.set_nodes(self.nodes);
+        self.optimal = match result {
+            // Iterative deepening: the first plan found has the fewest extra actions.
+            Deepening::Found { moves, .. } => {
+                match realize_moves(&bg.graph.space, prob.start(), &moves) {
+                    Ok(actions) if actions.len() < best => {
+                        self.offer(Found { actions });
+                        true
+                    }
+                    _ => false,
+                }
+            }
+            // No plan with at most `cap` extra actions: the best is optimal
+            // when that was one fewer than its own.
+            Deepening::NoneWithin => cap + 1 == extra,
+            Deepening::Stopped => false,
+        };
+        self.optimal
+    }
+
+    /// The solve's outcome.
+    pub fn outcome(self) -> Outcome {
+        let stop = self.stop.unwrap_or(Stop::Runs);
+        let mut out = match self.best {
+            Some(f) => Outcome {
+                status: Status::Solved,
+                actions: f.actions,
+                stats: Default::default(),
+            },
+            None if stop == Stop::Deadline => Outcome::unsolved(Status::Timeout),
+            None if stop == Stop::NodeBudget => {
+                Outcome::unsolved(Status::Exhausted).reason("node budget")
+            }
+            None => Outcome::unsolved(Status::Exhausted).reason(format!(
+                "no run reached the goals ({})",
+                self.failures
+                    .first()
+                    .map_or_else(String::new, |f| f.to_string())
+            )),
+        };
+        if let Some(bg) = &self.buffered {
+            out = out.on_graph(bg);
+        }
+        out.stats.first_plan_s = self.first_plan_s;
+        out.stats.final_plan_s = self.final_plan_s;
+        out.stat("runs", self.runs)
+            .stat("optimal_among_candidates", self.optimal)
+            .stat("stopped", stop.as_str())
+            .nodes(self.nodes)
+    }
+}

@@ -1,0 +1,124 @@
+//! `lazy`: non-monotone planning for cluttered tables, with buffer spots chosen
+//! from the free space only when a move needs them (in the spirit of TRLB's lazy
+//! buffer allocation, Gao et al. 2022, taken to the plane, where an object's
+//! way is blocked by every disc lying across it, not only by the one on its
+//! goal), and an anytime loop that spends further work on fewer actions.
+//!
+//! One run builds a plan step by step from the start arrangement:
+//!
+//! 1. **monotone finish**: when the overlaps of goals and current positions
+//!    leave it possible, DFS_DP (pruned, a few states per object) from the
+//!    current arrangement; when it solves, the plan ends there;
+//! 2. **the cheapest object goes home**: every object not at its goal has a
+//!    *way* ([`ways`]), the walk on the region graph that crosses the fewest
+//!    other objects (one at its goal weighs two: it must leave and come back).
+//!    The object whose way costs least, plus the ways its goal would then
+//!    cross, minus those its current position blocks, is moved to its goal;
+//!    when objects stand on its way, each is first *parked* ([`parking`])
+//!    clear of its exact path: at its own goal when that is clear, else at a
+//!    spot of the free space it can reach now. A spot becomes a position of
+//!    the region graph when it is chosen ([`RegionGraph::add_position`]);
+//! 3. **backtracking** ([`run`]): when no object of a step can be brought
+//!    home, the previous step takes its next option.
+//!
+//! Each plan is shortened ([`shorten`]): a move of an object that moves again
+//! later is dropped whenever the plan stays valid without it. The anytime loop
+//! ([`anytime`]) makes further runs (with a lookahead, with noise) and, on
+//! instances small enough for it, runs the exhaustive search of `optimal` over
+//! the same candidate positions for a plan with fewer actions. Every budget
+//! that steers it counts work (arrangements made, search states), never
+//! seconds, so that the same instance and seed give the same plan at any
+//! machine load; the deadline only ends the solve. Objects whose start is their
+//! goal are at their goals from the start, and are parked like any other when
+//! they stand in the way.
+//!
+//! [`RegionGraph::add_position`]: crate::regions::RegionGraph::add_position
+
+mod anytime;
+mod parking;
+mod run;
+mod shorten;
+mod ways;
+
+use super::buffers::BufferSettings;
+use super::optimal;
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
+use serde::Serialize;
+
+/// Settings of the `lazy` planner.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Lazy {
+    /// Most runs (the first greedy, the others with a lookahead or noise);
+    /// fewer when the lower bound, the patience or a limit comes first.
+    pub runs: u32,
+    /// States DFS_DP may visit in each monotone-finish attempt.
+    pub finish_nodes: u64,
+    /// Objects tried per clearing step, cheapest first.
+    pub clear_tries: usize,
+    /// Most actions a run may take, per object away from its goal.
+    pub actions_per_object: usize,
+    /// Nodes of the capped exhaustive attempt for a better plan, made once the
+    /// first plan exists (0: never).
+    pub exhaustive_nodes: u64,
+    /// Most objects away from their goals for which the capped exhaustive
+    /// attempt runs.
+    pub exhaustive_objects: usize,
+    /// Most extra actions (beyond one per object away from its goal) that the
+    /// exhaustive search looks for: its cost grows steeply with them.
+    pub exhaustive_extra: u32,
+    /// On instances with at most this many objects away from their goals, the
+    /// exhaustive search runs again once the runs stop, with
+    /// [`Lazy::final_exhaustive_nodes`] nodes: the plan is then optimal among
+    /// the candidate positions whenever that search ends within them.
+    pub final_exhaustive_objects: usize,
+    /// Nodes of that last exhaustive search.
+    pub final_exhaustive_nodes: u64,
+    /// Steps taken back in all when a run finds no option (a depth-first
+    /// search over the options of each step).
+    pub backtracks: u32,
+    /// Random noise added to the choices of runs after the first (in actions).
+    pub noise: f64,
+    /// Options each step of the runs after the first makes and judges by
+    /// their outcome (the first run takes the cheapest that works, for a fast
+    /// first plan).
+    pub lookahead: usize,
+    /// Runs in a row without a better plan after which the search stops.
+    pub patience: u32,
+    /// The candidate positions of the exhaustive search (those of `optimal`).
+    pub buffers: BufferSettings,
+}
+
+impl Default for Lazy {
+    fn default() -> Self {
+        Lazy {
+            runs: 256,
+            finish_nodes: 4_000,
+            clear_tries: 6,
+            actions_per_object: 6,
+            exhaustive_nodes: 200_000,
+            exhaustive_objects: 24,
+            exhaustive_extra: 6,
+            final_exhaustive_objects: 20,
+            final_exhaustive_nodes: 4_000_000,
+            backtracks: 64,
+            noise: 1.5,
+            lookahead: 3,
+            patience: 24,
+            buffers: BufferSettings::with_free_space(optimal::FREE_SPACE_SPOTS),
+        }
+    }
+}
+
+impl Planner for Lazy {
+    planner_settings!(name: "lazy", specs: Specs::NON_MONOTONE, buffers);
+
+    fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        match anytime::Anytime::new(self, ctx, limits) {
+            Some(mut search) => {
+                search.search();
+                search.outcome()
+            }
+            None => Outcome::unsolved(crate::plan::Status::Timeout),
+        }
+    }
+}

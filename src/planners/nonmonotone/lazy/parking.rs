@@ -1,0 +1,221 @@
+//! Parking: where an object standing on another's way goes.
+//!
+//! An object in the way is parked at its own goal when that is clear of the
+//! mover's exact path and reachable, and otherwise at a spot of the free space
+//! that it can reach now: a point inside one of the regions it can reach,
+//! scored by the remaining goals its disc would cover (that goal then waits),
+//! the other objects' ways that pass near it (it would stand in them), and how
+//! far it lies. A chosen spot becomes a position of the region graph
+//! ([`RegionGraph::add_position_touching`]), and the ways through the regions
+//! it covers are found again. When no spot clear of the path exists, an object
+//! may be parked on the path where the mover can still go around it.
+
+use super::run::Run;
+use crate::geometry::{Point, point_polyline_distance};
+use crate::instance::{PositionId, discs_collide};
+use crate::planners::held_by_others;
+use crate::regions::{RegionGraph, RegionId};
+use rustc_hash::FxHashMap;
+
+/// Score of a spot per remaining goal it overlaps (that goal waits while the
+/// spot is held): several times any other consideration.
+const GOAL_PENALTY: f64 = 10.0;
+/// Score of a spot per other object whose way passes near it.
+const WAY_PENALTY: f64 = 3.0;
+/// Score of a spot per radius of travel from where the object stands.
+const TRAVEL_PENALTY: f64 = 0.05;
+/// Spots tried when an object can only be parked on another's path.
+const RELAXED_TRIES: usize = 3;
+
+/// An interior point of each region, by region id and area (a region that a
+/// new spot cuts changes its area, and its point is found again).
+#[derive(Default)]
+pub(super) struct SpotCache(FxHashMap<(RegionId, u64), Option<Point>>);
+
+impl SpotCache {
+    /// A point strictly inside region `r` of `graph`, if it has area.
+    fn point(&mut self, graph: &RegionGraph, r: RegionId) -> Option<Point> {
+        let key = (r, graph.regions[r as usize].area.to_bits());
+        *self.0.entry(key).or_insert_with(|| graph.interior_point(r))
+    }
+}
+
+impl Run<'_> {
+    /// Adds a position at `spot` to the graph; the ways through the regions
+    /// its disc covers are found again.
+    fn add_spot(&mut self, spot: Point) -> PositionId {
+        let (p, covered) = self.w.graph.add_position_touching(spot);
+        self.ways.cover(covered);
+        p
+    }
+
+    /// Moves `b` out of the way of `path` (the path `o` will take): to its goal
+    /// when that is clear of the path, else to the best spot reachable now;
+    /// `false` (nothing changed) when neither works.
+    pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
+        let space = &self.w.graph.space;
+        let keep = space.blocking_reach();
+        let gb = self.goals[b];
+        if gb != self.at[b]
+            && point_polyline_distance(space.centres[gb], path) > keep
+            && self.can_move(b, gb)
+        {
+            self.apply(b, gb);
+            return true;
+        }
+        let Some(spot) = self.ranked_spots(b, o, path, keep, 1).pop() else {
+            return false;
+        };
+        let p = self.add_spot(spot);
+        if !self.can_move(b, p) {
+            return false;
+        }
+        self.apply(b, p);
+        true
+    }
+
+    /// Parks `b` at a reachable spot, possibly on `o`'s current path, such that
+    /// `o`'s way no longer crosses `b`; `false` (nothing changed) when no spot
+    /// among the best few does.
+    pub(super) fn park_off_way(&mut self, b: usize, o: usize) -> bool {
+        for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
+            let p = self.add_spot(spot);
+            if !self.can_move(b, p) {
+                continue;
+            }
+            let mark = self.moves.len();
+            self.apply(b, p);
+            let through = super::ways::find_way(&self.w.graph, &self.at, &self.goals, o)
+                .is_some_and(|w| w.blockers.contains(&b));
+            if !through {
+                return true;
+            }
+            self.undo_to(mark);
+        }
+        false
+    }
+
+    /// The `count` best free-space spots for `b`, reachable now and farther than
+    /// `keep` from `path`, best first (`o` is the object being cleared for).
+    pub(super) fn ranked_spots(
+        &mut self,
+        b: usize,
+        o: usize,
+        path: &[Point],
+        keep: f64,
+        count: usize,
+    ) -> Vec<Point> {
+        let others = held_by_others(&self.at, b);
+        let regions = self.w.graph.reachable_regions(self.at[b], &others);
+        let r = self.w.graph.space.radius;
+        let here = self.w.graph.space.centres[self.at[b]];
+        let occupied: Vec<Point> = others
+            .iter()
+            .map(|q| self.w.graph.space.centres[q])
+            .collect();
+        let pending = self.pending();
+        let remaining: Vec<Point> = pending
+            .iter()
+            .filter(|&&j| j != b && j != o)
+            .map(|&j| self.w.graph.space.centres[self.goals[j]])
+            .collect();
+        // Which other objects' ways pass through each region.
+        let mut through: FxHashMap<RegionId, Vec<u32>> = FxHashMap::default();
+        for &j in &pending {
+            if j == b || j == o {
+                continue;
+            }
+            if let Some(w) = self.ways.get(j) {
+                for &reg in &w.regions {
+                    through.entry(reg).or_default().push(j as u32);
+                }
+            }
+        }
+        let mut scored: Vec<(f64, Point)> = Vec::new();
+        for reg in regions {
+            let Some(x) = self.w.spots.point(&self.w.graph, reg) else {
+                continue;
+            };
+            if point_polyline_distance(x, path) <= keep
+                || occupied.iter().any(|&c| discs_collide(c, x, r))
+                || !self.w.graph.space.in_free_space(x)
+            {
+                continue;
+            }
+            let goals_hit = remaining
+                .iter()
+                .filter(|&&g| discs_collide(g, x, r))
+                .count();
+            // Ways through the spot's region or the regions around it (a disc
+            // reaches about two regions away in a cluttered decomposition).
+            let adj = &self.w.graph.adjacency;
+            let mut ring: Vec<RegionId> = vec![reg];
+            ring.extend(adj[reg as usize].iter().copied());
+            for &a in &adj[reg as usize] {
+                ring.extend(adj[a as usize].iter().copied());
+            }
+            let mut near: Vec<u32> = ring
+                .iter()
+                .filter_map(|q| through.get(q))
+                .flatten()
+                .copied()
+                .collect();
+            near.sort_unstable();
+            near.dedup();
+            let score = GOAL_PENALTY * goals_hit as f64
+                + WAY_PENALTY * near.len() as f64
+                + TRAVEL_PENALTY * here.dist(x) / r
+                + self.jitter();
+            scored.push((score, x));
+        }
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        scored.truncate(count);
+        scored.into_iter().map(|(_, x)| x).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::Lazy;
+    use super::super::run::{Run, Style, World};
+    use crate::instance::{Instance, discs_collide};
+    use crate::planners::Limits;
+    use crate::regions::{RegionGraph, RegionSettings};
+
+    #[test]
+    fn a_spot_that_covers_no_goal_comes_before_one_that_does() {
+        // Object 1 stands in the middle of a room, object 0 is the mover;
+        // spots in the lower left corner cover object 2's goal.
+        let inst = Instance::from_json(
+            &serde_json::json!({
+                "radius": 1.0, "workspace": {"width": 12.0, "height": 5.0},
+                "starts": [[1.5, 2.5], [6.0, 2.5], [10.5, 1.2]],
+                "goals": [[10.5, 3.8], [3.5, 3.8], [1.2, 1.2]]})
+            .to_string(),
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let mut w = World::new(&g);
+        let cfg = Lazy::default();
+        let limits = Limits::default();
+        let goals = (0..3).map(|i| inst.goal_id(i)).collect();
+        let style = Style {
+            noise: 0.0,
+            lookahead: 1,
+            seed: 0,
+        };
+        let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, style, &limits);
+        run.refresh_ways();
+        let spots = run.ranked_spots(1, 0, &[], 0.0, 50);
+        assert!(!spots.is_empty());
+        let covers_goal = |x| discs_collide(x, inst.goals[2], 1.0);
+        // Some spots cover object 2's goal, some do not, and every one that
+        // does not comes first.
+        let first_bad = spots.iter().position(|&x| covers_goal(x));
+        assert!(first_bad.is_some_and(|k| k > 0), "{spots:?}");
+        assert!(
+            spots[first_bad.unwrap()..].iter().all(|&x| covers_goal(x)),
+            "{spots:?}"
+        );
+    }
+}

@@ -1,0 +1,255 @@
+//! Ways: the walk by which an object would go home now, and what bringing it
+//! home costs.
+//!
+//! An object's *way* is the walk on the region graph from where it stands to
+//! its goal whose interference set weighs least, each position weighed by what
+//! clearing it costs: an object not at its goal must move anyway (one action),
+//! one at its goal must leave and come back (two), and a free goal of another
+//! object a little, so that ways keep off the places objects will stand on.
+//! Ways are kept between steps and found again only when a position on them
+//! changes or a new spot covers one of their regions.
+
+use crate::bitset::PosSet;
+use crate::instance::{PositionId, goal_object};
+use crate::regions::{RegionGraph, RegionId};
+use rustc_hash::{FxHashMap, FxHashSet};
+
+/// Weight of one action in a way's position weights: a finer unit than the
+/// action, so that a free goal can cost less than any object.
+const WEIGHT_PER_ACTION: u64 = 4;
+/// An object not at its goal on the way: it must move anyway (one action).
+const PENDING_WEIGHT: u64 = WEIGHT_PER_ACTION;
+/// An object at its goal on the way: it must leave and come back (two actions).
+const AT_GOAL_WEIGHT: u64 = 2 * WEIGHT_PER_ACTION;
+/// A free goal of another object on the way: a quarter of an action, so that
+/// ways keep off the places objects will stand on when they can.
+const FREE_GOAL_WEIGHT: u64 = 1;
+/// Cost of a step, in actions, per other object whose way crosses the mover's
+/// goal (the mover will stand in that way) ...
+const CONFLICT_COST: f64 = 1.5;
+/// ... and gain per other way crossing where the mover stands now (it frees it).
+const FREEING_GAIN: f64 = 0.5;
+
+/// An object's preferred way to its goal from where it stands, and the
+/// objects on it.
+#[derive(Clone, Debug)]
+pub(super) struct Way {
+    /// The walk's regions.
+    pub regions: Vec<RegionId>,
+    /// The walk's interference set.
+    pub interference: PosSet,
+    /// The other objects standing on positions of the walk.
+    pub blockers: Vec<usize>,
+    /// Actions the blockers cost: one per blocker not at its goal, two per
+    /// blocker at its goal.
+    pub cost: f64,
+}
+
+/// Object `o`'s way to its goal in arrangement `at`: the walk that crosses the
+/// fewest objects, weighted by what moving each costs, and those objects;
+/// `None` when no walk exists even through the other objects.
+pub(super) fn find_way(
+    graph: &RegionGraph,
+    at: &[PositionId],
+    goals: &[PositionId],
+    o: usize,
+) -> Option<Way> {
+    let n = at.len();
+    let mut holder: FxHashMap<PositionId, usize> = FxHashMap::default();
+    for (j, &p) in at.iter().enumerate() {
+        holder.insert(p, j);
+    }
+    let free_goal_of_other =
+        |q: PositionId| goal_object(n, q).is_some_and(|j| j != o && at[j] != q);
+    let weight = |q: PositionId| -> u64 {
+        match holder.get(&q) {
+            Some(&j) if j == o => 0,
+            Some(&j) if at[j] == goals[j] => AT_GOAL_WEIGHT,
+            Some(_) => PENDING_WEIGHT,
+            None if free_goal_of_other(q) => FREE_GOAL_WEIGHT,
+            None => 0,
+        }
+    };
+    let w = graph.min_weight_walk(at[o], goals[o], &PosSet::new(), &weight)?;
+    let blockers: Vec<usize> = w
+        .interference
+        .iter()
+        .filter_map(|q| holder.get(&q).copied())
+        .filter(|&j| j != o)
+        .collect();
+    let cost = blockers
+        .iter()
+        .map(|&j| weight(at[j]) as f64 / WEIGHT_PER_ACTION as f64)
+        .sum();
+    Some(Way {
+        regions: w.regions,
+        interference: w.interference,
+        blockers,
+        cost,
+    })
+}
+
+/// Every object's way, kept until a change may have made it wrong.
+#[derive(Clone, Debug)]
+pub(super) struct Ways {
+    ways: Vec<Option<Way>>,
+    /// Positions whose occupancy changed since the ways were brought up to date.
+    dirty: PosSet,
+    /// Regions a new spot covers since the ways were brought up to date.
+    covered: Vec<RegionId>,
+}
+
+impl Ways {
+    /// No way known yet for any of `n` objects.
+    pub fn new(n: usize) -> Self {
+        Ways {
+            ways: vec![None; n],
+            dirty: PosSet::new(),
+            covered: Vec::new(),
+        }
+    }
+
+    /// Object `o`'s way as last brought up to date (see [`Ways::refresh`]).
+    pub fn get(&self, o: usize) -> Option<&Way> {
+        self.ways[o].as_ref()
+    }
+
+    /// Notes that `o` moved from `from` to `to`.
+    pub fn moved(&mut self, o: usize, from: PositionId, to: PositionId) {
+        self.dirty.insert(from);
+        self.dirty.insert(to);
+        self.ways[o] = None;
+    }
+
+    /// Notes that `o`'s way must be found again (it moved, possibly back).
+    pub fn forget(&mut self, o: usize) {
+        self.ways[o] = None;
+    }
+
+    /// Notes that position `p` changed hands.
+    pub fn touch(&mut self, p: PositionId) {
+        self.dirty.insert(p);
+    }
+
+    /// Notes that a new position covers these regions.
+    pub fn cover(&mut self, regions: impl IntoIterator<Item = RegionId>) {
+        self.covered.extend(regions);
+    }
+
+    /// Finds again the ways of `pending` objects that a change since the last
+    /// call may have made wrong: those crossing a position that was left or
+    /// taken, or a region a new spot covers, and those of objects that moved.
+    pub fn refresh(
+        &mut self,
+        graph: &RegionGraph,
+        at: &[PositionId],
+        goals: &[PositionId],
+        pending: &[usize],
+    ) {
+        let covered: FxHashSet<RegionId> = self.covered.drain(..).collect();
+        for way in &mut self.ways {
+            let stale = way.as_ref().is_some_and(|w| {
+                w.interference.intersects(&self.dirty)
+                    || w.regions.iter().any(|r| covered.contains(r))
+            });
+            if stale {
+                *way = None;
+            }
+        }
+        self.dirty = PosSet::new();
+        for &o in pending {
+            if self.ways[o].is_none() {
+                self.ways[o] = find_way(graph, at, goals, o);
+            }
+        }
+    }
+
+    /// What bringing `o` home next costs, in actions: clearing its way, plus
+    /// the other ways its goal would then cross, minus the other ways leaving
+    /// its current position frees. `None` when `o` has no way.
+    pub fn step_cost(
+        &self,
+        o: usize,
+        at: &[PositionId],
+        goals: &[PositionId],
+        pending: &[usize],
+    ) -> Option<f64> {
+        let way = self.get(o)?;
+        let (goal, here) = (goals[o], at[o]);
+        let (mut conflicts, mut frees) = (0, 0);
+        for &j in pending {
+            if let (true, Some(wj)) = (j != o, self.get(j)) {
+                conflicts += usize::from(wj.interference.contains(goal));
+                frees += usize::from(wj.interference.contains(here));
+            }
+        }
+        Some(way.cost + CONFLICT_COST * conflicts as f64 - FREEING_GAIN * frees as f64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::instance::Instance;
+    use crate::regions::RegionSettings;
+
+    fn graph(json: serde_json::Value) -> RegionGraph {
+        let inst = Instance::from_json(&json.to_string()).unwrap();
+        RegionGraph::build(&inst, RegionSettings::default())
+    }
+
+    /// A corridor one disc wide, object 0 at its left end bound for its right
+    /// end, with `middle` standing in between: every way crosses it.
+    fn corridor(middle_at_goal: bool) -> (RegionGraph, Vec<PositionId>, Vec<PositionId>) {
+        let goal1 = if middle_at_goal {
+            [6.0, 1.1]
+        } else {
+            [3.5, 1.1]
+        };
+        let g = graph(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 2.2},
+            "starts": [[1.1, 1.1], [6.0, 1.1]], "goals": [[10.9, 1.1], goal1]}));
+        let at = if middle_at_goal {
+            vec![0, 3]
+        } else {
+            vec![0, 1]
+        };
+        (g, at, vec![2, 3])
+    }
+
+    #[test]
+    fn a_blocker_costs_one_action_away_from_its_goal_and_two_at_it() {
+        for (at_goal, cost) in [(false, 1.0), (true, 2.0)] {
+            let (g, at, goals) = corridor(at_goal);
+            let way = find_way(&g, &at, &goals, 0).unwrap();
+            assert_eq!(way.blockers, vec![1]);
+            assert_eq!(way.cost, cost, "middle at its goal: {at_goal}");
+        }
+    }
+
+    #[test]
+    fn an_open_room_gives_a_way_that_costs_nothing() {
+        let g = graph(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+            "starts": [[2.0, 2.0], [6.0, 6.0]], "goals": [[10.0, 10.0], [6.0, 6.0]]}));
+        let at = vec![0, 3];
+        let way = find_way(&g, &at, &[2, 3], 0).unwrap();
+        assert!(way.blockers.is_empty() && way.cost == 0.0, "{way:?}");
+    }
+
+    #[test]
+    fn a_way_is_found_again_only_when_a_position_on_it_changes() {
+        let (g, at, goals) = corridor(false);
+        let mut ways = Ways::new(2);
+        ways.refresh(&g, &at, &goals, &[0, 1]);
+        assert!(ways.get(0).is_some());
+        // A position no way crosses: both ways stay.
+        ways.touch(g.space.num_positions());
+        ways.refresh(&g, &at, &goals, &[]);
+        assert!(ways.get(0).is_some() && ways.get(1).is_some());
+        // Object 1's start lies on object 0's way.
+        ways.touch(1);
+        ways.refresh(&g, &at, &goals, &[]);
+        assert!(ways.get(0).is_none());
+    }
+}

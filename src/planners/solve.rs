@@ -1,0 +1,65 @@
+//! [`solve`]: one planner run on a context, its plan checked and its stats
+//! completed; [`monotone_decision`] for the generator's classification.
+
+use super::{Context, Limits, Outcome, Planner, config_of, monotone};
+use crate::instance::Instance;
+use crate::plan::{Plan, Stats, Status, check};
+use std::time::Instant;
+
+/// Runs `planner` and returns a plan that is `solved` only if it passes [`check`].
+///
+/// A solved outcome whose actions fail the checker (which would be a defect of
+/// this crate) is reported as `exhausted` with the checker's message as reason.
+pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
+    let t0 = Instant::now();
+    let mut out = match ctx.infeasibility() {
+        Some(reason) => Outcome::unsolved(Status::Infeasible).reason(reason),
+        None => planner.solve(ctx, limits),
+    };
+    if out.status == Status::Solved {
+        let draft = Plan {
+            status: Status::Solved,
+            planner: planner.name().into(),
+            actions: std::mem::take(&mut out.actions),
+            stats: Stats::default(),
+        };
+        match check(ctx.instance, &draft) {
+            Ok(()) => out.actions = draft.actions,
+            Err(e) => {
+                out.status = Status::Exhausted;
+                out.stats.reason = Some(format!("the checker rejected the plan: {e}"));
+            }
+        }
+    } else {
+        out.actions.clear();
+    }
+    let mut stats = out.stats;
+    stats.time_s = Some(t0.elapsed().as_secs_f64());
+    if stats.regions.is_none() {
+        stats.regions = ctx.built_graph().map(|g| g.len());
+    }
+    stats.config = Some(config_of(&ctx.run_config(planner)));
+    stats.lower_bound = Some(ctx.lower_bound().actions);
+    let mut plan = Plan {
+        status: out.status,
+        planner: planner.name().into(),
+        actions: out.actions,
+        stats,
+    };
+    if plan.status == Status::Solved {
+        plan.stats.actions = Some(plan.actions.len());
+        plan.stats.buffers = Some(plan.buffers_used());
+    }
+    plan
+}
+
+/// Whether `inst` has a monotone plan, decided by DFS_DP within `limits`
+/// (`None` when undecided: limit reached or no exact path realised).
+pub fn monotone_decision(inst: &Instance, limits: &Limits) -> Option<bool> {
+    let ctx = Context::new(inst, 0);
+    match solve(&monotone::dfs_dp::DfsDp::default(), &ctx, limits).status {
+        Status::Solved => Some(true),
+        Status::NotMonotone => Some(false),
+        _ => None,
+    }
+}
