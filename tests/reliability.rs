@@ -320,6 +320,7 @@ fn benchmark_rows_do_not_depend_on_the_thread_count() {
     };
     let key = |threads| {
         run(&tasks, budget, threads, false)
+            .unwrap()
             .into_iter()
             .map(|r| (r.instance, r.planner, r.status, r.actions, r.buffers))
             .collect::<Vec<_>>()

@@ -15,7 +15,7 @@ use pyo3::types::{PyDict, PyList};
 use rearrange::generate::{GenerateSpec, KIND_DECISION_SECONDS, KIND_TRIES, Kind, generate_kind};
 use rearrange::geometry::Point;
 use rearrange::plan::{Plan as CorePlan, check as core_check};
-use rearrange::planners::{self, Context, Limits};
+use rearrange::planners::{self, Context, Limits, options};
 use rearrange::regions::{RegionGraph, RegionSettings};
 use rearrange::render::{RenderOptions, render};
 use std::sync::Arc;
@@ -350,20 +350,15 @@ fn solve(
     max_nodes: Option<u64>,
 ) -> PyResult<Plan> {
     let name = planner.unwrap_or(planners::default_name()).to_string();
-    if planners::by_name(&name).is_none() {
-        return Err(PyValueError::new_err(format!(
-            "unknown planner {name:?}; known: {}",
-            planners::names().join(", ")
-        )));
-    }
-    if let Some(t) = time_limit.filter(|t| !(t.is_finite() && *t >= 0.0)) {
-        return Err(PyValueError::new_err(format!(
-            "time_limit must be a finite, non-negative number of seconds, got {t}"
-        )));
-    }
-    if max_nodes == Some(0) {
-        return Err(PyValueError::new_err("max_nodes must be at least 1"));
-    }
+    options::planner(&name).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let time_limit = time_limit
+        .map(options::time_limit)
+        .transpose()
+        .map_err(|e| PyValueError::new_err(format!("time_limit {e}")))?;
+    let max_nodes = max_nodes
+        .map(|n| options::node_budget(n.into()))
+        .transpose()
+        .map_err(|e| PyValueError::new_err(format!("max_nodes {e}")))?;
     let inst = instance.inner.clone();
     let stop = Arc::new(AtomicBool::new(false));
     // The worker puts the plan here and wakes the waiting thread.
@@ -372,7 +367,7 @@ fn solve(
         let (inst, stop, slot) = (inst.clone(), stop.clone(), slot.clone());
         std::thread::spawn(move || {
             let _guard = planners::stop_when(stop);
-            let p = planners::by_name(&name).expect("checked above");
+            let p = options::planner(&name).expect("checked above");
             let mut limits = Limits::with_time(time_limit);
             limits.max_nodes = max_nodes;
             let ctx = Context::new(&inst, seed);
@@ -442,13 +437,11 @@ fn planners_info(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
         .iter()
         .map(|p| {
             let d = PyDict::new(py);
-            let s = p.specs();
             d.set_item("name", p.name())?;
             d.set_item("default", p.name() == planners::default_name())?;
-            d.set_item("monotone", s.monotone)?;
-            d.set_item("complete", s.complete)?;
-            d.set_item("uses_buffers", s.uses_buffers)?;
-            d.set_item("optimal", s.optimal)?;
+            for (flag, value) in p.specs().flags() {
+                d.set_item(flag, value)?;
+            }
             Ok(d)
         })
         .collect()

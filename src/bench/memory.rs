@@ -2,8 +2,9 @@
 //! per thread, the bytes allocated and the peak since the last reset. Each run
 //! executes on one thread, so the thread's peak is the run's.
 //!
-//! The `rearrange` binary installs it with `#[global_allocator]`; elsewhere the
-//! counters stay at zero and [`peak_bytes`] reports `None`.
+//! The `rearrange` binary installs it with `#[global_allocator]` (as
+//! `bench::CountingAllocator`); elsewhere the counters stay at zero and the
+//! rows' peak memory is left empty.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -6,7 +6,9 @@
 //! [`experiments`] holds one file per figure of the paper's Sec. VII.
 
 pub mod experiments;
-pub mod memory;
+mod memory;
+
+pub use memory::Counting as CountingAllocator;
 pub mod plot;
 
 use crate::generate::GenerateError;
@@ -71,6 +73,14 @@ pub enum BenchError {
     /// A setting is out of range.
     #[error("{0}")]
     BadOption(String),
+    /// The worker threads could not be started.
+    #[error("cannot start {threads} worker threads: {reason}")]
+    Threads {
+        /// The threads asked for (0: all cores).
+        threads: usize,
+        /// Why they did not start.
+        reason: String,
+    },
 }
 
 impl BenchError {
@@ -226,14 +236,25 @@ impl Budget {
 /// Solves every task on `threads` threads (0: all cores), each within `budget`
 /// from its own start, with a progress bar on stderr when `progress` is set.
 ///
+/// # Errors
+/// [`BenchError::Threads`] when the threads cannot start.
+///
 /// # Panics
 /// When a task names an unknown planner, or a solved plan fails the checker
 /// (which [`planners::solve`] already prevents).
-pub fn run(tasks: &[Task], budget: Budget, threads: usize, progress: bool) -> Vec<Row> {
+pub fn run(
+    tasks: &[Task],
+    budget: Budget,
+    threads: usize,
+    progress: bool,
+) -> Result<Vec<Row>, BenchError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .expect("thread pool");
+        .map_err(|e| BenchError::Threads {
+            threads,
+            reason: e.to_string(),
+        })?;
     let bar = if progress {
         let b = ProgressBar::new(tasks.len() as u64);
         b.set_style(
@@ -257,7 +278,7 @@ pub fn run(tasks: &[Task], budget: Budget, threads: usize, progress: bool) -> Ve
             .collect()
     });
     bar.finish_and_clear();
-    rows
+    Ok(rows)
 }
 
 /// Runs one task.

@@ -23,6 +23,7 @@ mod limits;
 pub mod monotone;
 mod moves;
 pub mod nonmonotone;
+pub mod options;
 mod progress;
 mod solve;
 
@@ -65,6 +66,17 @@ impl Specs {
         complete: false,
         ..Specs::COMPLETE_MONOTONE
     };
+
+    /// Each promise by name, in declaration order: `monotone`, `complete`,
+    /// `uses_buffers`, `optimal`.
+    pub fn flags(&self) -> [(&'static str, bool); 4] {
+        [
+            ("monotone", self.monotone),
+            ("complete", self.complete),
+            ("uses_buffers", self.uses_buffers),
+            ("optimal", self.optimal),
+        ]
+    }
 
     /// The exhaustive search: the fewest actions among plans over its
     /// candidate buffers, when it finishes.

@@ -315,8 +315,8 @@ impl RegionGraph {
 
     /// A walk from `from` to `to` avoiding `forbidden` that approximately minimises
     /// the number of positions outside `ignore` it interferes with (a minimum
-    /// constraint removal path, as fmRS needs): Dijkstra where entering a region
-    /// costs the positions it adds to the ones of the region it is entered from.
+    /// constraint removal path, as fmRS needs): [`RegionGraph::min_weight_walk`]
+    /// with weight one for each such position.
     pub fn min_constraint_walk(
         &self,
         from: PositionId,
@@ -324,58 +324,8 @@ impl RegionGraph {
         forbidden: &PosSet,
         ignore: &PosSet,
     ) -> Option<Walk> {
-        let s = self.position_region[from]?;
-        let t = self.position_region[to]?;
-        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(forbidden);
-        if !allowed(s) || !allowed(t) {
-            return None;
-        }
-        let set = |r: RegionId| self.regions[r as usize].interference.difference(ignore);
-        // Costs scaled so that one constraint outweighs any number of region steps.
-        const STEP: u64 = 1;
-        const CONSTRAINT: u64 = 1 << 20;
-        let mut dist: FxHashMap<RegionId, u64> = Default::default();
-        let mut parent: FxHashMap<RegionId, RegionId> = Default::default();
-        let mut heap = BinaryHeap::new();
-        let d0 = CONSTRAINT * set(s).len() as u64;
-        dist.insert(s, d0);
-        heap.push(std::cmp::Reverse((d0, s)));
-        while let Some(std::cmp::Reverse((d, r))) = heap.pop() {
-            if r == t {
-                break;
-            }
-            if dist.get(&r).is_some_and(|&best| d > best) {
-                continue;
-            }
-            for &nb in &self.adjacency[r as usize] {
-                if !allowed(nb) {
-                    continue;
-                }
-                let added = set(nb).difference(&set(r)).len() as u64;
-                let nd = d + STEP + CONSTRAINT * added;
-                if dist.get(&nb).is_none_or(|&old| nd < old) {
-                    dist.insert(nb, nd);
-                    parent.insert(nb, r);
-                    heap.push(std::cmp::Reverse((nd, nb)));
-                }
-            }
-        }
-        if !dist.contains_key(&t) {
-            return None;
-        }
-        let mut regions = vec![t];
-        while let Some(&p) = parent.get(regions.last().unwrap()) {
-            regions.push(p);
-        }
-        regions.reverse();
-        let mut interference = PosSet::new();
-        for &r in &regions {
-            interference.union_with(&self.regions[r as usize].interference);
-        }
-        Some(Walk {
-            regions,
-            interference,
-        })
+        let weight = |q: PositionId| u64::from(!ignore.contains(q));
+        self.min_weight_walk(from, to, forbidden, &weight)
     }
 
     /// A walk from `from` to `to` avoiding `forbidden` that approximately
@@ -395,9 +345,10 @@ impl RegionGraph {
         forbidden: &PosSet,
         weight: &dyn Fn(PositionId) -> u64,
     ) -> Option<Walk> {
-        // One region step weighs far less than any position.
+        // One region step weighs far less than any position: no walk has this
+        // many regions.
         const STEP: u64 = 1;
-        const UNIT: u64 = 1 << 16;
+        const UNIT: u64 = 1 << 24;
         let set_weight = |set: &PosSet| set.iter().map(weight).sum::<u64>() * UNIT;
         self.cheapest_walk(from, to, forbidden, |r, nb| {
             let entered = &self.regions[nb as usize].interference;

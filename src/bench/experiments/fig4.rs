@@ -98,7 +98,7 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
             Some((k, s)) => shard(tasks, k, s),
             None => tasks,
         };
-        for mut r in run(&tasks, opts.budget(limit), opts.threads, opts.progress) {
+        for mut r in run(&tasks, opts.budget(limit), opts.threads, opts.progress)? {
             r.class = match r.status {
                 Status::Solved => Class::Monotone,
                 Status::NotMonotone => Class::NonMonotone,

@@ -102,7 +102,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
                 .collect::<Result<_, BenchError>>()?;
             k += batch.len();
             let budget = opts.budget(classify_limit(opts.quick));
-            let rows = run(&batch, budget, opts.threads, opts.progress);
+            let rows = run(&batch, budget, opts.threads, opts.progress)?;
             for (t, mut row) in batch.into_iter().zip(rows) {
                 let class = buffer_class(&t.instance, &row);
                 row.class = class;

@@ -192,7 +192,7 @@ fn finish(
         Some((k, n)) => shard(tasks, k, n),
         None => tasks,
     };
-    let rows = run(&tasks, opts.budget(limit), opts.threads, opts.progress);
+    let rows = run(&tasks, opts.budget(limit), opts.threads, opts.progress)?;
     let name = format!("{name}{}", shard_suffix(opts));
     write_outputs(&name, opts, rows, proofs_count, draw)
 }

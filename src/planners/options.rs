@@ -1,0 +1,104 @@
+//! What a user gives a solve by name and number (planner, time limit, node
+//! budget, threads), checked once here for every front end: the command line
+//! and the Python package show the same messages.
+
+use super::{Planner, by_name, names};
+
+/// Most worker threads a benchmark may ask for: far more than any machine
+/// this runs on has cores, few enough that the threads can always start.
+pub const MAX_THREADS: usize = 1024;
+
+/// A setting that cannot be used, with what was given.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum OptionError {
+    /// No planner has this name.
+    #[error("unknown planner {name:?}; known: {known}")]
+    UnknownPlanner {
+        /// The name given.
+        name: String,
+        /// The registered names, comma-separated.
+        known: String,
+    },
+    /// A time limit that is negative or not a number.
+    #[error("must be a finite, non-negative number of seconds, got {0}")]
+    TimeLimit(f64),
+    /// A node budget below one.
+    #[error("must be a whole number of at least 1, got {0}")]
+    NodeBudget(i128),
+    /// A thread count that cannot start.
+    #[error("must be a whole number from 0 (all cores) to {MAX_THREADS}, got {0}")]
+    Threads(i128),
+}
+
+/// The planner registered under `name`.
+///
+/// # Errors
+/// [`OptionError::UnknownPlanner`], listing the known names.
+pub fn planner(name: &str) -> Result<Box<dyn Planner>, OptionError> {
+    by_name(name).ok_or_else(|| OptionError::UnknownPlanner {
+        name: name.to_string(),
+        known: names().join(", "),
+    })
+}
+
+/// A time limit in seconds: finite and not negative. (A limit too large for
+/// the clock is accepted and means no deadline, see
+/// [`Limits::with_time`](super::Limits::with_time).)
+///
+/// # Errors
+/// [`OptionError::TimeLimit`].
+pub fn time_limit(seconds: f64) -> Result<f64, OptionError> {
+    if seconds.is_finite() && seconds >= 0.0 {
+        Ok(seconds)
+    } else {
+        Err(OptionError::TimeLimit(seconds))
+    }
+}
+
+/// A node budget: at least one node.
+///
+/// # Errors
+/// [`OptionError::NodeBudget`].
+pub fn node_budget(nodes: i128) -> Result<u64, OptionError> {
+    u64::try_from(nodes)
+        .ok()
+        .filter(|&n| n >= 1)
+        .ok_or(OptionError::NodeBudget(nodes))
+}
+
+/// A number of worker threads: 0 (all cores) to [`MAX_THREADS`].
+///
+/// # Errors
+/// [`OptionError::Threads`].
+pub fn threads(threads: i128) -> Result<usize, OptionError> {
+    usize::try_from(threads)
+        .ok()
+        .filter(|&t| t <= MAX_THREADS)
+        .ok_or(OptionError::Threads(threads))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn settings_out_of_range_are_named_with_what_was_given() {
+        assert!(planner("lazy").is_ok());
+        let e = planner("lazzy").err().unwrap().to_string();
+        assert!(
+            e.starts_with("unknown planner \"lazzy\"; known: lazy, "),
+            "{e}"
+        );
+        assert_eq!(time_limit(1e20), Ok(1e20));
+        assert!(time_limit(f64::NAN).is_err() && time_limit(-1.0).is_err());
+        assert_eq!(node_budget(1), Ok(1));
+        assert_eq!(node_budget(0), Err(OptionError::NodeBudget(0)));
+        assert_eq!(threads(0), Ok(0));
+        assert_eq!(threads(100_000_000), Err(OptionError::Threads(100_000_000)));
+        assert_eq!(
+            threads(-1).unwrap_err().to_string(),
+            "must be a whole number from 0 (all cores) to 1024, got -1"
+        );
+    }
+}
