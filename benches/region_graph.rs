@@ -5,8 +5,9 @@
 
 use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
 use rearrange::generate::{GenerateSpec, generate};
+use rearrange::geometry::Point;
 use rearrange::instance::Instance;
-use rearrange::regions::{RegionGraph, RegionSettings, Space};
+use rearrange::regions::{RegionGraph, RegionSettings};
 use std::hint::black_box;
 
 fn instance(n: usize, density: f64) -> Instance {
@@ -29,12 +30,36 @@ fn build(c: &mut Criterion) {
         });
         group.bench_with_input(BenchmarkId::new("alg1_splits", n), &inst, |b, inst| {
             b.iter(|| {
-                let space = Space::new(inst, RegionSettings::default());
-                black_box(RegionGraph::build_by_splits(&space))
+                black_box(RegionGraph::build_by_splits(
+                    inst,
+                    RegionSettings::default(),
+                ))
             })
         });
     }
     group.finish();
+}
+
+/// Where a planner would park: the point of a fine grid inside the square
+/// workspace (a disc's radius from its walls) farthest from every start and goal.
+fn most_open_spot(inst: &Instance) -> Point {
+    let (side, r) = (inst.workspace.ring()[2].x, inst.radius);
+    let steps = 200;
+    let clearance = |p: Point| {
+        inst.starts
+            .iter()
+            .chain(&inst.goals)
+            .map(|q| (p.x - q.x).hypot(p.y - q.y))
+            .fold(f64::INFINITY, f64::min)
+    };
+    (0..=steps)
+        .flat_map(|i| (0..=steps).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let t = |k: usize| r + (side - 2.0 * r) * k as f64 / steps as f64;
+            Point::new(t(i), t(j))
+        })
+        .max_by(|a, b| clearance(*a).total_cmp(&clearance(*b)))
+        .expect("a grid point")
 }
 
 fn add_position(c: &mut Criterion) {
@@ -42,22 +67,7 @@ fn add_position(c: &mut Criterion) {
     group.sample_size(30);
     let inst = instance(50, 0.3);
     let graph = RegionGraph::build(&inst, RegionSettings::default());
-    // A spot in the middle of the largest region, where a planner would park.
-    let largest = (0..graph.len())
-        .max_by(|&a, &b| graph.regions[a].area.total_cmp(&graph.regions[b].area))
-        .unwrap();
-    let r = &graph.regions[largest];
-    let mid = graph
-        .space
-        .grid
-        .to_point(r.lo)
-        .plus(graph.space.grid.to_point(r.hi))
-        .scale(0.5);
-    let spot = if graph.space.in_free_space(mid) {
-        mid
-    } else {
-        graph.space.grid.to_point(r.shape[0][0])
-    };
+    let spot = most_open_spot(&inst);
     group.bench_function("incremental", |b| {
         b.iter_batched(
             || graph.clone(),
@@ -65,13 +75,12 @@ fn add_position(c: &mut Criterion) {
             BatchSize::LargeInput,
         )
     });
-    let mut centres = inst.positions();
-    centres.push(spot);
+    let with_spot = Instance {
+        buffers: vec![spot],
+        ..inst.clone()
+    };
     group.bench_function("rebuild", |b| {
-        b.iter(|| {
-            let space = Space::with_positions(&inst, &centres, RegionSettings::default());
-            black_box(RegionGraph::build_interruptible(&space, &()))
-        })
+        b.iter(|| black_box(RegionGraph::build(&with_spot, RegionSettings::default())))
     });
     group.finish();
 }

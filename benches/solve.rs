@@ -16,10 +16,7 @@ fn solve(c: &mut Criterion) {
         seed: 1,
         workspace_width: None,
     };
-    let decide = |i: &rearrange::instance::Instance| {
-        planners::monotone_decision(i, &Limits::with_time(Some(60.0)))
-    };
-    let (inst, _) = generate_kind(&spec, Kind::Monotone, 1000, decide).expect("monotone");
+    let (inst, _) = generate_kind(&spec, Kind::Monotone).expect("monotone");
     let planner = planners::by_name("dfs-dp").expect("dfs-dp");
     let mut group = c.benchmark_group("solve_n30_d0.1_monotone");
     group.sample_size(30);

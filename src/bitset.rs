@@ -133,49 +133,12 @@ impl BitSet {
         }
     }
 
-    /// Union.
-    #[inline]
-    pub fn union(&self, other: &Self) -> Self {
-        let mut s = self.clone();
-        s.union_with(other);
-        s
-    }
-
-    /// Intersection.
-    #[inline]
-    pub fn intersection(&self, other: &Self) -> Self {
-        let mut s: SmallVec<[u64; INLINE_WORDS]> = self
-            .0
-            .iter()
-            .zip(other.0.iter())
-            .map(|(a, b)| a & b)
-            .collect();
-        while s.last() == Some(&0) {
-            s.pop();
-        }
-        BitSet(s)
-    }
-
     /// Elements of `self` not in `other`.
     #[inline]
     pub fn difference(&self, other: &Self) -> Self {
         let mut s = self.clone();
         for (a, b) in s.0.iter_mut().zip(other.0.iter()) {
             *a &= !b;
-        }
-        s.trim();
-        s
-    }
-
-    /// Elements in exactly one of the two sets.
-    #[inline]
-    pub fn symmetric_difference(&self, other: &Self) -> Self {
-        let mut s = self.clone();
-        if other.0.len() > s.0.len() {
-            s.0.resize(other.0.len(), 0);
-        }
-        for (a, b) in s.0.iter_mut().zip(other.0.iter()) {
-            *a ^= b;
         }
         s.trim();
         s
@@ -208,15 +171,6 @@ impl BitSet {
     pub fn words(&self) -> &[u64] {
         &self.0
     }
-
-    /// The smallest element, if any.
-    pub fn first(&self) -> Option<usize> {
-        self.0
-            .iter()
-            .enumerate()
-            .find(|(_, w)| **w != 0)
-            .map(|(i, w)| i * 64 + w.trailing_zeros() as usize)
-    }
 }
 
 impl FromIterator<usize> for BitSet {
@@ -245,22 +199,15 @@ mod tests {
         let b: PosSet = [5, 6, 300].into_iter().collect();
         assert_eq!(a.len(), 5);
         assert!(a.intersects(&b));
-        assert_eq!(a.intersection(&b).iter().collect::<Vec<_>>(), vec![5, 300]);
         assert_eq!(
             a.difference(&b).iter().collect::<Vec<_>>(),
             vec![1, 64, 511]
         );
-        assert_eq!(
-            a.symmetric_difference(&b).iter().collect::<Vec<_>>(),
-            vec![1, 6, 64, 511]
-        );
         assert!(b.without(6).is_subset(&a));
         assert!(!b.is_subset(&a));
-        assert_eq!(a.first(), Some(1));
         assert_eq!(a.last(), Some(511));
         assert_eq!(b.last(), Some(300));
         assert_eq!(PosSet::new().last(), None);
-        assert_eq!(PosSet::new().first(), None);
         assert!(!a.contains(512));
         assert!(a.with(100_000).contains(100_000));
     }
@@ -290,10 +237,12 @@ mod tests {
         // Sets of different widths combine as if padded with zeros.
         let wide = BitSet::single(700);
         assert!(!wide.intersects(&grown));
-        assert!(grown.is_subset(&grown.union(&wide)));
+        let mut both = grown.clone();
+        both.union_with(&wide);
+        assert!(grown.is_subset(&both));
         assert!(!wide.is_subset(&grown));
-        assert_eq!(wide.intersection(&grown), BitSet::new());
-        assert_eq!(wide.union(&grown).difference(&wide), grown);
+        assert_eq!(wide.difference(&wide), BitSet::new());
+        assert_eq!(both.difference(&wide), grown);
     }
 
     #[test]

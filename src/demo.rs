@@ -12,13 +12,10 @@ use crate::viewer::viewer_html;
 use std::path::{Path, PathBuf};
 
 /// The built-in instance: 16 objects at the paper's non-monotone density 0.225.
-pub const DEMO_OBJECTS: usize = 16;
+pub(crate) const DEMO_OBJECTS: usize = 16;
 /// Density of the built-in instance.
-pub const DEMO_DENSITY: f64 = 0.225;
-/// Seeds tried from the first one until DFS_DP proves an instance non-monotone.
-const SEEDS_TRIED: usize = 100;
-/// DFS_DP's budget for each classification, and the planner's for the plan.
-const CLASSIFY_SECONDS: f64 = 30.0;
+pub(crate) const DEMO_DENSITY: f64 = 0.225;
+/// The planner's budget for the plan.
 const SOLVE_SECONDS: f64 = 60.0;
 
 /// Why the demo could not run.
@@ -68,9 +65,7 @@ pub fn demo(dir: &Path, seed: u64) -> Result<DemoReport, DemoError> {
         seed,
         workspace_width: None,
     };
-    let decide =
-        |i: &Instance| planners::monotone_decision(i, &Limits::with_time(Some(CLASSIFY_SECONDS)));
-    let (instance, used) = generate_kind(&spec, Kind::NonMonotone, SEEDS_TRIED, decide)?;
+    let (instance, used) = generate_kind(&spec, Kind::NonMonotone)?;
     let planner = planners::by_name(planners::default_name()).expect("default planner");
     let ctx = Context::new(&instance, used);
     let plan = planners::solve(

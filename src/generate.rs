@@ -139,13 +139,13 @@ pub enum Kind {
     NonMonotone,
 }
 
-/// Seeds tried by `rearrange generate --kind` (and the Python `generate`)
-/// before giving up on a kind: a kind rarer than one seed in a thousand at
-/// these settings is better asked for at another density.
-pub const KIND_TRIES: usize = 1000;
+/// Seeds tried by [`generate_kind`] before giving up on a kind: a kind rarer
+/// than one seed in a thousand at these settings is better asked for at
+/// another density.
+const KIND_TRIES: usize = 1000;
 
-/// The time limit of the monotone decision that classifies each try.
-pub const KIND_DECISION_SECONDS: f64 = 60.0;
+/// The time limit of the monotone decision (DFS_DP) that classifies each try.
+const KIND_DECISION_SECONDS: f64 = 60.0;
 
 impl Kind {
     /// Every kind.
@@ -166,13 +166,23 @@ impl Kind {
     }
 }
 
-/// Generates from seeds `spec.seed, spec.seed + 1, ...` (at most `tries`) until
-/// `is_monotone` (a complete monotone decision, `None` when undecided) says the
-/// instance is of `kind`; returns it with the seed that made it.
+/// Generates from seeds `spec.seed, spec.seed + 1, ...` until DFS_DP
+/// classifies the instance as `kind` (within a minute per seed; an undecided
+/// one is skipped); returns it with the seed that made it.
 ///
 /// # Errors
-/// [`GenerateError::KindNotFound`] after `tries` instances, or the generation error.
-pub fn generate_kind(
+/// [`GenerateError::KindNotFound`] after a thousand seeds, or the generation
+/// error.
+pub fn generate_kind(spec: &GenerateSpec, kind: Kind) -> Result<(Instance, u64), GenerateError> {
+    let limits = || crate::planners::Limits::with_time(Some(KIND_DECISION_SECONDS));
+    generate_kind_by(spec, kind, KIND_TRIES, |i| {
+        crate::planners::monotone_decision(i, &limits())
+    })
+}
+
+/// [`generate_kind`] with `tries` seeds at most and the monotone decision
+/// `is_monotone` (`None` when undecided).
+fn generate_kind_by(
     spec: &GenerateSpec,
     kind: Kind,
     tries: usize,

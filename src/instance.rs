@@ -274,12 +274,12 @@ impl Instance {
     }
 
     /// Number of positions: starts, goals and buffers.
-    pub fn num_positions(&self) -> usize {
+    pub(crate) fn num_positions(&self) -> usize {
         first_buffer_id(self.n()) + self.buffers.len()
     }
 
     /// The centre of a position.
-    pub fn position(&self, id: PositionId) -> Point {
+    pub(crate) fn position(&self, id: PositionId) -> Point {
         match kind_of(self.n(), id) {
             (PositionKind::Start, i) => self.starts[i],
             (PositionKind::Goal, i) => self.goals[i],
@@ -288,19 +288,14 @@ impl Instance {
     }
 
     /// All position centres, in id order.
-    pub fn positions(&self) -> Vec<Point> {
+    pub(crate) fn positions(&self) -> Vec<Point> {
         (0..self.num_positions())
             .map(|i| self.position(i))
             .collect()
     }
 
-    /// Id of object `i`'s goal.
-    pub fn goal_id(&self, i: usize) -> PositionId {
-        goal_id(self.n(), i)
-    }
-
     /// Ids of the objects' goals, object by object.
-    pub fn goal_ids(&self) -> std::ops::Range<PositionId> {
+    pub(crate) fn goal_ids(&self) -> std::ops::Range<PositionId> {
         goal_ids(self.n())
     }
 
@@ -518,12 +513,12 @@ impl Instance {
 }
 
 /// Whether two discs of radius `r` at `a` and `b` collide (closer than `2r`, touching allowed).
-pub fn discs_collide(a: Point, b: Point, r: f64) -> bool {
+pub(crate) fn discs_collide(a: Point, b: Point, r: f64) -> bool {
     a.dist(b) < 2.0 * r * (1.0 - CONTACT_TOLERANCE)
 }
 
 /// The first pair `(i, j)`, `i < j`, of colliding discs, found with a uniform grid.
-pub fn first_colliding_pair(points: &[Point], r: f64) -> Option<(usize, usize)> {
+pub(crate) fn first_colliding_pair(points: &[Point], r: f64) -> Option<(usize, usize)> {
     let cell = 2.0 * r;
     let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut grid: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();

@@ -54,8 +54,12 @@
 //!   figures; [`demo`]: the main job on a built-in instance.
 #![warn(missing_docs)]
 
+// The unit tests share helpers with the integration tests, which name the crate.
+#[cfg(test)]
+extern crate self as rearrange;
+
 pub mod bench;
-pub mod bitset;
+pub(crate) mod bitset;
 pub mod demo;
 pub mod generate;
 pub mod geometry;

@@ -438,7 +438,7 @@ pub fn check_shape(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
 /// A `solved` plan must bring every object to its goal with moves along which
 /// the moving disc stays inside the workspace, outside every obstacle, and at
 /// least `2r` from every other disc (touching allowed; distances are compared
-/// with the relative tolerance [`CONTACT_TOLERANCE`]). Any other status must
+/// with a relative tolerance of `1e-9` that only absorbs rounding). Any other status must
 /// carry no actions.
 ///
 /// # Errors

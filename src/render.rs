@@ -29,14 +29,14 @@ pub struct RenderOptions<'a> {
 }
 
 /// A colour for object `i`, distinct for neighbours in index order.
-pub fn object_colour(i: usize) -> String {
+pub(crate) fn object_colour(i: usize) -> String {
     let hue = (i as f64 * 137.508) % 360.0;
     format!("hsl({hue:.1}, 70%, 45%)")
 }
 
 /// Maps plane coordinates to SVG coordinates (y pointing down).
 #[derive(Clone, Copy)]
-pub struct Frame {
+pub(crate) struct Frame {
     lo: Point,
     hi: Point,
     scale: f64,
@@ -44,7 +44,7 @@ pub struct Frame {
 
 impl Frame {
     /// A frame fitting the instance's workspace into about 800 pixels.
-    pub fn new(inst: &Instance) -> Self {
+    pub(crate) fn new(inst: &Instance) -> Self {
         let (lo, hi) = crate::geometry::bbox(&inst.workspace.ring());
         let pad = inst.radius * 0.5;
         let (lo, hi) = (
@@ -55,25 +55,25 @@ impl Frame {
         Frame { lo, hi, scale }
     }
     /// SVG coordinates of a plane point.
-    pub fn map(&self, p: Point) -> (f64, f64) {
+    pub(crate) fn map(&self, p: Point) -> (f64, f64) {
         (
             (p.x - self.lo.x) * self.scale,
             (self.hi.y - p.y) * self.scale,
         )
     }
     /// A plane length in pixels.
-    pub fn len(&self, l: f64) -> f64 {
+    pub(crate) fn len(&self, l: f64) -> f64 {
         l * self.scale
     }
     /// Width and height in pixels.
-    pub fn size(&self) -> (f64, f64) {
+    pub(crate) fn size(&self) -> (f64, f64) {
         (
             (self.hi.x - self.lo.x) * self.scale,
             (self.hi.y - self.lo.y) * self.scale,
         )
     }
     /// An SVG `points` attribute for a polyline.
-    pub fn points(&self, pts: &[Point]) -> String {
+    pub(crate) fn points(&self, pts: &[Point]) -> String {
         pts.iter()
             .map(|&p| {
                 let (x, y) = self.map(p);
@@ -141,16 +141,6 @@ pub fn render(inst: &Instance, opts: &RenderOptions) -> String {
     }
     doc = doc.add(panel_layer(inst, opts.plan, opts.bad_action, w + 15.0));
     doc.to_string()
-}
-
-/// Starts (solid discs with the number) and goals (dashed circles with the
-/// number and a prime), the layers of the plain picture.
-pub fn objects_layer(inst: &Instance, f: &Frame) -> Group {
-    Group::new()
-        .set("class", "objects")
-        .add(goals_layer(inst, f))
-        .add(starts_layer(inst, f))
-        .add(goal_labels_layer(inst, f))
 }
 
 fn label(x: f64, y: f64, size: f64, text: &str, colour: &str) -> Text {

@@ -1,21 +1,17 @@
 //! Proofs that hold exactly: passages a hair wider than a disc are used,
 //! passages a hair narrower are proved closed (disc-disc, disc-wall and
 //! wall-wall gaps, the scene turned to every orientation of the polygons),
-//! goals cut off by obstacles are infeasible, and the inner and outer
-//! decompositions bracket the true free space.
+//! goals cut off by obstacles are infeasible. (That the inner and outer
+//! decompositions bracket the true free space is tested with the regions.)
 
 mod common;
 
-use common::{flood_connected, path_is_clear};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use rearrange::bitset::PosSet;
+use common::path_is_clear;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status, check};
 use rearrange::planners::{self, Context, Limits};
-use rearrange::regions::{Bound, RegionGraph, RegionSettings, Space};
 
 /// Relative width of the gaps: a passage `2r (1 +- EPS)` wide.
 const EPS: f64 = 1e-4;
@@ -221,44 +217,6 @@ fn random_instances() -> Vec<Instance> {
             .unwrap()
         })
         .collect()
-}
-
-#[test]
-fn inner_walks_are_outer_walks_and_the_true_free_space_lies_between() {
-    let mut rng = ChaCha8Rng::seed_from_u64(21);
-    let (mut inner_yes, mut outer_only) = (0, 0);
-    for inst in random_instances() {
-        let positions = inst.positions();
-        let settings = RegionSettings::default();
-        let inner = RegionGraph::build(&inst, settings);
-        let outer = RegionGraph::build_interruptible(
-            &Space::bounded(&inst, &positions, settings, Bound::Outer),
-            &(),
-        )
-        .unwrap();
-        let n = inst.n();
-        for _ in 0..12 {
-            let o = rng.random_range(0..n);
-            let forbidden: PosSet = (0..n)
-                .filter(|&j| j != o)
-                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
-                .collect();
-            let i = inner.walk(o, n + o, &forbidden).is_some();
-            let x = outer.walk(o, n + o, &forbidden).is_some();
-            assert!(!i || x, "an inner walk the outer graph does not have");
-            // A flood fill of the true free space (a little tightened, for
-            // the grid's straight steps) joins only what the outer graph joins.
-            let others: Vec<Point> = forbidden.iter().map(|q| positions[q]).collect();
-            let h = 0.04 * inst.radius;
-            let (a, b) = (positions[o], positions[n + o]);
-            let truly = flood_connected(&inst, a, b, &others, h, 1e-3 * inst.radius);
-            assert!(!truly || x, "a true way the outer graph misses");
-            inner_yes += usize::from(i);
-            outer_only += usize::from(x && !i);
-        }
-    }
-    assert!(inner_yes > 10, "{inner_yes}");
-    let _ = outer_only;
 }
 
 #[test]

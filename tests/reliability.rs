@@ -160,34 +160,6 @@ fn an_empty_instance_is_solved_with_no_action() {
     }
 }
 
-/// Asks to stop after a given number of checks: a deadline that passes in the
-/// middle of a computation, whatever the machine's speed.
-struct StopAfter(std::cell::Cell<u32>);
-
-impl rearrange::regions::Interrupt for StopAfter {
-    fn should_stop(&self) -> bool {
-        let left = self.0.get();
-        self.0.set(left.saturating_sub(1));
-        left == 0
-    }
-}
-
-#[test]
-fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
-    use rearrange::regions::{RegionGraph, RegionSettings, Space};
-    let big = generate(&GenerateSpec {
-        objects: 60,
-        density: 0.3,
-        seed: 2,
-        workspace_width: Some(100.0),
-    })
-    .unwrap();
-    let space = Space::new(&big, RegionSettings::default());
-    // Stopped after 10 reads of the deadline, well before the end: no graph.
-    assert!(RegionGraph::build_interruptible(&space, &StopAfter(10.into())).is_none());
-    assert!(RegionGraph::build_interruptible(&space, &StopAfter(u32::MAX.into())).is_some());
-}
-
 #[test]
 fn a_node_budget_stops_every_search_with_exhausted() {
     let i = common::fixture("two_rings.json");
@@ -225,7 +197,7 @@ fn more_positions_than_a_fixed_bit_set_held_are_planned() {
         "buffers": buffers,
     });
     let i = inst(&text.to_string());
-    assert_eq!(i.num_positions(), 524);
+    assert_eq!(2 * i.n() + i.buffers.len(), 524);
     let ctx = Context::new(&i, 0);
     let limits = Limits {
         max_nodes: Some(5_000),

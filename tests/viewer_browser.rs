@@ -14,7 +14,6 @@ use rearrange::geometry::Point;
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
-use rearrange::render::Frame;
 use rearrange::viewer::viewer_html;
 use std::path::PathBuf;
 use std::process::Command;
@@ -139,7 +138,23 @@ fn the_viewer_plays_the_plan_move_by_move_in_a_real_browser() {
 
     // Where every object should be after each prefix of the plan, in the
     // page's coordinates.
-    let f = Frame::new(&inst);
+    // The page draws the workspace, padded by half a radius, into 800
+    // pixels, y pointing down.
+    let ring = inst.workspace.ring();
+    let pad = 0.5 * inst.radius;
+    let fold = |f: fn(f64, f64) -> f64, start: f64, c: fn(&Point) -> f64| {
+        ring.iter().map(c).fold(start, f)
+    };
+    let (x0, x1) = (
+        fold(f64::min, f64::MAX, |p| p.x) - pad,
+        fold(f64::max, f64::MIN, |p| p.x) + pad,
+    );
+    let (y0, y1) = (
+        fold(f64::min, f64::MAX, |p| p.y) - pad,
+        fold(f64::max, f64::MIN, |p| p.y) + pad,
+    );
+    let scale = 800.0 / (x1 - x0).max(y1 - y0);
+    let page = |p: Point| ((p.x - x0) * scale, (y1 - p.y) * scale);
     let mut at: Vec<Point> = inst.starts.clone();
     let mut expected = vec![at.clone()];
     for a in &plan.actions {
@@ -150,7 +165,7 @@ fn the_viewer_plays_the_plan_move_by_move_in_a_real_browser() {
         let got = got.as_array().unwrap();
         assert_eq!(got.len(), want.len(), "{what}: discs on the page");
         for (i, (g, w)) in got.iter().zip(want).enumerate() {
-            let (x, y) = f.map(*w);
+            let (x, y) = page(*w);
             let (gx, gy) = (g[0].as_f64().unwrap(), g[1].as_f64().unwrap());
             assert!(
                 (gx - x).abs() < 0.02 && (gy - y).abs() < 0.02,

@@ -15,7 +15,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(inst) = Instance::from_json(text) else {
         return;
     };
-    if inst.n() > 6 || inst.num_positions() > 20 {
+    if inst.n() > 6 || 2 * inst.n() + inst.buffers.len() > 20 {
         return;
     }
     for name in ["lazy", "dfs-dp", "informed", "optimal", "fmrs"] {

@@ -12,7 +12,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use rearrange::generate::{GenerateSpec, KIND_DECISION_SECONDS, KIND_TRIES, Kind, generate_kind};
+use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::geometry::Point;
 use rearrange::plan::{Plan as CorePlan, check as core_check};
 use rearrange::planners::{self, Context, Limits, options};
@@ -350,7 +350,7 @@ fn solve(
     max_nodes: Option<u64>,
 ) -> PyResult<Plan> {
     let name = planner.unwrap_or(planners::default_name()).to_string();
-    options::planner(&name).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    planners::by_name(&name).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let time_limit = time_limit
         .map(options::time_limit)
         .transpose()
@@ -367,7 +367,7 @@ fn solve(
         let (inst, stop, slot) = (inst.clone(), stop.clone(), slot.clone());
         std::thread::spawn(move || {
             let _guard = planners::stop_when(stop);
-            let p = options::planner(&name).expect("checked above");
+            let p = planners::by_name(&name).expect("checked above");
             let mut limits = Limits::with_time(time_limit);
             limits.max_nodes = max_nodes;
             let ctx = Context::new(&inst, seed);
@@ -473,10 +473,7 @@ fn generate(
         workspace_width,
     };
     let made = py.detach(|| {
-        let decide = |i: &rearrange::instance::Instance| {
-            planners::monotone_decision(i, &Limits::with_time(Some(KIND_DECISION_SECONDS)))
-        };
-        generate_kind(&spec, kind, KIND_TRIES, decide)
+        generate_kind(&spec, kind)
     });
     match made {
         Ok((inner, _)) => Ok(Instance {

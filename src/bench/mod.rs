@@ -2,14 +2,14 @@
 //!
 //! A benchmark is a list of [`Task`]s (one instance, one planner). [`run`] solves
 //! them in parallel, each with its own deadline taken when the task starts, and
-//! returns one [`Row`] per task; rows go to CSV, and [`summarise`] groups them.
+//! returns one [`Row`] per task; rows go to CSV, and tables group them by cell.
 //! [`experiments`] holds one file per figure of the paper's Sec. VII.
 
 pub mod experiments;
 mod memory;
 
 pub use memory::Counting as CountingAllocator;
-pub mod plot;
+pub(crate) mod plot;
 
 use crate::generate::GenerateError;
 use crate::instance::{Instance, InstanceError};
@@ -85,7 +85,7 @@ pub enum BenchError {
 
 impl BenchError {
     /// An I/O error on `path`.
-    pub fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BenchError + '_ {
+    pub(crate) fn io(path: &Path) -> impl FnOnce(std::io::Error) -> BenchError + '_ {
         move |source| BenchError::Io {
             path: path.to_path_buf(),
             source,
@@ -217,14 +217,6 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// A time budget alone.
-    pub fn seconds(seconds: f64) -> Self {
-        Budget {
-            seconds,
-            nodes: None,
-        }
-    }
-
     fn limits(&self) -> Limits {
         Limits {
             max_nodes: self.nodes,
@@ -282,9 +274,8 @@ pub fn run(
 }
 
 /// Runs one task.
-pub fn run_one(t: &Task, budget: Budget) -> Row {
-    let planner =
-        planners::by_name(&t.planner).unwrap_or_else(|| panic!("unknown planner {}", t.planner));
+pub(crate) fn run_one(t: &Task, budget: Budget) -> Row {
+    let planner = planners::by_name(&t.planner).unwrap_or_else(|e| panic!("{e}"));
     let baseline = memory::current();
     memory::reset();
     let ctx = Context::new(&t.instance, t.seed);
@@ -357,35 +348,35 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, BenchError> {
 
 /// Aggregate of the rows of one planner in one cell of an experiment.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Cell {
+pub(crate) struct Cell {
     /// Runs.
-    pub runs: usize,
+    pub(crate) runs: usize,
     /// Runs that ended `solved`.
-    pub solved: usize,
+    pub(crate) solved: usize,
     /// Runs that ended with a proof (`not_monotone` or `infeasible`).
-    pub proved: usize,
+    pub(crate) proved: usize,
     /// Median seconds over all runs.
-    pub median_s: f64,
+    pub(crate) median_s: f64,
     /// Mean seconds over all runs.
-    pub mean_s: f64,
+    pub(crate) mean_s: f64,
     /// Longest run.
-    pub max_s: f64,
+    pub(crate) max_s: f64,
     /// Mean actions over solved runs.
-    pub mean_actions: f64,
+    pub(crate) mean_actions: f64,
     /// Mean buffers over solved runs.
-    pub mean_buffers: f64,
+    pub(crate) mean_buffers: f64,
     /// Median seconds to the first plan over solved runs (an anytime planner's
     /// `first_plan_s`, the whole run for the others).
-    pub median_first_s: f64,
+    pub(crate) median_first_s: f64,
     /// Mean gap (actions minus the lower bound) over solved runs.
-    pub mean_gap: f64,
+    pub(crate) mean_gap: f64,
 }
 
 /// The key of a [`Cell`]: density (three decimals), objects, class, planner.
-pub type CellKey = (String, usize, Class, String);
+pub(crate) type CellKey = (String, usize, Class, String);
 
 /// Groups rows by (density, objects, class, planner).
-pub fn summarise(rows: &[Row]) -> BTreeMap<CellKey, Cell> {
+pub(crate) fn summarise(rows: &[Row]) -> BTreeMap<CellKey, Cell> {
     let mut groups: BTreeMap<CellKey, Vec<&Row>> = BTreeMap::new();
     for r in rows {
         groups
@@ -439,7 +430,7 @@ pub fn summarise(rows: &[Row]) -> BTreeMap<CellKey, Cell> {
 }
 
 /// Median of sorted values.
-pub fn median(sorted: &[f64]) -> f64 {
+pub(crate) fn median(sorted: &[f64]) -> f64 {
     let n = sorted.len();
     if n == 0 {
         f64::NAN
@@ -452,7 +443,7 @@ pub fn median(sorted: &[f64]) -> f64 {
 
 /// A Markdown table of [`summarise`]: success counts both plans and proofs when
 /// `proofs_count` (the monotone experiments), only plans otherwise.
-pub fn markdown(rows: &[Row], proofs_count: bool) -> String {
+pub(crate) fn markdown(rows: &[Row], proofs_count: bool) -> String {
     let mut s = String::from(
         "| density | objects | class | planner | runs | success | solved | proved | median s | mean s | max s | first plan median s | mean actions | mean gap | mean buffers |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
@@ -487,7 +478,7 @@ fn fmt_opt(x: f64, digits: usize) -> String {
 }
 
 /// Keeps the tasks of shard `k` of `n` (1-based), by index modulo `n`.
-pub fn shard(tasks: Vec<Task>, k: usize, n: usize) -> Vec<Task> {
+pub(crate) fn shard(tasks: Vec<Task>, k: usize, n: usize) -> Vec<Task> {
     tasks
         .into_iter()
         .enumerate()

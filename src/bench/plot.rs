@@ -4,30 +4,35 @@ use svg::Document;
 use svg::node::element::{Circle, Group, Line, Polyline, Rectangle, Text};
 
 /// One line of a chart.
-pub struct Series {
+pub(crate) struct Series {
     /// Legend name.
-    pub name: String,
+    pub(crate) name: String,
     /// Points `(x, y)`; NaN values are skipped.
-    pub points: Vec<(f64, f64)>,
+    pub(crate) points: Vec<(f64, f64)>,
 }
 
 /// One chart of a figure.
-pub struct Chart {
+pub(crate) struct Chart {
     /// Title above the chart.
-    pub title: String,
+    pub(crate) title: String,
     /// Label of the x axis.
-    pub x_label: String,
+    pub(crate) x_label: String,
     /// Label of the y axis.
-    pub y_label: String,
+    pub(crate) y_label: String,
     /// The lines.
-    pub series: Vec<Series>,
+    pub(crate) series: Vec<Series>,
     /// Logarithmic y axis (for times).
-    pub log_y: bool,
+    pub(crate) log_y: bool,
 }
 
 impl Chart {
     /// A chart of `series` against the number of objects.
-    pub fn by_objects(title: String, y_label: &str, series: Vec<Series>, log_y: bool) -> Chart {
+    pub(crate) fn by_objects(
+        title: String,
+        y_label: &str,
+        series: Vec<Series>,
+        log_y: bool,
+    ) -> Chart {
         Chart {
             title,
             x_label: "objects".into(),
@@ -216,7 +221,7 @@ fn trim(x: f64) -> String {
 }
 
 /// A figure: charts in a grid of `cols` columns, row by row.
-pub fn figure(title: &str, charts: &[Chart], cols: usize) -> String {
+pub(crate) fn figure(title: &str, charts: &[Chart], cols: usize) -> String {
     let rows = charts.len().div_ceil(cols.max(1));
     let (fw, fh) = (W * cols as f64, H * rows as f64 + 30.0);
     let mut doc = Document::new()

@@ -14,7 +14,7 @@ use super::Point;
 ///
 /// # Panics
 /// When `k < 3`.
-pub fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
+pub(crate) fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
     assert!(k >= 3, "a polygon needs at least three sides");
     let half = std::f64::consts::PI / k as f64;
     // Round the vertex radius up by a few ulps so rounding never cuts into the disc.
@@ -28,7 +28,7 @@ pub fn circumscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point>
 ///
 /// # Panics
 /// When `k < 3`.
-pub fn inscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
+pub(crate) fn inscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Point> {
     assert!(k >= 3, "a polygon needs at least three sides");
     regular_polygon(centre, radius * (1.0 - 4.0 * f64::EPSILON), k)
 }
@@ -50,12 +50,12 @@ fn regular_polygon(centre: Point, vertex_radius: f64, k: usize) -> Vec<Point> {
 
 /// How far the inscribed `k`-gon falls short of the circle at its edges'
 /// midpoints, relative to the radius.
-pub fn undershoot(k: usize) -> f64 {
+pub(crate) fn undershoot(k: usize) -> f64 {
     1.0 - (std::f64::consts::PI / k as f64).cos()
 }
 
 /// How far the circumscribed `k`-gon reaches beyond the circle, relative to its radius.
-pub fn overshoot(k: usize) -> f64 {
+pub(crate) fn overshoot(k: usize) -> f64 {
     1.0 / (std::f64::consts::PI / k as f64).cos() - 1.0
 }
 

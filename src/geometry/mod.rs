@@ -3,8 +3,8 @@
 //!
 //! Nothing here knows about objects, regions or planners.
 
-pub mod disc;
-pub mod overlay;
+pub(crate) mod disc;
+pub(crate) mod overlay;
 
 use serde::{Deserialize, Serialize};
 
@@ -36,35 +36,35 @@ impl Point {
         Point { x, y }
     }
     /// Vector sum.
-    pub fn plus(self, o: Point) -> Point {
+    pub(crate) fn plus(self, o: Point) -> Point {
         Point::new(self.x + o.x, self.y + o.y)
     }
     /// Vector difference.
-    pub fn minus(self, o: Point) -> Point {
+    pub(crate) fn minus(self, o: Point) -> Point {
         Point::new(self.x - o.x, self.y - o.y)
     }
     /// Scalar multiple.
-    pub fn scale(self, s: f64) -> Point {
+    pub(crate) fn scale(self, s: f64) -> Point {
         Point::new(self.x * s, self.y * s)
     }
     /// Dot product.
-    pub fn dot(self, o: Point) -> f64 {
+    pub(crate) fn dot(self, o: Point) -> f64 {
         self.x * o.x + self.y * o.y
     }
     /// z-component of the cross product.
-    pub fn cross(self, o: Point) -> f64 {
+    pub(crate) fn cross(self, o: Point) -> f64 {
         self.x * o.y - self.y * o.x
     }
     /// Euclidean length.
-    pub fn norm(self) -> f64 {
+    pub(crate) fn norm(self) -> f64 {
         self.x.hypot(self.y)
     }
     /// Distance to `o`.
-    pub fn dist(self, o: Point) -> f64 {
+    pub(crate) fn dist(self, o: Point) -> f64 {
         self.minus(o).norm()
     }
     /// Whether both coordinates are finite.
-    pub fn is_finite(self) -> bool {
+    pub(crate) fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite()
     }
 }
@@ -74,10 +74,10 @@ impl Point {
 /// a wall when its centre is closer than `r (1 - CONTACT_TOLERANCE)` to it.
 /// It only absorbs the rounding of the distance computation itself, so that
 /// touching configurations (exactly `2r`) are accepted however they are written.
-pub const CONTACT_TOLERANCE: f64 = 1e-9;
+pub(crate) const CONTACT_TOLERANCE: f64 = 1e-9;
 
 /// Distance from `p` to the segment `[a, b]`.
-pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let ab = b.minus(a);
     let len2 = ab.dot(ab);
     if len2 == 0.0 {
@@ -88,7 +88,7 @@ pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
 }
 
 /// Distance from `p` to the polyline (infinite for an empty one).
-pub fn point_polyline_distance(p: Point, path: &[Point]) -> f64 {
+pub(crate) fn point_polyline_distance(p: Point, path: &[Point]) -> f64 {
     match path {
         [] => f64::INFINITY,
         [a] => p.dist(*a),
@@ -100,7 +100,7 @@ pub fn point_polyline_distance(p: Point, path: &[Point]) -> f64 {
 }
 
 /// Whether the closed segments `[a, b]` and `[c, d]` intersect.
-pub fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
+pub(crate) fn segments_intersect(a: Point, b: Point, c: Point, d: Point) -> bool {
     let d1 = orient(c, d, a);
     let d2 = orient(c, d, b);
     let d3 = orient(a, b, c);
@@ -125,7 +125,7 @@ fn on_segment(a: Point, b: Point, p: Point) -> bool {
 }
 
 /// Distance between the segments `[a, b]` and `[c, d]` (0 when they cross).
-pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
+pub(crate) fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
     if segments_intersect(a, b, c, d) {
         return 0.0;
     }
@@ -136,17 +136,17 @@ pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
 }
 
 /// Edges of a closed polygon ring, as `(from, to)` pairs.
-pub fn ring_edges(ring: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
+pub(crate) fn ring_edges(ring: &[Point]) -> impl Iterator<Item = (Point, Point)> + '_ {
     (0..ring.len()).map(move |i| (ring[i], ring[(i + 1) % ring.len()]))
 }
 
 /// Twice the signed area of a ring (positive when counter-clockwise).
-pub fn ring_signed_area2(ring: &[Point]) -> f64 {
+pub(crate) fn ring_signed_area2(ring: &[Point]) -> f64 {
     ring_edges(ring).map(|(a, b)| a.cross(b)).sum()
 }
 
 /// Whether `p` lies inside the ring (even-odd rule; points on the boundary may go either way).
-pub fn point_in_ring(p: Point, ring: &[Point]) -> bool {
+pub(crate) fn point_in_ring(p: Point, ring: &[Point]) -> bool {
     let mut inside = false;
     for (a, b) in ring_edges(ring) {
         if (a.y > p.y) != (b.y > p.y) {
@@ -160,14 +160,14 @@ pub fn point_in_ring(p: Point, ring: &[Point]) -> bool {
 }
 
 /// Distance from `p` to the boundary of the ring.
-pub fn point_ring_distance(p: Point, ring: &[Point]) -> f64 {
+pub(crate) fn point_ring_distance(p: Point, ring: &[Point]) -> f64 {
     ring_edges(ring)
         .map(|(a, b)| point_segment_distance(p, a, b))
         .fold(f64::INFINITY, f64::min)
 }
 
 /// Distance from the segment `[a, b]` to the boundary of the ring.
-pub fn segment_ring_distance(a: Point, b: Point, ring: &[Point]) -> f64 {
+pub(crate) fn segment_ring_distance(a: Point, b: Point, ring: &[Point]) -> f64 {
     ring_edges(ring)
         .map(|(c, d)| segment_segment_distance(a, b, c, d))
         .fold(f64::INFINITY, f64::min)
@@ -175,7 +175,7 @@ pub fn segment_ring_distance(a: Point, b: Point, ring: &[Point]) -> f64 {
 
 /// Why a ring is not a simple polygon.
 #[derive(Clone, Debug, PartialEq)]
-pub enum RingDefect {
+pub(crate) enum RingDefect {
     /// Fewer than three distinct vertices, or zero area.
     Degenerate,
     /// Two non-adjacent edges meet; the indices of their first vertices.
@@ -188,7 +188,7 @@ pub enum RingDefect {
 ///
 /// # Complexity
 /// O(m^2) in the number of vertices; rings here are small.
-pub fn check_simple_ring(ring: &[Point]) -> Result<(), RingDefect> {
+pub(crate) fn check_simple_ring(ring: &[Point]) -> Result<(), RingDefect> {
     if let Some(i) = ring.iter().position(|p| !p.is_finite()) {
         return Err(RingDefect::NonFinite(i));
     }
@@ -233,7 +233,7 @@ fn bbox_extent(ring: &[Point]) -> f64 {
 
 /// Convex hull of a point set, counter-clockwise, without collinear points
 /// (Andrew's monotone chain).
-pub fn convex_hull(points: &[Point]) -> Vec<Point> {
+pub(crate) fn convex_hull(points: &[Point]) -> Vec<Point> {
     let mut pts: Vec<Point> = points.to_vec();
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     pts.dedup();
@@ -262,7 +262,7 @@ pub fn convex_hull(points: &[Point]) -> Vec<Point> {
 }
 
 /// Axis-aligned bounding box `(min, max)` of a non-empty point list.
-pub fn bbox(points: &[Point]) -> (Point, Point) {
+pub(crate) fn bbox(points: &[Point]) -> (Point, Point) {
     let mut lo = Point::new(f64::INFINITY, f64::INFINITY);
     let mut hi = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
     for p in points {

@@ -11,13 +11,13 @@ use i_overlay::core::overlay_rule::OverlayRule;
 pub use i_overlay::i_float::int::point::IntPoint;
 
 /// A closed ring of grid points.
-pub type IntRing = Vec<IntPoint<i32>>;
+pub(crate) type IntRing = Vec<IntPoint<i32>>;
 /// An outer ring followed by its holes (outer counter-clockwise, holes clockwise).
-pub type IntShape = Vec<IntRing>;
+pub(crate) type IntShape = Vec<IntRing>;
 
 /// An affine map from the plane to the `i32` grid.
 #[derive(Clone, Copy, Debug)]
-pub struct Grid {
+pub(crate) struct Grid {
     origin: Point,
     scale: f64,
 }
@@ -28,7 +28,7 @@ impl Grid {
 
     /// A grid covering the box `lo..hi` with about `2^21` steps per `unit`
     /// (or fewer, when the box would not fit the grid otherwise).
-    pub fn new(lo: Point, hi: Point, unit: f64) -> Self {
+    pub(crate) fn new(lo: Point, hi: Point, unit: f64) -> Self {
         let origin = Point::new(0.5 * (lo.x + hi.x), 0.5 * (lo.y + hi.y));
         let half = (0.5 * (hi.x - lo.x)).max(0.5 * (hi.y - lo.y)).max(unit);
         let scale = ((1u64 << 21) as f64 / unit).min(Self::LIMIT / half);
@@ -36,12 +36,12 @@ impl Grid {
     }
 
     /// Length of one grid step in plane units.
-    pub fn step(&self) -> f64 {
+    pub(crate) fn step(&self) -> f64 {
         1.0 / self.scale
     }
 
     /// The grid point nearest to `p`.
-    pub fn to_int(&self, p: Point) -> IntPoint<i32> {
+    pub(crate) fn to_int(self, p: Point) -> IntPoint<i32> {
         let x = ((p.x - self.origin.x) * self.scale).round();
         let y = ((p.y - self.origin.y) * self.scale).round();
         IntPoint::new(
@@ -51,7 +51,7 @@ impl Grid {
     }
 
     /// The plane point of a grid point.
-    pub fn to_point(&self, p: IntPoint<i32>) -> Point {
+    pub(crate) fn to_point(self, p: IntPoint<i32>) -> Point {
         Point::new(
             p.x as f64 / self.scale + self.origin.x,
             p.y as f64 / self.scale + self.origin.y,
@@ -59,36 +59,29 @@ impl Grid {
     }
 
     /// A ring on the grid.
-    pub fn ring(&self, ring: &[Point]) -> IntRing {
+    pub(crate) fn ring(&self, ring: &[Point]) -> IntRing {
         let mut out: IntRing = ring.iter().map(|&p| self.to_int(p)).collect();
         out.dedup();
         out
     }
 
     /// A grid ring back in the plane.
-    pub fn points(&self, ring: &[IntPoint<i32>]) -> Vec<Point> {
+    pub(crate) fn points(&self, ring: &[IntPoint<i32>]) -> Vec<Point> {
         ring.iter().map(|&p| self.to_point(p)).collect()
     }
 }
 
 /// `subject \ clip`, both read with the non-zero rule (overlaps allowed).
-pub fn difference(subject: &[IntShape], clip: &[IntShape]) -> Vec<IntShape> {
+pub(crate) fn difference(subject: &[IntShape], clip: &[IntShape]) -> Vec<IntShape> {
     let mut o = Overlay::new(64);
     o.add_source(subject, ShapeType::Subject);
     o.add_source(clip, ShapeType::Clip);
     o.overlay(OverlayRule::Difference, FillRule::NonZero)
 }
 
-/// The union of the given shapes (non-zero rule).
-pub fn union(shapes: &[IntShape]) -> Vec<IntShape> {
-    let mut o = Overlay::new(64);
-    o.add_source(shapes, ShapeType::Subject);
-    o.overlay(OverlayRule::Subject, FillRule::NonZero)
-}
-
 /// Splits `shape` by the contour `cutter` into `(shape ∩ cutter, shape \ cutter)`,
 /// each as its connected pieces, with one graph build for both.
-pub fn split(shape: &IntShape, cutter: &[IntPoint<i32>]) -> (Vec<IntShape>, Vec<IntShape>) {
+pub(crate) fn split(shape: &IntShape, cutter: &[IntPoint<i32>]) -> (Vec<IntShape>, Vec<IntShape>) {
     let mut o = Overlay::new(shape.iter().map(Vec::len).sum::<usize>() + cutter.len());
     o.add_source(shape, ShapeType::Subject);
     o.add_contour(cutter, ShapeType::Clip);
@@ -104,7 +97,7 @@ pub fn split(shape: &IntShape, cutter: &[IntPoint<i32>]) -> (Vec<IntShape>, Vec<
 }
 
 /// Twice the signed area of a grid ring, exactly.
-pub fn ring_area2(ring: &[IntPoint<i32>]) -> i128 {
+pub(crate) fn ring_area2(ring: &[IntPoint<i32>]) -> i128 {
     let n = ring.len();
     (0..n)
         .map(|i| {
@@ -115,12 +108,12 @@ pub fn ring_area2(ring: &[IntPoint<i32>]) -> i128 {
 }
 
 /// Twice the area of a shape (outer minus holes), exactly.
-pub fn shape_area2(shape: &IntShape) -> i128 {
+pub(crate) fn shape_area2(shape: &IntShape) -> i128 {
     shape.iter().map(|r| ring_area2(r)).sum::<i128>().abs()
 }
 
 /// Whether the grid point lies inside the shape (even-odd over all rings, exact).
-pub fn shape_contains(shape: &IntShape, p: IntPoint<i32>) -> bool {
+pub(crate) fn shape_contains(shape: &IntShape, p: IntPoint<i32>) -> bool {
     let mut inside = false;
     for ring in shape {
         let n = ring.len();
@@ -141,12 +134,12 @@ pub fn shape_contains(shape: &IntShape, p: IntPoint<i32>) -> bool {
 }
 
 /// Bounding box `(min, max)` of a shape's outer ring.
-pub fn shape_bbox(shape: &IntShape) -> (IntPoint<i32>, IntPoint<i32>) {
+pub(crate) fn shape_bbox(shape: &IntShape) -> (IntPoint<i32>, IntPoint<i32>) {
     ring_bbox(&shape[0])
 }
 
 /// Bounding box `(min, max)` of a ring.
-pub fn ring_bbox(ring: &[IntPoint<i32>]) -> (IntPoint<i32>, IntPoint<i32>) {
+pub(crate) fn ring_bbox(ring: &[IntPoint<i32>]) -> (IntPoint<i32>, IntPoint<i32>) {
     let mut lo = IntPoint::new(i32::MAX, i32::MAX);
     let mut hi = IntPoint::new(i32::MIN, i32::MIN);
     for p in ring {

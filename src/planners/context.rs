@@ -17,14 +17,14 @@ use std::sync::Arc;
 /// The settings of one run, as recorded in plan stats and benchmark rows: the
 /// planner's own and those of the geometry it works on.
 #[derive(Clone, Debug, Serialize)]
-pub struct RunConfig {
+pub(crate) struct RunConfig {
     /// The planner's settings.
-    pub planner: Value,
+    pub(crate) planner: Value,
     /// The region decomposition's settings.
-    pub regions: RegionSettings,
+    pub(crate) regions: RegionSettings,
     /// The candidate buffers, for planners that use them.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub buffers: Option<BufferSettings>,
+    pub(crate) buffers: Option<BufferSettings>,
 }
 
 /// A decomposition built for a proof: its sides, its bound, the graph.
@@ -121,7 +121,7 @@ impl<'a> Context<'a> {
     /// The region graph of the instance's positions with polygons of `segments`
     /// sides on the given side of the true geometry (built once each); `None`
     /// if the deadline passes while it is built.
-    pub fn graph_at(
+    pub(crate) fn graph_at(
         &self,
         segments: usize,
         bound: Bound,
@@ -141,8 +141,9 @@ impl<'a> Context<'a> {
         Some(g)
     }
 
-    /// Why no plan exists at all, when that is cheap to prove (see
-    /// [`infeasibility::find`]); computed once per context.
+    /// Why no plan exists at all, when that is cheap to prove: an object whose
+    /// start and goal lie in parts of the free space that the workspace and
+    /// the obstacles alone keep apart. Computed once per context.
     pub fn infeasibility(&self) -> Option<String> {
         self.infeasibility
             .get_or_init(|| infeasibility::find(self.instance, &self.settings))
@@ -150,7 +151,7 @@ impl<'a> Context<'a> {
     }
 
     /// The settings `planner` runs with in this context.
-    pub fn run_config(&self, planner: &dyn Planner) -> RunConfig {
+    pub(crate) fn run_config(&self, planner: &dyn Planner) -> RunConfig {
         RunConfig {
             planner: planner.config(),
             regions: self.settings,

@@ -44,13 +44,13 @@ impl Limits {
     }
 
     /// Whether `nodes` search nodes exceed the node budget.
-    pub fn over_budget(&self, nodes: usize) -> bool {
+    pub(crate) fn over_budget(&self, nodes: usize) -> bool {
         self.max_nodes.is_some_and(|m| nodes as u64 > m)
     }
 
     /// These limits once `used` nodes of the budget are spent: what is left of
     /// it for the next search.
-    pub fn after(&self, used: u64) -> Self {
+    pub(crate) fn after(&self, used: u64) -> Self {
         Limits {
             max_nodes: self.max_nodes.map(|m| m.saturating_sub(used)),
             ..*self
@@ -58,7 +58,7 @@ impl Limits {
     }
 
     /// These limits with the node budget lowered to at most `nodes`.
-    pub fn capped(&self, nodes: u64) -> Self {
+    pub(crate) fn capped(&self, nodes: u64) -> Self {
         Limits {
             max_nodes: Some(self.max_nodes.map_or(nodes, |m| m.min(nodes))),
             ..*self

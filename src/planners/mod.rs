@@ -27,7 +27,7 @@ pub mod options;
 mod progress;
 mod solve;
 
-pub use context::{Context, RunConfig};
+pub use context::Context;
 pub use limits::{Limits, StopGuard, stop_when};
 pub(crate) use moves::{held_by_others, realize_moves};
 pub use progress::Progress;
@@ -120,7 +120,7 @@ impl Outcome {
 
     /// `solved` with the actions, or `exhausted` when no exact path was made
     /// for a decided move (the reason says which).
-    pub fn realized(actions: Result<Vec<Action>, RealizeError>) -> Self {
+    pub(crate) fn realized(actions: Result<Vec<Action>, RealizeError>) -> Self {
         match actions {
             Ok(actions) => Outcome {
                 status: Status::Solved,
@@ -132,13 +132,13 @@ impl Outcome {
     }
 
     /// Adds a planner-specific figure.
-    pub fn stat(mut self, key: &str, value: impl Into<Value>) -> Self {
+    pub(crate) fn stat(mut self, key: &str, value: impl Into<Value>) -> Self {
         self.stats.extra.insert(key.into(), value.into());
         self
     }
 
     /// Sets the number of search nodes.
-    pub fn nodes(mut self, nodes: u64) -> Self {
+    pub(crate) fn nodes(mut self, nodes: u64) -> Self {
         self.stats.nodes = Some(nodes);
         self
     }
@@ -152,7 +152,7 @@ impl Outcome {
     }
 
     /// Says why the planner stopped.
-    pub fn reason(mut self, reason: impl Into<String>) -> Self {
+    pub(crate) fn reason(mut self, reason: impl Into<String>) -> Self {
         self.stats.reason = Some(reason.into());
         self
     }
@@ -194,7 +194,8 @@ pub trait Planner: Sync {
     fn name(&self) -> &'static str;
     /// What the planner promises.
     fn specs(&self) -> Specs;
-    /// The planner's settings (see [`config_of`]).
+    /// The planner's settings as JSON, as recorded in plan stats and
+    /// benchmark rows.
     fn config(&self) -> Value;
     /// The candidate buffers the planner parks objects on, if it uses any.
     fn buffers(&self) -> Option<BufferSettings> {
@@ -205,12 +206,12 @@ pub trait Planner: Sync {
 }
 
 /// A planner's settings struct as the JSON recorded in stats and rows.
-pub fn config_of(settings: &impl Serialize) -> Value {
+pub(crate) fn config_of(settings: &impl Serialize) -> Value {
     serde_json::to_value(settings).expect("settings serialise")
 }
 
 /// Names of every registered planner, the default first.
-pub fn names() -> Vec<&'static str> {
+pub(crate) fn names() -> Vec<&'static str> {
     registry().iter().map(|p| p.name()).collect()
 }
 
@@ -233,8 +234,17 @@ pub fn registry() -> Vec<Box<dyn Planner>> {
 }
 
 /// The planner registered under `name`.
-pub fn by_name(name: &str) -> Option<Box<dyn Planner>> {
-    registry().into_iter().find(|p| p.name() == name)
+///
+/// # Errors
+/// [`options::OptionError::UnknownPlanner`], listing the known names.
+pub fn by_name(name: &str) -> Result<Box<dyn Planner>, options::OptionError> {
+    registry()
+        .into_iter()
+        .find(|p| p.name() == name)
+        .ok_or_else(|| options::OptionError::UnknownPlanner {
+            name: name.to_string(),
+            known: names().join(", "),
+        })
 }
 
 /// The default planner's name: the best non-monotone planner of the crate.

@@ -1,8 +1,7 @@
-//! What a user gives a solve by name and number (planner, time limit, node
-//! budget, threads), checked once here for every front end: the command line
-//! and the Python package show the same messages.
-
-use super::{Planner, by_name, names};
+//! What a user gives a solve by number (time limit, node budget, threads), and
+//! the error of an unknown planner name ([`super::by_name`]), checked once
+//! here for every front end: the command line and the Python package show the
+//! same messages.
 
 /// Most worker threads a benchmark may ask for: far more than any machine
 /// this runs on has cores, few enough that the threads can always start.
@@ -29,17 +28,6 @@ pub enum OptionError {
     /// A thread count that cannot start.
     #[error("must be a whole number from 0 (all cores) to {MAX_THREADS}, got {0}")]
     Threads(i128),
-}
-
-/// The planner registered under `name`.
-///
-/// # Errors
-/// [`OptionError::UnknownPlanner`], listing the known names.
-pub fn planner(name: &str) -> Result<Box<dyn Planner>, OptionError> {
-    by_name(name).ok_or_else(|| OptionError::UnknownPlanner {
-        name: name.to_string(),
-        known: names().join(", "),
-    })
 }
 
 /// A time limit in seconds: finite and not negative. (A limit too large for
@@ -84,8 +72,8 @@ mod tests {
 
     #[test]
     fn settings_out_of_range_are_named_with_what_was_given() {
-        assert!(planner("lazy").is_ok());
-        let e = planner("lazzy").err().unwrap().to_string();
+        assert!(super::super::by_name("lazy").is_ok());
+        let e = super::super::by_name("lazzy").err().unwrap().to_string();
         assert!(
             e.starts_with("unknown planner \"lazzy\"; known: lazy, "),
             "{e}"

@@ -25,17 +25,17 @@ use crate::geometry::overlay::{self, IntPoint, IntShape};
 
 /// One region: a connected piece of free space whose points all overlap the same positions.
 #[derive(Clone, Debug)]
-pub struct Region {
+pub(crate) struct Region {
     /// Outer ring then holes, on the grid of the [`Space`].
-    pub shape: IntShape,
+    pub(crate) shape: IntShape,
     /// The positions whose disc `D(p)` covers the region: the paper's `I(r)`.
-    pub interference: PosSet,
+    pub(crate) interference: PosSet,
     /// Bounding box, lower corner.
-    pub lo: IntPoint<i32>,
+    pub(crate) lo: IntPoint<i32>,
     /// Bounding box, upper corner.
-    pub hi: IntPoint<i32>,
+    pub(crate) hi: IntPoint<i32>,
     /// Area in plane units.
-    pub area: f64,
+    pub(crate) area: f64,
 }
 
 impl Region {
@@ -53,13 +53,13 @@ impl Region {
     }
 
     /// Whether the bounding boxes of the region and of `(lo, hi)` meet.
-    pub fn bbox_meets(&self, lo: IntPoint<i32>, hi: IntPoint<i32>) -> bool {
+    pub(crate) fn bbox_meets(&self, lo: IntPoint<i32>, hi: IntPoint<i32>) -> bool {
         self.lo.x <= hi.x && lo.x <= self.hi.x && self.lo.y <= hi.y && lo.y <= self.hi.y
     }
 }
 
 /// Checks a deadline during long computations.
-pub trait Interrupt {
+pub(crate) trait Interrupt {
     /// Whether the computation should stop now.
     fn should_stop(&self) -> bool;
 }
@@ -71,7 +71,7 @@ impl Interrupt for () {
 }
 
 /// What one disc does to one region.
-pub enum Split {
+pub(crate) enum Split {
     /// The disc misses the region.
     Outside,
     /// The region lies inside the disc: only its interference set grows.
@@ -81,7 +81,7 @@ pub enum Split {
 }
 
 /// Splits region `r` by the disc polygon of position `p` (the step of Alg. 1).
-pub fn split_region(r: &Region, p: usize, space: &Space) -> Split {
+pub(crate) fn split_region(r: &Region, p: usize, space: &Space) -> Split {
     let disc = &space.discs[p];
     let (lo, hi) = overlay::ring_bbox(disc);
     if !r.bbox_meets(lo, hi) {
@@ -111,7 +111,7 @@ pub fn split_region(r: &Region, p: usize, space: &Space) -> Split {
 
 /// Alg. 1 as the paper writes it: every region split by the disc of every
 /// position in turn. Returns `None` when `interrupt` asks to stop.
-pub fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<Region>> {
+pub(crate) fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<Region>> {
     let min_area = space.settings.min_area * space.radius * space.radius;
     let mut regions: Vec<Region> = space
         .free
@@ -155,7 +155,7 @@ pub fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> Option<V
 /// Alg. 1 in one sweep: the free space sliced by every disc polygon at once
 /// (one overlay), each face then labelled with the discs that contain it.
 /// Returns `None` when `interrupt` asks to stop.
-pub fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<Region>> {
+pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<Region>> {
     use i_overlay::core::fill_rule::FillRule;
     use i_overlay::string::overlay::StringOverlay;
     use i_overlay::string::rule::StringRule;

@@ -12,28 +12,28 @@ use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::{BinaryHeap, VecDeque};
 
 /// Index of a region in [`RegionGraph::regions`].
-pub type RegionId = u32;
+pub(crate) type RegionId = u32;
 
 /// The region graph of an instance's positions.
 #[derive(Clone, Debug)]
 pub struct RegionGraph {
     /// The conservative geometry the regions were cut from.
-    pub space: Space,
+    pub(crate) space: Space,
     /// The regions.
-    pub regions: Vec<Region>,
+    pub(crate) regions: Vec<Region>,
     /// Neighbours of each region, sorted.
-    pub adjacency: Vec<Vec<RegionId>>,
+    pub(crate) adjacency: Vec<Vec<RegionId>>,
     /// The region holding each position's anchor (`None`: not in the free space).
-    pub position_region: Vec<Option<RegionId>>,
+    pub(crate) position_region: Vec<Option<RegionId>>,
 }
 
 /// A walk on the region graph and the positions it interferes with.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Walk {
+pub(crate) struct Walk {
     /// The regions visited, first holding the source anchor, last the target's.
-    pub regions: Vec<RegionId>,
+    pub(crate) regions: Vec<RegionId>,
     /// Union of the regions' interference sets: the paper's `I(W)`.
-    pub interference: PosSet,
+    pub(crate) interference: PosSet,
 }
 
 impl RegionGraph {
@@ -46,8 +46,11 @@ impl RegionGraph {
     /// let inst = Instance::from_json(r#"{"radius": 1, "workspace": {"width": 8, "height": 4},
     ///     "starts": [[2, 2]], "goals": [[6, 2]]}"#).unwrap();
     /// let g = RegionGraph::build(&inst, RegionSettings::default());
-    /// let walk = g.walk(0, 1, &Default::default()).unwrap();
-    /// assert!(walk.interference.contains(0) && walk.interference.contains(1));
+    /// // Inside the start's disc only, inside both, inside the goal's only, and
+    /// // the free space above and below the two discs' overlap: the same
+    /// // regions as the literal Alg. 1 gives.
+    /// assert_eq!(g.len(), 5);
+    /// assert_eq!(RegionGraph::build_by_splits(&inst, RegionSettings::default()).len(), 5);
     /// ```
     pub fn build(inst: &Instance, settings: RegionSettings) -> Self {
         Self::build_interruptible(&Space::new(inst, settings), &()).expect("never interrupted")
@@ -58,7 +61,7 @@ impl RegionGraph {
     /// # Complexity
     /// One overlay of every disc polygon with the free space (see
     /// [`decompose`]), then linear in the regions' boundary segments.
-    pub fn build_interruptible(space: &Space, interrupt: &dyn Interrupt) -> Option<Self> {
+    pub(crate) fn build_interruptible(space: &Space, interrupt: &dyn Interrupt) -> Option<Self> {
         let regions = decompose(space, interrupt)?;
         if interrupt.should_stop() {
             return None;
@@ -81,10 +84,16 @@ impl RegionGraph {
         g
     }
 
-    /// The region graph built by the paper's literal Alg. 1
-    /// ([`super::decompose::decompose_by_splits`]) with adjacency found by
-    /// geometry: the reference the sweep is tested against.
-    pub fn build_by_splits(space: &Space) -> Self {
+    /// The region graph of the instance's positions built by the paper's
+    /// literal Alg. 1 (every region split by every disc, then into connected
+    /// pieces) with adjacency found by geometry: the reference that
+    /// [`RegionGraph::build`]'s one sweep is tested against, and slower.
+    pub fn build_by_splits(inst: &Instance, settings: RegionSettings) -> Self {
+        Self::by_splits(&Space::new(inst, settings))
+    }
+
+    /// [`RegionGraph::build_by_splits`] on a prepared [`Space`].
+    pub(crate) fn by_splits(space: &Space) -> Self {
         let regions = super::decompose::decompose_by_splits(space, &()).expect("never interrupted");
         let ids: Vec<RegionId> = (0..regions.len() as RegionId).collect();
         let mut adjacency = vec![Vec::new(); regions.len()];
@@ -117,7 +126,7 @@ impl RegionGraph {
     /// [`RegionGraph::add_position`], also returning the regions the new
     /// position's disc covers now (cut or not): the walks through them are the
     /// ones that cross the new position.
-    pub fn add_position_touching(&mut self, centre: Point) -> (PositionId, Vec<RegionId>) {
+    pub(crate) fn add_position_touching(&mut self, centre: Point) -> (PositionId, Vec<RegionId>) {
         let p = self.space.push_position(centre);
         let mut changed: Vec<RegionId> = Vec::new();
         let mut split: Vec<RegionId> = Vec::new();
@@ -219,7 +228,7 @@ impl RegionGraph {
     }
 
     /// The region containing a point, if any.
-    pub fn locate(&self, p: Point) -> Option<RegionId> {
+    pub(crate) fn locate(&self, p: Point) -> Option<RegionId> {
         let ip = self.space.grid.to_int(p);
         self.regions
             .iter()
@@ -244,7 +253,12 @@ impl RegionGraph {
     ///
     /// # Complexity
     /// O(R log R) for R regions.
-    pub fn walk(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> Option<Walk> {
+    pub(crate) fn walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Option<Walk> {
         // The cost of entering a region = 1 + size of its interference set.
         self.cheapest_walk(from, to, forbidden, |_, nb| {
             1 + self.regions[nb as usize].interference.len() as u64
@@ -317,7 +331,7 @@ impl RegionGraph {
     /// the number of positions outside `ignore` it interferes with (a minimum
     /// constraint removal path, as fmRS needs): [`RegionGraph::min_weight_walk`]
     /// with weight one for each such position.
-    pub fn min_constraint_walk(
+    pub(crate) fn min_constraint_walk(
         &self,
         from: PositionId,
         to: PositionId,
@@ -338,7 +352,7 @@ impl RegionGraph {
     ///
     /// # Complexity
     /// O(R log R) for R regions.
-    pub fn min_weight_walk(
+    pub(crate) fn min_weight_walk(
         &self,
         from: PositionId,
         to: PositionId,
@@ -363,7 +377,7 @@ impl RegionGraph {
 
     /// The regions reachable from the region of position `from` through regions
     /// that overlap no `forbidden` position (none when `from`'s own does).
-    pub fn reachable_regions(&self, from: PositionId, forbidden: &PosSet) -> Vec<RegionId> {
+    pub(crate) fn reachable_regions(&self, from: PositionId, forbidden: &PosSet) -> Vec<RegionId> {
         let Some(s) = self.position_region[from] else {
             return Vec::new();
         };
@@ -390,7 +404,7 @@ impl RegionGraph {
 
     /// A point strictly inside region `r` (the centroid of its largest triangle),
     /// `None` for a region with no area left.
-    pub fn interior_point(&self, r: RegionId) -> Option<Point> {
+    pub(crate) fn interior_point(&self, r: RegionId) -> Option<Point> {
         let shape = &self.regions[r as usize].shape;
         if shape.is_empty() {
             return None;
@@ -407,7 +421,7 @@ impl RegionGraph {
     /// Up to `max` points strictly inside region `r`, at least `spacing` apart:
     /// centroids of the triangles of its triangulation, largest first, so that
     /// a region reaching into a pocket or a corner offers a point there too.
-    pub fn interior_points(&self, r: RegionId, max: usize, spacing: f64) -> Vec<Point> {
+    pub(crate) fn interior_points(&self, r: RegionId, max: usize, spacing: f64) -> Vec<Point> {
         let shape = &self.regions[r as usize].shape;
         if shape.is_empty() {
             return Vec::new();
@@ -432,7 +446,7 @@ impl RegionGraph {
 
     /// Whether any walk joins the regions of `from` and `to` avoiding `forbidden`
     /// (breadth-first, cheaper than [`RegionGraph::walk`]).
-    pub fn connected(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> bool {
+    pub(crate) fn connected(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> bool {
         let (Some(s), Some(t)) = (self.position_region[from], self.position_region[to]) else {
             return false;
         };

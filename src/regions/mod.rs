@@ -1,12 +1,17 @@
 //! Region decomposition (the paper's Alg. 1) and the region graph (Sec. IV);
 //! walks with forbidden positions; turning a walk into an exact polyline.
 
-pub mod decompose;
-pub mod graph;
-pub mod path;
-pub mod space;
+mod decompose;
+mod graph;
+mod path;
+mod space;
+#[cfg(test)]
+mod tests;
 
-pub use decompose::{Interrupt, Region};
-pub use graph::{RegionGraph, RegionId, Walk};
-pub use path::{RealizeError, realize};
-pub use space::{Bound, RegionSettings, Space};
+pub use graph::RegionGraph;
+pub use space::RegionSettings;
+
+pub(crate) use decompose::Interrupt;
+pub(crate) use graph::RegionId;
+pub(crate) use path::{RealizeError, realize};
+pub(crate) use space::{Bound, MIN_SIDES, Space};

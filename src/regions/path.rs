@@ -13,7 +13,7 @@ use std::collections::BinaryHeap;
 /// Why no exact path could be produced.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
-pub enum RealizeError {
+pub(crate) enum RealizeError {
     /// The source or target anchor is not in the free space left by the occupied positions.
     #[error("position {0} is not in the free space")]
     Blocked(PositionId),
@@ -32,7 +32,7 @@ pub enum RealizeError {
 ///
 /// # Errors
 /// [`RealizeError`] when the free space does not join the two positions.
-pub fn realize(
+pub(crate) fn realize(
     space: &Space,
     from: PositionId,
     to: PositionId,

@@ -46,7 +46,7 @@ impl Default for RegionSettings {
 
 /// Which side of the true geometry a decomposition stays on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
-pub enum Bound {
+pub(crate) enum Bound {
     /// Polygons containing the discs and a free space inside the true one:
     /// every walk is a real way (for plans).
     Inner,
@@ -81,46 +81,50 @@ const ANCHOR_REACH: f64 = 0.35;
 
 /// The conservative geometry of an instance, shared by the decomposition and the path realiser.
 #[derive(Clone, Debug)]
-pub struct Space {
+pub(crate) struct Space {
     /// The instance's disc radius.
-    pub radius: f64,
+    pub(crate) radius: f64,
     /// The grid every polygon lives on.
-    pub grid: Grid,
+    pub(crate) grid: Grid,
     /// The settings used.
-    pub settings: RegionSettings,
+    pub(crate) settings: RegionSettings,
     /// Which side of the true geometry this decomposition stays on.
-    pub bound: Bound,
+    pub(crate) bound: Bound,
     /// Clearance margin actually used, in plane units.
-    pub margin: f64,
+    pub(crate) margin: f64,
     /// Free space of a disc centre: the workspace shrunk by `r` minus obstacles grown by `r`.
-    pub free: Vec<IntShape>,
+    pub(crate) free: Vec<IntShape>,
     /// Centre of each position.
-    pub centres: Vec<Point>,
+    pub(crate) centres: Vec<Point>,
     /// `D(p)` of each position: for the inner bound a polygon containing the
     /// open disc of radius `2r`, for the outer one a polygon inside it.
-    pub discs: Vec<IntRing>,
+    pub(crate) discs: Vec<IntRing>,
     /// Where walks and paths of each position begin: the position itself, or a
     /// point very close to it where the decomposition sees it free.
-    pub anchors: Vec<Point>,
+    pub(crate) anchors: Vec<Point>,
     /// The workspace boundary and the obstacles, for exact clearance checks.
-    pub walls: Vec<Vec<Point>>,
+    pub(crate) walls: Vec<Vec<Point>>,
     /// Number of objects (positions `0..n` are starts, `n..2n` goals).
-    pub n: usize,
+    pub(crate) n: usize,
     /// The radius the discs' polygons are built on: for the inner bound their
     /// inradius, `2r` plus the margin; for the outer one their circumradius,
     /// `2r` less a few grid steps.
-    pub disc_radius: f64,
+    pub(crate) disc_radius: f64,
 }
 
 impl Space {
     /// Builds the conservative geometry for the instance's positions.
-    pub fn new(inst: &Instance, settings: RegionSettings) -> Self {
+    pub(crate) fn new(inst: &Instance, settings: RegionSettings) -> Self {
         Self::with_positions(inst, &inst.positions(), settings)
     }
 
     /// Same as [`Space::new`] for an explicit list of position centres
     /// (the instance's own followed by planner-chosen buffers).
-    pub fn with_positions(inst: &Instance, centres: &[Point], settings: RegionSettings) -> Self {
+    pub(crate) fn with_positions(
+        inst: &Instance,
+        centres: &[Point],
+        settings: RegionSettings,
+    ) -> Self {
         Self::bounded(inst, centres, settings, Bound::Inner)
     }
 
@@ -128,7 +132,7 @@ impl Space {
     /// [`Space::with_positions`]; [`Bound::Outer`] uses polygons inscribed in
     /// the discs and a free space that contains the true one, and the
     /// positions' centres as their anchors.
-    pub fn bounded(
+    pub(crate) fn bounded(
         inst: &Instance,
         centres: &[Point],
         settings: RegionSettings,
@@ -188,7 +192,7 @@ impl Space {
     }
 
     /// The radii between which every disc polygon lies (around its centre).
-    pub fn polygon_radii(&self) -> (f64, f64) {
+    pub(crate) fn polygon_radii(&self) -> (f64, f64) {
         let k = self.sides();
         match self.bound {
             Bound::Inner => (self.disc_radius, self.disc_radius * (1.0 + overshoot(k))),
@@ -197,7 +201,7 @@ impl Space {
     }
 
     /// Number of positions.
-    pub fn num_positions(&self) -> usize {
+    pub(crate) fn num_positions(&self) -> usize {
         self.centres.len()
     }
 
@@ -205,7 +209,7 @@ impl Space {
     /// The anchors of earlier positions are kept (they were chosen clear of
     /// every position that does not touch them, and a new position meant to be
     /// occupied is placed clear of those it does not touch).
-    pub fn push_position(&mut self, centre: Point) -> PositionId {
+    pub(crate) fn push_position(&mut self, centre: Point) -> PositionId {
         let k = self.sides();
         self.centres.push(centre);
         let polygon = match self.bound {
@@ -221,7 +225,7 @@ impl Space {
 
     /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a
     /// safety band of a few grid steps, tested exactly against the polygon's edges.
-    pub fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
+    pub(crate) fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
         let k = self.sides();
         let d = p.minus(self.centres[q]);
         let band = self.disc_radius + 4.0 * self.grid.step();
@@ -232,26 +236,26 @@ impl Space {
     }
 
     /// Sides of the disc polygons.
-    pub fn sides(&self) -> usize {
+    pub(crate) fn sides(&self) -> usize {
         sides(self.settings)
     }
 
     /// How far from a position's centre its polygon may reach, rounding
     /// included: a point farther than this from a path is the centre of a disc
     /// whose polygon leaves the path free.
-    pub fn blocking_reach(&self) -> f64 {
+    pub(crate) fn blocking_reach(&self) -> f64 {
         self.polygon_radii().1 + ROUNDING_STEPS * self.grid.step()
     }
 
     /// Whether the grid point of `p` lies in the conservative free space.
-    pub fn in_free_space(&self, p: Point) -> bool {
+    pub(crate) fn in_free_space(&self, p: Point) -> bool {
         let ip = self.grid.to_int(p);
         self.free.iter().any(|s| overlay::shape_contains(s, ip))
     }
 
     /// The exact validity of a straight move of a disc from `a` to `b` with respect
     /// to the walls and to discs at `others`.
-    pub fn segment_clear(
+    pub(crate) fn segment_clear(
         &self,
         a: Point,
         b: Point,

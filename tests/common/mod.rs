@@ -1,7 +1,9 @@
-//! Shared helpers for the integration tests.
+//! Shared helpers for the tests: fixtures, and geometry written here again,
+//! independently of the crate's own, so that the tests check the crate's paths
+//! and decompositions against a second implementation of the collision model.
 #![allow(dead_code)]
 
-use rearrange::geometry::{Point, point_in_ring, point_ring_distance, point_segment_distance};
+use rearrange::geometry::Point;
 use rearrange::instance::Instance;
 use std::path::PathBuf;
 
@@ -11,6 +13,96 @@ pub fn fixture(name: &str) -> Instance {
         .join("tests/data")
         .join(name);
     Instance::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn sub(a: Point, b: Point) -> (f64, f64) {
+    (a.x - b.x, a.y - b.y)
+}
+
+fn len(v: (f64, f64)) -> f64 {
+    v.0.hypot(v.1)
+}
+
+/// Distance from `p` to the segment `[a, b]`.
+pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let (ab, ap) = (sub(b, a), sub(p, a));
+    let l2 = ab.0 * ab.0 + ab.1 * ab.1;
+    let t = if l2 > 0.0 {
+        ((ap.0 * ab.0 + ap.1 * ab.1) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    len((ap.0 - t * ab.0, ap.1 - t * ab.1))
+}
+
+/// Whether the segments `[a, b]` and `[c, d]` cross or touch.
+fn segments_meet(a: Point, b: Point, c: Point, d: Point) -> bool {
+    let side = |p: Point, q: Point, r: Point| {
+        let (u, v) = (sub(q, p), sub(r, p));
+        (u.0 * v.1 - u.1 * v.0).signum()
+    };
+    let (s1, s2) = (side(a, b, c), side(a, b, d));
+    let (s3, s4) = (side(c, d, a), side(c, d, b));
+    (s1 * s2 < 0.0 && s3 * s4 < 0.0)
+        || point_segment_distance(c, a, b) == 0.0
+        || point_segment_distance(d, a, b) == 0.0
+        || point_segment_distance(a, c, d) == 0.0
+        || point_segment_distance(b, c, d) == 0.0
+}
+
+/// Distance between the segments `[a, b]` and `[c, d]`.
+pub fn segment_segment_distance(a: Point, b: Point, c: Point, d: Point) -> f64 {
+    if segments_meet(a, b, c, d) {
+        return 0.0;
+    }
+    [
+        point_segment_distance(a, c, d),
+        point_segment_distance(b, c, d),
+        point_segment_distance(c, a, b),
+        point_segment_distance(d, a, b),
+    ]
+    .into_iter()
+    .fold(f64::INFINITY, f64::min)
+}
+
+/// The edges of a closed ring.
+pub fn edges(ring: &[Point]) -> Vec<(Point, Point)> {
+    (0..ring.len())
+        .map(|i| (ring[i], ring[(i + 1) % ring.len()]))
+        .collect()
+}
+
+/// Whether `p` lies inside the ring (by the winding of its edges around `p`).
+pub fn point_in_ring(p: Point, ring: &[Point]) -> bool {
+    let mut winding = 0i32;
+    for (a, b) in edges(ring) {
+        let cross = (b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y);
+        if a.y <= p.y && b.y > p.y && cross > 0.0 {
+            winding += 1;
+        } else if a.y > p.y && b.y <= p.y && cross < 0.0 {
+            winding -= 1;
+        }
+    }
+    winding != 0
+}
+
+/// Distance from `p` to the boundary of the ring.
+pub fn point_ring_distance(p: Point, ring: &[Point]) -> f64 {
+    edges(ring)
+        .into_iter()
+        .map(|(a, b)| point_segment_distance(p, a, b))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The lower left and upper right corners of the points' bounding box.
+pub fn bbox(points: &[Point]) -> (Point, Point) {
+    let lo = points.iter().fold(Point::new(f64::MAX, f64::MAX), |m, p| {
+        Point::new(m.x.min(p.x), m.y.min(p.y))
+    });
+    let hi = points.iter().fold(Point::new(f64::MIN, f64::MIN), |m, p| {
+        Point::new(m.x.max(p.x), m.y.max(p.y))
+    });
+    (lo, hi)
 }
 
 /// Clearance of a point: distance to the nearest wall or obstacle boundary minus
@@ -28,7 +120,7 @@ pub fn clearance(inst: &Instance, p: Point, others: &[Point]) -> f64 {
         c = c.min(point_ring_distance(p, o) - inst.radius);
     }
     for q in others {
-        c = c.min(p.dist(*q) - 2.0 * inst.radius);
+        c = c.min(len(sub(p, *q)) - 2.0 * inst.radius);
     }
     c
 }
@@ -44,14 +136,16 @@ pub fn path_is_clear(inst: &Instance, path: &[Point], others: &[Point]) -> bool 
             return false;
         }
         let tol = 1e-9 * r;
-        for (c, d) in rearrange::geometry::ring_edges(&ring) {
-            if rearrange::geometry::segment_segment_distance(a, b, c, d) < r - tol {
+        for (c, d) in edges(&ring) {
+            if segment_segment_distance(a, b, c, d) < r - tol {
                 return false;
             }
         }
         for o in &inst.obstacles {
-            if rearrange::geometry::segment_ring_distance(a, b, o) < r - tol || point_in_ring(a, o)
-            {
+            let near = edges(o)
+                .into_iter()
+                .any(|(c, d)| segment_segment_distance(a, b, c, d) < r - tol);
+            if near || point_in_ring(a, o) {
                 return false;
             }
         }
@@ -76,7 +170,7 @@ pub fn flood_connected(
     h: f64,
     delta: f64,
 ) -> bool {
-    let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+    let (lo, hi) = bbox(&inst.workspace.ring());
     let nx = ((hi.x - lo.x) / h).ceil() as usize + 1;
     let ny = ((hi.y - lo.y) / h).ceil() as usize + 1;
     let at = |i: usize, j: usize| Point::new(lo.x + i as f64 * h, lo.y + j as f64 * h);
@@ -97,7 +191,7 @@ pub fn flood_connected(
                 let (i, j) = (ci + di, cj + dj);
                 if i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny {
                     let k = i as usize * ny + j as usize;
-                    if free[k] && at(i as usize, j as usize).dist(p) <= 1.5 * h {
+                    if free[k] && len(sub(at(i as usize, j as usize), p)) <= 1.5 * h {
                         v.push(k);
                     }
                 }

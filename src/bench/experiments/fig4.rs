@@ -117,7 +117,7 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
 }
 
 /// The Fig. 4 layout: instances per class against density.
-pub fn fig4_figure(rows: &[Row]) -> String {
+pub(crate) fn fig4_figure(rows: &[Row]) -> String {
     let classes = [
         (Class::Monotone, "monotone"),
         (Class::NonMonotone, "non-monotone"),

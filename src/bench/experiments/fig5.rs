@@ -7,7 +7,7 @@ use crate::bench::plot::{Chart, figure};
 use crate::bench::{BenchError, Cell, Row, summarise};
 
 /// The paper's setting, or the quick one.
-pub fn spec(quick: bool) -> Spec {
+pub(crate) fn spec(quick: bool) -> Spec {
     Spec {
         densities: vec![0.1, 0.2],
         objects: vec![10, 20, 30],
@@ -30,7 +30,7 @@ pub fn fig5(opts: &BenchOptions) -> Result<Report, BenchError> {
 }
 
 /// The Fig. 5 layout: per density, success rate and mean time against n.
-pub fn fig5_figure(rows: &[Row], densities: &[f64], planners: &[String]) -> String {
+pub(crate) fn fig5_figure(rows: &[Row], densities: &[f64], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut charts = Vec::new();
     for &d in densities {

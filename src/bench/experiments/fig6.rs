@@ -18,7 +18,7 @@ use std::sync::Arc;
 const CANDIDATES_PER_INSTANCE: usize = 40;
 
 /// The paper's setting, or the quick one (`densities[0]` is the density).
-pub fn spec(quick: bool) -> Spec {
+pub(crate) fn spec(quick: bool) -> Spec {
     Spec {
         densities: vec![0.225],
         objects: if quick {
@@ -46,7 +46,7 @@ fn classify_limit(quick: bool) -> f64 {
 }
 
 /// The Fig. 6 class of an instance from the exhaustive optimum's run.
-pub fn buffer_class(inst: &Instance, row: &Row) -> Class {
+pub(crate) fn buffer_class(inst: &Instance, row: &Row) -> Class {
     if row.status != Status::Solved {
         return Class::Other;
     }
@@ -144,7 +144,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
 }
 
 /// The Fig. 6 layout: one row per class; success rate, buffers used, time.
-pub fn fig6_figure(rows: &[Row], planners: &[String]) -> String {
+pub(crate) fn fig6_figure(rows: &[Row], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut charts = Vec::new();
     for class in [Class::OneBuffer, Class::TwoBuffer] {

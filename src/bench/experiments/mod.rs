@@ -1,19 +1,19 @@
 //! The experiments of the paper's Sec. VII as task lists, one file per figure,
-//! each with its [`Spec`] (the paper's setting and a quick version).
+//! each with its setting (the paper's, and a quick version).
 
-pub mod fig4;
-pub mod fig5;
-pub mod fig6;
-pub mod merge;
-pub mod sweep;
-pub mod trlb;
+mod fig4;
+mod fig5;
+mod fig6;
+mod merge;
+mod sweep;
+mod trlb;
 
 pub use fig4::fig4;
 pub use fig5::fig5;
 pub use fig6::fig6;
-pub use merge::merge;
+pub use merge::{merge, merge_rows, read_rows};
 pub use sweep::sweep;
-pub use trlb::trlb;
+pub use trlb::{DEFAULT_DATASET, check_dataset, trlb};
 
 use super::plot::{Chart, Series, figure};
 use super::{
@@ -55,7 +55,7 @@ pub struct BenchOptions {
 
 impl BenchOptions {
     /// The budget of each run with time limit `seconds`.
-    pub fn budget(&self, seconds: f64) -> Budget {
+    pub(crate) fn budget(&self, seconds: f64) -> Budget {
         Budget {
             seconds,
             nodes: self.max_nodes,
@@ -65,22 +65,22 @@ impl BenchOptions {
 
 /// The setting of one experiment: its defaults, then the options' overrides.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Spec {
+pub(crate) struct Spec {
     /// Densities.
-    pub densities: Vec<f64>,
+    pub(crate) densities: Vec<f64>,
     /// Object counts.
-    pub objects: Vec<usize>,
+    pub(crate) objects: Vec<usize>,
     /// Instances (or arrangement pairs) per (density, objects) cell.
-    pub instances: usize,
+    pub(crate) instances: usize,
     /// Per-run time limit in seconds.
-    pub time_limit: f64,
+    pub(crate) time_limit: f64,
     /// Planners to run.
-    pub planners: Vec<String>,
+    pub(crate) planners: Vec<String>,
 }
 
 impl Spec {
     /// The spec with every setting the options give replaced.
-    pub fn with_options(self, opts: &BenchOptions) -> Spec {
+    pub(crate) fn with_options(self, opts: &BenchOptions) -> Spec {
         Spec {
             densities: opts.densities.clone().unwrap_or(self.densities),
             objects: opts.objects.clone().unwrap_or(self.objects),
@@ -104,7 +104,7 @@ pub struct Report {
 /// Deterministic seed of instance `k` of a cell: the experiment's number, the
 /// density in thousandths, the object count and `k`, each in its own decimal
 /// digits, so that seeds are readable and no two cells share one.
-pub fn cell_seed(experiment: u64, density: f64, n: usize, k: usize) -> u64 {
+pub(crate) fn cell_seed(experiment: u64, density: f64, n: usize, k: usize) -> u64 {
     experiment * 1_000_000_000
         + (density * 1000.0).round() as u64 * 1_000_000
         + n as u64 * 1000
@@ -204,7 +204,7 @@ fn shard_suffix(opts: &BenchOptions) -> String {
 }
 
 /// Success rate and median time against n, one row of charts per density.
-pub fn per_density_figure(title: &str, rows: &[Row], planners: &[String]) -> String {
+pub(crate) fn per_density_figure(title: &str, rows: &[Row], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut densities: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
     densities.dedup();

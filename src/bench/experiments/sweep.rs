@@ -5,7 +5,7 @@ use super::{BenchOptions, Report, Spec, finish, generated_tasks, per_density_fig
 use crate::bench::BenchError;
 
 /// The default setting, or the quick one.
-pub fn spec(quick: bool) -> Spec {
+pub(crate) fn spec(quick: bool) -> Spec {
     Spec {
         densities: vec![0.3],
         objects: if quick { vec![30] } else { vec![30, 50] },

@@ -13,7 +13,7 @@ use std::sync::Arc;
 pub const DEFAULT_DATASET: &str = "TRLB/disk_experiments/arrangements";
 
 /// The default setting, or the quick one (`instances` counts pairs).
-pub fn spec(quick: bool) -> Spec {
+pub(crate) fn spec(quick: bool) -> Spec {
     Spec {
         densities: if quick {
             vec![0.2, 0.3]

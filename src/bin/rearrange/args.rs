@@ -201,7 +201,7 @@ pub enum BenchCommand {
         args: BenchArgs,
         /// The arrangements folder (holding D=0.2, D=0.3, ...): by default where
         /// `git clone https://github.com/arc-l/TRLB` run here puts it.
-        #[arg(long, default_value = experiments::trlb::DEFAULT_DATASET)]
+        #[arg(long, default_value = experiments::DEFAULT_DATASET)]
         dataset: PathBuf,
     },
     /// Merge the CSV files of sharded runs into one CSV, table and figure.

@@ -4,11 +4,11 @@
 use crate::args::{BenchArgs, BenchCommand, Cli, Command};
 use anyhow::{Context as _, Result, anyhow};
 use rearrange::bench::experiments::{self, BenchOptions};
-use rearrange::generate::{GenerateSpec, KIND_DECISION_SECONDS, KIND_TRIES, Kind, generate_kind};
+use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::instance::Instance;
 use rearrange::output::write_atomic;
 use rearrange::plan::{Plan, Status, check, check_shape};
-use rearrange::planners::{self, Context, Limits, Planner, Progress, options};
+use rearrange::planners::{self, Context, Limits, Planner, Progress};
 use rearrange::regions::{RegionGraph, RegionSettings};
 use rearrange::render::{RenderOptions, render};
 use rearrange::viewer::viewer_html;
@@ -137,7 +137,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             output,
         } => {
             let instance = inst.load()?;
-            let planner = options::planner(&planner).map_err(bad)?;
+            let planner = planners::by_name(&planner).map_err(bad)?;
             let limits = Limits {
                 max_nodes,
                 ..Limits::with_time(Some(time_limit))
@@ -169,10 +169,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
 }
 
 fn generate(spec: &GenerateSpec, kind: Kind, output: &Option<PathBuf>) -> Result<ExitCode> {
-    let decide = |i: &Instance| {
-        planners::monotone_decision(i, &Limits::with_time(Some(KIND_DECISION_SECONDS)))
-    };
-    let (inst, used) = generate_kind(spec, kind, KIND_TRIES, decide).map_err(bad)?;
+    let (inst, used) = generate_kind(spec, kind).map_err(bad)?;
     if used != spec.seed {
         eprintln!("seed {used} gave the first {} instance", kind.name());
     }
@@ -336,7 +333,7 @@ fn parse_shard(s: &str) -> Result<(usize, usize)> {
 /// written; the output folder is created last.
 fn bench_options(name: &str, a: BenchArgs) -> Result<BenchOptions> {
     for p in a.planners.iter().flatten() {
-        options::planner(p).map_err(bad)?;
+        planners::by_name(p).map_err(bad)?;
     }
     if a.time_limit == Some(0.0) {
         return Err(bad("--time-limit must be above 0 for a benchmark"));
@@ -387,19 +384,19 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
         }
         BenchCommand::Trlb { args, dataset } => {
             let o = bench_options("trlb", args)?;
-            experiments::trlb::check_dataset(&dataset).map_err(bad)?;
+            experiments::check_dataset(&dataset).map_err(bad)?;
             create(&o.out)?;
             experiments::trlb(&o, &dataset)
         }
         BenchCommand::Merge { files, out } => {
-            let rows = experiments::merge::read_rows(&files).map_err(bad)?;
+            let rows = experiments::read_rows(&files).map_err(bad)?;
             let out = out.unwrap_or_else(|| new_dir("bench-merged"));
             create(&out)?;
             let opts = BenchOptions {
                 out,
                 ..Default::default()
             };
-            experiments::merge::merge_rows(&opts, rows)
+            experiments::merge_rows(&opts, rows)
         }
     }
     .map_err(bad)?;

@@ -13,7 +13,7 @@ use crate::geometry::disc::{overshoot, undershoot};
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, realize_moves};
-use crate::regions::space::MIN_SIDES;
+use crate::regions::MIN_SIDES;
 use crate::regions::{Bound, RegionGraph, RegionSettings};
 use std::rc::Rc;
 

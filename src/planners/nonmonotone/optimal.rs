@@ -37,7 +37,7 @@ pub struct Optimal {
 /// Free-space spots the exhaustive search considers: enough for a spot in the
 /// pockets and beside the gaps of the paper's instances, few enough that the
 /// search stays fast on them.
-pub const FREE_SPACE_SPOTS: usize = 24;
+pub(crate) const FREE_SPACE_SPOTS: usize = 24;
 
 impl Default for Optimal {
     fn default() -> Self {

@@ -10,20 +10,20 @@
 //!    leave it possible, DFS_DP (pruned, a few states per object) from the
 //!    current arrangement; when it solves, the plan ends there;
 //! 2. **the cheapest object goes home**: every object not at its goal has a
-//!    *way* ([`ways`]), the walk on the region graph that crosses the fewest
+//!    *way* (`ways`), the walk on the region graph that crosses the fewest
 //!    other objects (one at its goal weighs two: it must leave and come back).
 //!    The object whose way costs least, plus the ways its goal would then
 //!    cross, minus those its current position blocks, is moved to its goal;
-//!    when objects stand on its way, each is first *parked* ([`parking`])
+//!    when objects stand on its way, each is first *parked* (`parking`)
 //!    clear of its exact path: at its own goal when that is clear, else at a
 //!    spot of the free space it can reach now. A spot becomes a position of
 //!    the region graph when it is chosen ([`RegionGraph::add_position`]);
-//! 3. **backtracking** ([`run`]): when no object of a step can be brought
+//! 3. **backtracking** (`run`): when no object of a step can be brought
 //!    home, the previous step takes its next option.
 //!
-//! Each plan is shortened ([`shorten`]): a move of an object that moves again
+//! Each plan is shortened (`shorten`): a move of an object that moves again
 //! later is dropped whenever the plan stays valid without it. The anytime loop
-//! ([`anytime`]) makes further runs (with a lookahead, with noise) and, on
+//! (`anytime`) makes further runs (with a lookahead, with noise) and, on
 //! instances small enough for it, runs the exhaustive search of `optimal` over
 //! the same candidate positions for a plan with fewer actions. Every budget
 //! that steers it counts work (arrangements made, search states), never

@@ -198,7 +198,7 @@ mod tests {
         let mut w = World::new(&g);
         let cfg = Lazy::default();
         let limits = Limits::default();
-        let goals = (0..3).map(|i| inst.goal_id(i)).collect();
+        let goals = inst.goal_ids().collect();
         let style = Style {
             noise: 0.0,
             lookahead: 1,

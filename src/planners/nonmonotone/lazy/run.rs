@@ -512,7 +512,7 @@ mod tests {
             "starts": [[2.0, 2.0], [6.0, 6.0]], "goals": [[10.0, 10.0], [2.0, 10.0]]}));
         let cfg = Lazy::default();
         let limits = no_limits();
-        let goals = vec![inst.goal_id(0), inst.goal_id(1)];
+        let goals = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals, greedy(), &limits);
         run.apply(0, 2);
         let mark = run.moves.len();
@@ -572,7 +572,7 @@ mod tests {
             "starts": [[1.1, 1.1], [10.9, 1.1]], "goals": [[10.9, 1.1], [1.1, 1.1]]}));
         let cfg = Lazy::default();
         let limits = no_limits();
-        let goals = vec![inst.goal_id(0), inst.goal_id(1)];
+        let goals = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals, greedy(), &limits);
         let stuck = run.run().unwrap_err();
         assert_eq!(stuck, Stuck::NoProgress);
@@ -590,7 +590,7 @@ mod tests {
             max_nodes: Some(0),
             ..Limits::default()
         };
-        let goals = (0..3).map(|i| inst.goal_id(i)).collect();
+        let goals = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, greedy(), &limits);
         // The first finishing attempt already counts its states.
         assert_eq!(run.run(), Err(Stuck::Budget));

@@ -95,8 +95,8 @@ mod tests {
 
     #[test]
     fn a_needless_parking_is_dropped_and_the_plan_stays_valid() {
-        let (inst, g) = room();
-        let (goal0, goal1, buffer) = (inst.goal_id(0), inst.goal_id(1), 4);
+        let (_, g) = room();
+        let (goal0, goal1, buffer) = (2, 3, 4);
         let mut dict = PathDictionary::default();
         // Object 1 is parked in the corner for nothing, then goes home.
         let moves = vec![(1, buffer), (0, goal0), (1, goal1)];
@@ -130,7 +130,8 @@ mod tests {
         .unwrap();
         let g = RegionGraph::build(&inst, RegionSettings::default());
         let mut dict = PathDictionary::default();
-        let moves = vec![(1, 4), (0, inst.goal_id(0)), (1, inst.goal_id(1))];
+        // Positions: starts 0, 1; goals 2, 3; the buffer 4.
+        let moves = vec![(1, 4), (0, 2), (1, 3)];
         assert!(replay_ok(&g, &mut dict, &[0, 1], &moves));
         assert_eq!(shorten(&g, &mut dict, &[0, 1], moves.clone()), moves);
     }

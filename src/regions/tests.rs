@@ -1,10 +1,14 @@
-//! The region decomposition and graph against direct geometry: interference sets
-//! at sampled points, coverage of the free space, connectivity against a flood fill,
-//! and exact checks of every realised path.
+//! The region decomposition and graph against direct geometry (the tests'
+//! own, in `tests/common`): interference sets at sampled points, coverage of
+//! the free space, connectivity against a flood fill, the inner and outer
+//! decompositions around the true free space, exact checks of every realised
+//! path, the sweep against the literal Alg. 1, incremental positions and
+//! interrupted builds.
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
-use common::{fixture, flood_connected, path_is_clear};
+use common::{bbox, fixture, flood_connected, path_is_clear};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rearrange::bitset::PosSet;
@@ -12,7 +16,7 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::geometry::disc::overshoot;
 use rearrange::instance::Instance;
-use rearrange::regions::{RegionGraph, RegionSettings, realize};
+use rearrange::regions::{Bound, RegionGraph, RegionSettings, Space, realize};
 
 fn random_instances() -> Vec<Instance> {
     let mut v = Vec::new();
@@ -54,7 +58,7 @@ fn interference_sets_agree_with_distances_at_sampled_points() {
         let g = RegionGraph::build(inst, RegionSettings::default());
         let band =
             2.0 * inst.radius * (1.0 + overshoot(g.space.settings.segments)) + 2.0 * g.space.margin;
-        let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+        let (lo, hi) = bbox(&inst.workspace.ring());
         let mut located = 0;
         for _ in 0..3000 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
@@ -113,7 +117,7 @@ fn regions_cover_the_free_space() {
         }
         // Regions do not overlap: sampled points fall in at most one region.
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+        let (lo, hi) = bbox(&inst.workspace.ring());
         for _ in 0..500 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
             let ip = g.space.grid.to_int(p);
@@ -316,7 +320,7 @@ fn the_sweep_gives_the_regions_and_adjacency_of_the_literal_alg1() {
     for inst in random_instances().iter().chain(hand_made().iter()) {
         let space = Space::new(inst, RegionSettings::default());
         let sweep = RegionGraph::build(inst, RegionSettings::default());
-        let literal = RegionGraph::build_by_splits(&space);
+        let literal = RegionGraph::by_splits(&space);
         assert_eq!(signature(&sweep), signature(&literal), "{}", inst.to_json());
         let (a, b): (f64, f64) = (
             sweep.regions.iter().map(|r| r.area).sum(),
@@ -333,7 +337,7 @@ fn positions_added_one_by_one_give_the_graph_built_with_them() {
     let mut added = 0;
     for inst in random_instances().iter().chain(hand_made().iter()) {
         let mut g = RegionGraph::build(inst, RegionSettings::default());
-        let (lo, hi) = rearrange::geometry::bbox(&inst.workspace.ring());
+        let (lo, hi) = bbox(&inst.workspace.ring());
         let mut spots = Vec::new();
         while spots.len() < 4 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
@@ -368,4 +372,86 @@ fn positions_added_one_by_one_give_the_graph_built_with_them() {
         }
     }
     assert!(added >= 40);
+}
+
+/// Asks to stop after a given number of checks: a deadline that passes in the
+/// middle of a computation, whatever the machine's speed.
+struct StopAfter(std::cell::Cell<u32>);
+
+impl rearrange::regions::Interrupt for StopAfter {
+    fn should_stop(&self) -> bool {
+        let left = self.0.get();
+        self.0.set(left.saturating_sub(1));
+        left == 0
+    }
+}
+
+#[test]
+fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
+    use rearrange::regions::{RegionGraph, RegionSettings, Space};
+    let big = generate(&GenerateSpec {
+        objects: 60,
+        density: 0.3,
+        seed: 2,
+        workspace_width: Some(100.0),
+    })
+    .unwrap();
+    let space = Space::new(&big, RegionSettings::default());
+    // Stopped after 10 reads of the deadline, well before the end: no graph.
+    assert!(RegionGraph::build_interruptible(&space, &StopAfter(10.into())).is_none());
+    assert!(RegionGraph::build_interruptible(&space, &StopAfter(u32::MAX.into())).is_some());
+}
+
+/// The instances of the proofs' test of the two sides.
+fn proof_instances() -> Vec<Instance> {
+    (0..6)
+        .map(|k| {
+            generate(&GenerateSpec {
+                objects: 6 + k,
+                density: 0.15 + 0.03 * k as f64,
+                seed: 900 + k as u64,
+                workspace_width: None,
+            })
+            .unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn inner_walks_are_outer_walks_and_the_true_free_space_lies_between() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let (mut inner_yes, mut outer_no) = (0, 0);
+    for inst in proof_instances() {
+        let positions = inst.positions();
+        let settings = RegionSettings::default();
+        let inner = RegionGraph::build(&inst, settings);
+        let outer = RegionGraph::build_interruptible(
+            &Space::bounded(&inst, &positions, settings, Bound::Outer),
+            &(),
+        )
+        .unwrap();
+        let n = inst.n();
+        for _ in 0..12 {
+            let o = rng.random_range(0..n);
+            let forbidden: PosSet = (0..n)
+                .filter(|&j| j != o)
+                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
+                .collect();
+            let i = inner.walk(o, n + o, &forbidden).is_some();
+            let x = outer.walk(o, n + o, &forbidden).is_some();
+            assert!(!i || x, "an inner walk the outer graph does not have");
+            // A flood fill of the true free space (a little tightened, for
+            // the grid's straight steps) joins only what the outer graph joins.
+            let others: Vec<Point> = forbidden.iter().map(|q| positions[q]).collect();
+            let h = 0.04 * inst.radius;
+            let (a, b) = (positions[o], positions[n + o]);
+            let truly = flood_connected(&inst, a, b, &others, h, 1e-3 * inst.radius);
+            assert!(!truly || x, "a true way the outer graph misses");
+            inner_yes += usize::from(i);
+            outer_no += usize::from(!x);
+        }
+    }
+    assert!(inner_yes > 10, "{inner_yes}");
+    // Both answers occur, so both assertions above were put to the test.
+    assert!(outer_no > 0, "{outer_no}");
 }
