@@ -78,6 +78,9 @@ const SAMPLES_PER_DISC: usize = 2000;
 /// ```
 pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
     let n = spec.objects;
+    if let Err(e) = crate::planners::options::objects(n as i128) {
+        return Err(GenerateError::BadSpec(format!("objects {e}")));
+    }
     if !(spec.density > 0.0 && spec.density < 0.9) {
         return Err(GenerateError::BadSpec(format!(
             "density must be in (0, 0.9), got {}",
@@ -100,6 +103,13 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
         }
         None => ((n.max(1) as f64 * pi / spec.density).sqrt(), 1.0),
     };
+    if !(width.is_finite() && radius.is_finite() && radius > 0.0) {
+        return Err(GenerateError::BadSpec(format!(
+            "{n} objects at density {:?} give a square of side {width:?} and discs of radius \
+             {radius:?}, which floating point cannot hold",
+            spec.density
+        )));
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
     let starts = place(&mut rng, n, width, radius).map_err(|object| GenerateError::TooDense {
         density: spec.density,

@@ -21,6 +21,7 @@
 //!     "starts": [[2, 3], [8, 3]],
 //!     "goals":  [[8, 3], [2, 3]]
 //! }"#).unwrap();
+//! // The default planner, `lazy` (see below).
 //! let planner = planners::by_name(planners::default_name()).unwrap();
 //! let ctx = Context::new(&inst, 0);
 //! let plan = planners::solve(planner.as_ref(), &ctx, &Limits::with_time(Some(10.0)));
@@ -34,7 +35,10 @@
 //!
 //! - [`regions`]: the region decomposition (Alg. 1) and the region graph
 //!   (Sec. IV), walks with forbidden positions, and exact polylines;
-//! - [`planners`]: the planner registry, with every planner of the paper:
+//! - [`planners`]: the planner registry, with the default planner
+//!   [`planners::nonmonotone::lazy`] (beyond the paper: cluttered tables, buffer
+//!   spots chosen from the free space as moves need them, then fewer actions)
+//!   and every planner of the paper:
 //!   - [`planners::monotone::dfs_dp`]: DFS_DP, the complete monotone solver
 //!     (Sec. V, Alg. 2), with its path dictionary;
 //!   - [`planners::monotone::mrs`], [`planners::monotone::fmrs`],

@@ -77,7 +77,7 @@ pub struct Stats {
     pub nodes: Option<u64>,
     /// Actions of the plan, when solved.
     pub actions: Option<usize>,
-    /// Objects moved to a buffer at least once, when solved.
+    /// Moves to a buffer, when solved (see [`Plan::buffers_used`]).
     pub buffers: Option<usize>,
     /// For planners that keep improving a plan: seconds to the first plan, and
     /// to the plan returned.
@@ -195,7 +195,9 @@ impl Plan {
         serde_json::from_str(text).map_err(|e| PlanError::Json(e.to_string()))
     }
 
-    /// Number of objects moved to a buffer at least once: actions beyond one per moved object.
+    /// Moves to a buffer: actions that put an object down somewhere other than
+    /// where it ends, that is every action but each object's last (an object
+    /// parked twice counts two).
     pub fn buffers_used(&self) -> usize {
         let mut moved = std::collections::BTreeSet::new();
         for a in &self.actions {

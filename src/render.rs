@@ -172,17 +172,7 @@ fn buffers_layer(inst: &Instance, f: &Frame) -> Group {
     let r = f.len(inst.radius);
     for (i, b) in inst.buffers.iter().enumerate() {
         let (x, y) = f.map(*b);
-        g = g.add(
-            Circle::new()
-                .set("cx", x)
-                .set("cy", y)
-                .set("r", r)
-                .set("fill", "none")
-                .set("stroke", "#888")
-                .set("stroke-width", 1.5)
-                .set("stroke-dasharray", "1.5,3")
-                .set("data-buffer", i),
-        );
+        g = g.add(dashed_ring((x, y), r, "#888", 1.5, "1.5,3").set("data-buffer", i));
         g = g.add(halo_label(x, y, SMALL, &format!("b{i}"), "#666"));
     }
     g
@@ -193,16 +183,7 @@ fn goals_layer(inst: &Instance, f: &Frame) -> Group {
     let r = f.len(inst.radius);
     for (i, goal) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*goal);
-        g = g.add(
-            Circle::new()
-                .set("cx", x)
-                .set("cy", y)
-                .set("r", r)
-                .set("fill", "none")
-                .set("stroke", object_colour(i))
-                .set("stroke-width", 2)
-                .set("stroke-dasharray", "5,4"),
-        );
+        g = g.add(dashed_ring((x, y), r, &object_colour(i), 2.0, "5,4"));
     }
     g
 }
@@ -379,16 +360,21 @@ fn legend_height() -> f64 {
     6.0 * 20.0 + 20.0
 }
 
-/// A legend's dashed ring (a goal, a buffer) on the row whose baseline is `y`.
-fn legend_ring(x0: f64, y: f64, stroke: &str, width: f64, dash: &str) -> Circle {
+/// A dashed ring (a goal, a buffer) centred at `c` in pixels.
+fn dashed_ring(c: (f64, f64), r: f64, stroke: &str, width: f64, dash: &str) -> Circle {
     Circle::new()
-        .set("cx", x0 + 8.0)
-        .set("cy", y - 4.0)
-        .set("r", 7)
+        .set("cx", c.0)
+        .set("cy", c.1)
+        .set("r", r)
         .set("fill", "none")
         .set("stroke", stroke)
         .set("stroke-width", width)
         .set("stroke-dasharray", dash)
+}
+
+/// A legend's dashed ring on the row whose baseline is `y`.
+fn legend_ring(x0: f64, y: f64, stroke: &str, width: f64, dash: &str) -> Circle {
+    dashed_ring((x0 + 8.0, y - 4.0), 7.0, stroke, width, dash)
 }
 
 /// The legend, and the numbered list of the plan's moves.

@@ -14,7 +14,10 @@ fn dir(name: &str) -> PathBuf {
 
 fn tiny(out: PathBuf) -> BenchOptions {
     BenchOptions {
-        time_limit: Some(20.0),
+        // A node budget decides, with a deadline far enough away never to:
+        // the shards and the whole run may not differ by the machine's speed.
+        time_limit: Some(300.0),
+        max_nodes: Some(20_000),
         threads: 2,
         out,
         planners: Some(vec!["informed".into(), "dfs-dp".into()]),

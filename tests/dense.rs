@@ -180,8 +180,9 @@ fn dense_tables_are_solved_within_a_node_budget() {
 }
 
 /// A pair of the public TRLB arrangements (arc-l/TRLB), read from a copy beside
-/// the repository when there is one (as on the development machines); `None`
-/// otherwise, and the calling test says it skipped.
+/// the repository when there is one (as on the development machines and in
+/// CI); `None` otherwise, after saying that the calling test is skipped. With
+/// `REARRANGE_REQUIRE_TRLB` set (as CI does), a missing copy fails the test.
 fn trlb_pair(density: &str, n: usize, start: usize, goal: usize) -> Option<Instance> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/datasets/trlb-disc-arrangements")
@@ -189,7 +190,15 @@ fn trlb_pair(density: &str, n: usize, start: usize, goal: usize) -> Option<Insta
         .join(format!("n={n}"));
     let file = |k: usize| dir.join(format!("{k}_{n}_{density}.json"));
     if !file(start).exists() {
-        eprintln!("no TRLB arrangements at {}: skipped", dir.display());
+        assert!(
+            std::env::var_os("REARRANGE_REQUIRE_TRLB").is_none(),
+            "REARRANGE_REQUIRE_TRLB is set but there are no TRLB arrangements at {}",
+            dir.display()
+        );
+        eprintln!(
+            "SKIPPED: no TRLB arrangements at {} (set REARRANGE_REQUIRE_TRLB to make this fail)",
+            dir.display()
+        );
         return None;
     }
     Some(Instance::load_trlb(&file(start), &file(goal)).expect("a TRLB pair"))

@@ -17,10 +17,6 @@ const NON_MONOTONE: [&str; 6] = [
     "optimal",
 ];
 
-fn run(inst: &Instance, planner: &str, seconds: f64, seed: u64) -> Plan {
-    run_with(inst, planner, Limits::with_time(Some(seconds)), seed)
-}
-
 fn run_with(inst: &Instance, planner: &str, limits: Limits, seed: u64) -> Plan {
     let p = planners::by_name(planner).unwrap();
     let ctx = Context::new(inst, seed);
@@ -39,7 +35,7 @@ fn nodes(n: u64) -> Limits {
 }
 
 fn solved_with(inst: &Instance, planner: &str) -> (usize, usize) {
-    let plan = run(inst, planner, 60.0, 1);
+    let plan = run_with(inst, planner, nodes(200_000), 1);
     assert_eq!(plan.status, Status::Solved, "{planner}: {:?}", plan.stats);
     (plan.actions.len(), plan.buffers_used())
 }
@@ -47,7 +43,10 @@ fn solved_with(inst: &Instance, planner: &str) -> (usize, usize) {
 #[test]
 fn a_ring_of_five_needs_one_buffer() {
     let inst = common::fixture("ring5.json");
-    assert_eq!(run(&inst, "dfs-dp", 60.0, 0).status, Status::NotMonotone);
+    assert_eq!(
+        run_with(&inst, "dfs-dp", nodes(20_000), 0).status,
+        Status::NotMonotone
+    );
     assert_eq!(solved_with(&inst, "optimal"), (6, 1));
     assert_eq!(solved_with(&inst, "informed"), (6, 1));
     for p in NON_MONOTONE {
@@ -67,7 +66,10 @@ fn two_independent_rings_need_two_buffers() {
 #[test]
 fn a_swap_in_a_corridor_with_a_pocket_takes_three_actions() {
     let inst = common::fixture("pocket_swap.json");
-    assert_eq!(run(&inst, "dfs-dp", 60.0, 0).status, Status::NotMonotone);
+    assert_eq!(
+        run_with(&inst, "dfs-dp", nodes(20_000), 0).status,
+        Status::NotMonotone
+    );
     assert_eq!(solved_with(&inst, "optimal"), (3, 1));
     assert_eq!(solved_with(&inst, "informed"), (3, 1));
 }
@@ -76,9 +78,9 @@ fn a_swap_in_a_corridor_with_a_pocket_takes_three_actions() {
 fn a_swap_in_a_corridor_without_a_pocket_is_never_solved() {
     let inst = common::fixture("corridor_swap.json");
     for p in NON_MONOTONE {
-        let plan = run(&inst, p, 2.0, 3);
+        let plan = run_with(&inst, p, nodes(20_000), 3);
         assert!(
-            matches!(plan.status, Status::Exhausted | Status::Timeout),
+            matches!(plan.status, Status::Exhausted),
             "{p}: {:?}",
             plan.status
         );

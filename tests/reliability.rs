@@ -10,6 +10,7 @@ use rearrange::geometry::Point;
 use rearrange::instance::{Instance, Workspace};
 use rearrange::plan::{Plan, Status, check};
 use rearrange::planners::{self, Context, Limits};
+use std::path::Path;
 use std::process::Command;
 
 fn inst(text: &str) -> Instance {
@@ -211,51 +212,69 @@ fn more_positions_than_a_fixed_bit_set_held_are_planned() {
     assert_eq!(plan.actions.len(), 3);
 }
 
-fn cli(args: &[&str]) -> std::process::Output {
+/// Starts `rearrange solve --stable` on `instance` with `planner` (seed 4,
+/// node budget `nodes`, a deadline far enough away never to decide), writing
+/// to `out`; the child, to be waited for.
+fn start_solve(instance: &Path, planner: &str, nodes: u64, out: &Path) -> std::process::Child {
+    let nodes = nodes.to_string();
     Command::new(env!("CARGO_BIN_EXE_rearrange"))
-        .args(args)
-        .output()
+        .arg("solve")
+        .arg(instance)
+        .args(["--planner", planner, "--seed", "4", "--stable", "--quiet"])
+        .args(["--max-nodes", &nodes, "--time-limit", "900", "-o"])
+        .arg(out)
+        .stderr(std::process::Stdio::null())
+        .spawn()
         .unwrap()
 }
 
 #[test]
-fn the_same_seed_gives_byte_identical_plan_files() {
+fn the_same_seed_gives_byte_identical_plan_files_at_any_load() {
     let dir = std::env::temp_dir().join(format!("rearrange-repro-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join("inst.json");
-    let i = generate(&GenerateSpec {
-        objects: 14,
-        density: 0.25,
-        seed: 8,
-        workspace_width: None,
-    })
-    .unwrap();
-    std::fs::write(&f, i.to_json()).unwrap();
-    for planner in [
-        "informed",
-        "supernode-rrt",
-        "rrt-dfs-dp",
-        "dfs-dp",
-        "optimal",
-    ] {
-        let run = |k: usize| {
-            let o = dir.join(format!("{planner}-{k}.json"));
-            let args = [
-                "solve",
-                f.to_str().unwrap(),
-                "--planner",
-                planner,
-                "--seed",
-                "4",
-                "--stable",
-                "-o",
-                o.to_str().unwrap(),
-            ];
-            let out = cli(&args);
-            assert!(out.status.code().is_some_and(|c| c < 2), "{planner}");
-            std::fs::read(&o).unwrap()
-        };
-        assert_eq!(run(1), run(2), "{planner}");
+    let table = |objects: usize, density: f64, seed: u64| {
+        let f = dir.join(format!("inst{objects}.json"));
+        let inst = generate(&GenerateSpec {
+            objects,
+            density,
+            seed,
+            workspace_width: None,
+        })
+        .unwrap();
+        std::fs::write(&f, inst.to_json()).unwrap();
+        f
+    };
+    let (small, dense) = (table(14, 0.25, 8), table(20, 0.3, 3));
+    let cases = [
+        ("informed", &small, 20_000),
+        ("supernode-rrt", &small, 20_000),
+        ("rrt-dfs-dp", &small, 20_000),
+        ("dfs-dp", &small, 20_000),
+        ("optimal", &small, 200_000),
+        ("lazy", &small, 200_000),
+        ("lazy", &dense, 300_000),
+    ];
+    for (planner, inst, nodes) in cases {
+        let file = |k: usize| dir.join(format!("{planner}-{nodes}-{k}.json"));
+        // Once alone, then twice side by side, loading the machine.
+        let mut alone = start_solve(inst, planner, nodes, &file(1));
+        assert!(
+            alone.wait().unwrap().code().is_some_and(|c| c < 2),
+            "{planner}"
+        );
+        let mut beside: Vec<_> = (2..4)
+            .map(|k| start_solve(inst, planner, nodes, &file(k)))
+            .collect();
+        for child in &mut beside {
+            assert!(
+                child.wait().unwrap().code().is_some_and(|c| c < 2),
+                "{planner}"
+            );
+        }
+        let first = std::fs::read(file(1)).unwrap();
+        for k in 2..4 {
+            assert_eq!(first, std::fs::read(file(k)).unwrap(), "{planner}, run {k}");
+        }
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -275,7 +294,7 @@ fn benchmark_rows_do_not_depend_on_the_thread_count() {
                 })
                 .unwrap(),
             );
-            ["informed", "dfs-dp"].map(|p| Task {
+            ["informed", "dfs-dp", "lazy"].map(|p| Task {
                 experiment: "test".into(),
                 instance_id: format!("s{seed}"),
                 instance: inst.clone(),

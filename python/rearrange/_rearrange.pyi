@@ -103,7 +103,7 @@ class Plan:
         """The actions, in order (empty unless solved)."""
     @property
     def buffers_used(self) -> int:
-        """Objects moved to a buffer at least once."""
+        """Moves to a buffer: actions that put an object down somewhere other than where it ends, that is every action but each object's last (an object parked twice counts two)."""
     @property
     def stats(self) -> Dict[str, Any]:
         """Figures of the run: time_s, lower_bound, nodes, config, ..."""

@@ -285,7 +285,9 @@ impl Plan {
             .collect()
     }
 
-    /// Objects moved to a buffer at least once.
+    /// Moves to a buffer: actions that put an object down somewhere other than
+    /// where it ends, that is every action but each object's last (an object
+    /// parked twice counts two).
     #[getter]
     fn buffers_used(&self) -> usize {
         self.inner.buffers_used()

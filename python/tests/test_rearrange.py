@@ -94,7 +94,9 @@ def test_an_interrupt_stops_a_solve_and_leaves_the_interpreter_usable():
         stopped = time.monotonic() - t0
         timer.join()
         signal.signal(signal.SIGINT, previous)
-    assert stopped < 0.5 + 0.5, f"stopped after {stopped:.2f} s"
+    # Well before the 120 s limit: the interrupt, not the limit, stopped it
+    # (typically within 30 ms of the signal; the bound is for a loaded machine).
+    assert stopped < 0.5 + 30, f"stopped after {stopped:.2f} s"
     # Still usable.
     assert rearrange.solve(fixture("ring5.json"), planner="optimal").status == "solved"
 

@@ -1,11 +1,19 @@
-//! What a user gives a solve by number (time limit, node budget, threads), and
-//! the error of an unknown planner name ([`super::by_name`]), checked once
-//! here for every front end: the command line and the Python package show the
-//! same messages.
+//! What a user gives by number (time limit, node budget, threads, objects to
+//! generate, instances per benchmark cell), and the error of an unknown
+//! planner name ([`super::by_name`]), checked once here for every front end:
+//! the command line and the Python package show the same messages.
 
 /// Most worker threads a benchmark may ask for: far more than any machine
 /// this runs on has cores, few enough that the threads can always start.
 pub const MAX_THREADS: usize = 1024;
+
+/// Most objects the generator places: random sequential placement takes
+/// quadratic time, and a larger table is better loaded from a file (files
+/// have no cap).
+pub const MAX_GENERATED_OBJECTS: usize = 10_000;
+
+/// Most instances per benchmark cell.
+pub const MAX_INSTANCES: usize = 10_000;
 
 /// A setting that cannot be used, with what was given.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -22,12 +30,18 @@ pub enum OptionError {
     /// A time limit that is negative or not a number.
     #[error("must be a finite, non-negative number of seconds, got {0}")]
     TimeLimit(f64),
-    /// A node budget below one.
+    /// A node budget below one (with what was given, here and below).
     #[error("must be a whole number of at least 1, got {0}")]
-    NodeBudget(i128),
+    NodeBudget(String),
     /// A thread count that cannot start.
     #[error("must be a whole number from 0 (all cores) to {MAX_THREADS}, got {0}")]
-    Threads(i128),
+    Threads(String),
+    /// More objects than the generator places, or fewer than none.
+    #[error("must be a whole number from 0 to {MAX_GENERATED_OBJECTS}, got {0}")]
+    Objects(String),
+    /// More instances per cell than a benchmark runs, or fewer than none.
+    #[error("must be a whole number from 0 to {MAX_INSTANCES}, got {0}")]
+    Instances(String),
 }
 
 /// A time limit in seconds: finite and not negative. (A limit too large for
@@ -52,7 +66,7 @@ pub fn node_budget(nodes: i128) -> Result<u64, OptionError> {
     u64::try_from(nodes)
         .ok()
         .filter(|&n| n >= 1)
-        .ok_or(OptionError::NodeBudget(nodes))
+        .ok_or_else(|| OptionError::NodeBudget(nodes.to_string()))
 }
 
 /// A number of worker threads: 0 (all cores) to [`MAX_THREADS`].
@@ -63,7 +77,29 @@ pub fn threads(threads: i128) -> Result<usize, OptionError> {
     usize::try_from(threads)
         .ok()
         .filter(|&t| t <= MAX_THREADS)
-        .ok_or(OptionError::Threads(threads))
+        .ok_or_else(|| OptionError::Threads(threads.to_string()))
+}
+
+/// A number of objects to generate: 0 to [`MAX_GENERATED_OBJECTS`].
+///
+/// # Errors
+/// [`OptionError::Objects`].
+pub fn objects(objects: i128) -> Result<usize, OptionError> {
+    usize::try_from(objects)
+        .ok()
+        .filter(|&n| n <= MAX_GENERATED_OBJECTS)
+        .ok_or_else(|| OptionError::Objects(objects.to_string()))
+}
+
+/// A number of instances per benchmark cell: 0 to [`MAX_INSTANCES`].
+///
+/// # Errors
+/// [`OptionError::Instances`].
+pub fn instances(instances: i128) -> Result<usize, OptionError> {
+    usize::try_from(instances)
+        .ok()
+        .filter(|&k| k <= MAX_INSTANCES)
+        .ok_or_else(|| OptionError::Instances(instances.to_string()))
 }
 
 #[cfg(test)]
@@ -81,9 +117,15 @@ mod tests {
         assert_eq!(time_limit(1e20), Ok(1e20));
         assert!(time_limit(f64::NAN).is_err() && time_limit(-1.0).is_err());
         assert_eq!(node_budget(1), Ok(1));
-        assert_eq!(node_budget(0), Err(OptionError::NodeBudget(0)));
+        assert_eq!(node_budget(0), Err(OptionError::NodeBudget("0".into())));
+        assert_eq!(objects(10_000), Ok(10_000));
+        assert!(objects(10_001).is_err() && objects(-1).is_err());
+        assert!(instances(10_001).is_err());
         assert_eq!(threads(0), Ok(0));
-        assert_eq!(threads(100_000_000), Err(OptionError::Threads(100_000_000)));
+        assert_eq!(
+            threads(100_000_000),
+            Err(OptionError::Threads("100000000".into()))
+        );
         assert_eq!(
             threads(-1).unwrap_err().to_string(),
             "must be a whole number from 0 (all cores) to 1024, got -1"

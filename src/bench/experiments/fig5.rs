@@ -2,9 +2,11 @@
 //! n = 10, 20, 30, 20 instances each, 500 s per run. Success counts plans and
 //! proofs of non-monotonicity alike (the planner *determined* monotonicity).
 
-use super::{BenchOptions, Report, Spec, by_objects, finish, generated_tasks};
-use crate::bench::plot::{Chart, figure};
-use crate::bench::{BenchError, Cell, Row, summarise};
+use super::{
+    BenchOptions, Keep, MEAN_TIME, Report, SUCCESS, Spec, charts, finish, generated_tasks,
+};
+use crate::bench::plot::figure;
+use crate::bench::{BenchError, Row, summarise};
 
 /// The paper's setting, or the quick one.
 pub(crate) fn spec(quick: bool) -> Spec {
@@ -31,23 +33,17 @@ pub fn fig5(opts: &BenchOptions) -> Result<Report, BenchError> {
 
 /// The Fig. 5 layout: per density, success rate and mean time against n.
 pub(crate) fn fig5_figure(rows: &[Row], densities: &[f64], planners: &[String]) -> String {
-    let cells = summarise(rows);
-    let mut charts = Vec::new();
-    for &d in densities {
-        let key = format!("{d:.3}");
-        let series = |f: &dyn Fn(&Cell) -> f64| by_objects(&cells, planners, |dd, _| *dd == key, f);
-        charts.push(Chart::by_objects(
-            format!("success rate, density {d}"),
-            "success rate",
-            series(&|c| (c.solved + c.proved) as f64 / c.runs as f64),
-            false,
-        ));
-        charts.push(Chart::by_objects(
-            format!("mean time, density {d}"),
-            "seconds",
-            series(&|c| c.mean_s),
-            true,
-        ));
-    }
+    let groups: Vec<(String, Keep)> = densities
+        .iter()
+        .map(|&d| {
+            let key = format!("{d:.3}");
+            (
+                format!("density {d}"),
+                Box::new(move |dd: &String, _| *dd == key) as Keep,
+            )
+        })
+        .collect();
+    let metrics = [SUCCESS, MEAN_TIME];
+    let charts = charts(&summarise(rows), planners, &groups, &metrics);
     figure("Fig. 5: monotone planners", &charts, 2)
 }

@@ -6,9 +6,12 @@
 //! (the classification runs go to `fig6_classification.csv`); a candidate the
 //! optimum cannot settle within the classification limit is skipped.
 
-use super::{BenchOptions, Report, Spec, by_objects, cell_seed, finish, write_instance};
-use crate::bench::plot::{Chart, figure};
-use crate::bench::{BenchError, Cell, Class, Row, Task, run, summarise, write_csv};
+use super::{
+    BenchOptions, Keep, MEAN_TIME, Metric, Report, SUCCESS, Spec, cell_seed, charts, finish,
+    write_instance,
+};
+use crate::bench::plot::figure;
+use crate::bench::{BenchError, Class, Row, Task, run, summarise, write_csv};
 use crate::generate::{GenerateSpec, generate};
 use crate::instance::Instance;
 use crate::plan::Status;
@@ -145,28 +148,25 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
 
 /// The Fig. 6 layout: one row per class; success rate, buffers used, time.
 pub(crate) fn fig6_figure(rows: &[Row], planners: &[String]) -> String {
-    let cells = summarise(rows);
-    let mut charts = Vec::new();
-    for class in [Class::OneBuffer, Class::TwoBuffer] {
-        let series = |f: &dyn Fn(&Cell) -> f64| by_objects(&cells, planners, |_, c| c == class, f);
-        charts.push(Chart::by_objects(
-            format!("success rate, {class}"),
-            "success rate",
-            series(&|c| c.solved as f64 / c.runs as f64),
-            false,
-        ));
-        charts.push(Chart::by_objects(
-            format!("buffers used, {class}"),
-            "mean buffers (solved)",
-            series(&|c| c.mean_buffers),
-            false,
-        ));
-        charts.push(Chart::by_objects(
-            format!("mean time, {class}"),
-            "seconds",
-            series(&|c| c.mean_s),
-            true,
-        ));
-    }
+    let groups: Vec<(String, Keep)> = [Class::OneBuffer, Class::TwoBuffer]
+        .into_iter()
+        .map(|class| {
+            (
+                class.to_string(),
+                Box::new(move |_: &String, c| c == class) as Keep,
+            )
+        })
+        .collect();
+    let metrics = [
+        SUCCESS,
+        Metric {
+            title: "buffers used",
+            y_label: "mean buffers (solved)",
+            value: |c| c.mean_buffers,
+            log_y: false,
+        },
+        MEAN_TIME,
+    ];
+    let charts = charts(&summarise(rows), planners, &groups, &metrics);
     figure("Fig. 6: non-monotone planners, density 0.225", &charts, 3)
 }

@@ -101,14 +101,32 @@ pub struct Report {
     pub files: Vec<PathBuf>,
 }
 
-/// Deterministic seed of instance `k` of a cell: the experiment's number, the
-/// density in thousandths, the object count and `k`, each in its own decimal
-/// digits, so that seeds are readable and no two cells share one.
+/// Deterministic seed of instance `k` of a cell. While `k` and `n` are below
+/// a thousand and the density is a whole number of thousandths, the seed is
+/// readable: the experiment's number, the density in thousandths, `n` and `k`
+/// in their own decimal digits (`6_225_010_003`: Fig. 6, density 0.225, 10
+/// objects, instance 3). Past that, the top bit is set and the same four
+/// fields are packed in bits of their own (4 bits for the experiment, 20 for
+/// the density in millionths, 20 for `n`, 19 for `k`). Either way no two cells
+/// share a seed, as long as their densities differ by a millionth at least.
+///
+/// # Panics
+/// When an argument is past its field (experiment 16, `n` 2^20, `k` 2^19, a
+/// density of 1): no experiment comes near them.
 pub(crate) fn cell_seed(experiment: u64, density: f64, n: usize, k: usize) -> u64 {
-    experiment * 1_000_000_000
-        + (density * 1000.0).round() as u64 * 1_000_000
-        + n as u64 * 1000
-        + k as u64
+    let milli = density * 1000.0;
+    if k < 1000 && n < 1000 && (milli - milli.round()).abs() < 1e-9 {
+        return experiment * 1_000_000_000
+            + milli.round() as u64 * 1_000_000
+            + n as u64 * 1000
+            + k as u64;
+    }
+    let micro = (density * 1e6).round() as u64;
+    assert!(
+        experiment < 16 && micro < 1 << 20 && n < 1 << 20 && k < 1 << 19,
+        "cell ({experiment}, {density}, {n}, {k}) past the seed's fields"
+    );
+    1 << 63 | experiment << 59 | micro << 39 | (n as u64) << 19 | k as u64
 }
 
 /// Writes `inst` as `dir/id.json`.
@@ -163,7 +181,7 @@ fn generated_tasks(
 fn by_objects(
     cells: &BTreeMap<CellKey, Cell>,
     planners: &[String],
-    keep: impl Fn(&String, Class) -> bool,
+    keep: &dyn Fn(&String, Class) -> bool,
     f: &dyn Fn(&Cell) -> f64,
 ) -> Vec<Series> {
     planners
@@ -177,6 +195,59 @@ fn by_objects(
                 .collect(),
         })
         .collect()
+}
+
+/// One chart of a figure: what it plots of each cell.
+pub(crate) struct Metric {
+    /// The chart's title, before the group's label.
+    pub title: &'static str,
+    /// The y axis.
+    pub y_label: &'static str,
+    /// The value of a cell.
+    pub value: fn(&Cell) -> f64,
+    /// Log scale.
+    pub log_y: bool,
+}
+
+/// The share of runs that solved or proved their answer (`not_monotone`).
+pub(crate) const SUCCESS: Metric = Metric {
+    title: "success rate",
+    y_label: "success rate",
+    value: |c| (c.solved + c.proved) as f64 / c.runs as f64,
+    log_y: false,
+};
+/// The mean time of the runs.
+pub(crate) const MEAN_TIME: Metric = Metric {
+    title: "mean time",
+    y_label: "seconds",
+    value: |c| c.mean_s,
+    log_y: true,
+};
+
+/// Which cells, by (density, class), a group of charts shows.
+pub(crate) type Keep = Box<dyn Fn(&String, Class) -> bool>;
+
+/// The charts of a figure: for each group (a label and the cells it keeps),
+/// one chart per metric, each a line per planner against the number of
+/// objects.
+pub(crate) fn charts(
+    cells: &BTreeMap<CellKey, Cell>,
+    planners: &[String],
+    groups: &[(String, Keep)],
+    metrics: &[Metric],
+) -> Vec<Chart> {
+    let mut charts = Vec::new();
+    for (label, keep) in groups {
+        for m in metrics {
+            charts.push(Chart::by_objects(
+                format!("{}, {label}", m.title),
+                m.y_label,
+                by_objects(cells, planners, keep, &m.value),
+                m.log_y,
+            ));
+        }
+    }
+    charts
 }
 
 /// Runs the tasks (or this shard of them) and writes CSV, table and figure.
@@ -208,23 +279,29 @@ pub(crate) fn per_density_figure(title: &str, rows: &[Row], planners: &[String])
     let cells = summarise(rows);
     let mut densities: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
     densities.dedup();
-    let mut charts = Vec::new();
-    for d in densities {
-        let series = |f: &dyn Fn(&Cell) -> f64| by_objects(&cells, planners, |dd, _| *dd == d, f);
-        charts.push(Chart::by_objects(
-            format!("solved share, density {d}"),
-            "solved",
-            series(&|c| c.solved as f64 / c.runs as f64),
-            false,
-        ));
-        charts.push(Chart::by_objects(
-            format!("median time, density {d}"),
-            "seconds",
-            series(&|c| c.median_s),
-            true,
-        ));
-    }
-    figure(title, &charts, 2)
+    let groups: Vec<(String, Keep)> = densities
+        .into_iter()
+        .map(|d| {
+            (
+                format!("density {d}"),
+                Box::new(move |dd: &String, _| *dd == d) as Keep,
+            )
+        })
+        .collect();
+    let metrics = [
+        Metric {
+            title: "solved share",
+            y_label: "solved",
+            value: |c| c.solved as f64 / c.runs as f64,
+            ..SUCCESS
+        },
+        Metric {
+            title: "median time",
+            value: |c| c.median_s,
+            ..MEAN_TIME
+        },
+    ];
+    figure(title, &charts(&cells, planners, &groups, &metrics), 2)
 }
 
 /// Writes rows, their table and their figure as `NAME.csv`, `.md`, `.svg`.
@@ -247,4 +324,27 @@ fn write_outputs(
         table,
         files: vec![csv, md, svg],
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cell_seed;
+
+    #[test]
+    fn no_two_cells_share_a_seed() {
+        assert_eq!(cell_seed(6, 0.225, 10, 3), 6_225_010_003);
+        let mut seen = std::collections::HashSet::new();
+        for experiment in [4, 5, 6] {
+            for density in [0.1, 0.2, 0.225, 0.2255, 0.3] {
+                for n in [10, 999, 1000, 2000] {
+                    for k in [0, 1, 999, 1000, 1001, 40_000] {
+                        assert!(
+                            seen.insert(cell_seed(experiment, density, n, k)),
+                            "({experiment}, {density}, {n}, {k})"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

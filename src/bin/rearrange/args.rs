@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use rearrange::bench::experiments;
 use rearrange::generate::Kind;
 use rearrange::instance::{Instance, InstanceError};
-use rearrange::planners::{self, options};
+use rearrange::planners::{self, options, options::OptionError};
 use std::path::PathBuf;
 
 /// The time budget of `solve` when none is given, in seconds.
@@ -55,30 +55,36 @@ fn seconds(s: &str) -> Result<f64, String> {
 
 /// A node budget of at least one.
 fn nodes(s: &str) -> Result<u64, String> {
-    let v: i128 = s
-        .parse()
-        .map_err(|_| format!("must be a whole number of at least 1, got {s:?}"))?;
-    options::node_budget(v).map_err(|e| e.to_string())
+    whole(s, options::node_budget, OptionError::NodeBudget)
 }
 
 /// A number of worker threads (0: all cores).
 fn threads(s: &str) -> Result<usize, String> {
-    let v: i128 = s.parse().map_err(|_| {
-        format!(
-            "must be a whole number from 0 (all cores) to {}, got {s:?}",
-            options::MAX_THREADS
-        )
-    })?;
-    options::threads(v).map_err(|e| e.to_string())
+    whole(s, options::threads, OptionError::Threads)
 }
 
-/// A count (zero allowed).
-fn count(s: &str) -> Result<usize, String> {
-    match s.parse::<i128>() {
-        Ok(v) if v >= 0 && v <= usize::MAX as i128 => Ok(v as usize),
-        Ok(v) => Err(format!("must be a whole number of at least 0, got {v}")),
-        Err(_) => Err(format!("must be a whole number, got {s:?}")),
-    }
+/// A number of objects to generate.
+fn objects(s: &str) -> Result<usize, String> {
+    whole(s, options::objects, OptionError::Objects)
+}
+
+/// A number of instances per benchmark cell.
+fn instances(s: &str) -> Result<usize, String> {
+    whole(s, options::instances, OptionError::Instances)
+}
+
+/// A whole number, checked by `check`; text that is no whole number gets the
+/// error `not_whole` makes of it.
+fn whole<T>(
+    s: &str,
+    check: impl Fn(i128) -> Result<T, OptionError>,
+    not_whole: impl Fn(String) -> OptionError,
+) -> Result<T, String> {
+    s.trim()
+        .parse::<i128>()
+        .map_err(|_| not_whole(format!("{s:?}")))
+        .and_then(check)
+        .map_err(|e| e.to_string())
 }
 
 /// The paper's density, in (0, 0.9).
@@ -150,13 +156,13 @@ pub struct BenchArgs {
     #[arg(long, value_delimiter = ',')]
     pub planners: Option<Vec<String>>,
     /// Comma-separated object counts (default: the experiment's).
-    #[arg(long, value_delimiter = ',', value_parser = count, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = objects, allow_negative_numbers = true)]
     pub objects: Option<Vec<usize>>,
     /// Comma-separated densities (default: the experiment's).
     #[arg(long, value_delimiter = ',', value_parser = density, allow_negative_numbers = true)]
     pub densities: Option<Vec<f64>>,
     /// Instances per cell (default: the experiment's).
-    #[arg(long, value_parser = count, allow_negative_numbers = true)]
+    #[arg(long, value_parser = instances, allow_negative_numbers = true)]
     pub instances: Option<usize>,
     /// Search nodes per run (default: none); with a generous time limit, results
     /// that do not depend on the machine's speed.
@@ -234,7 +240,7 @@ pub enum Command {
     /// Generate a seeded instance in a square workspace.
     Generate {
         /// Number of objects.
-        #[arg(long, value_parser = count, allow_negative_numbers = true)]
+        #[arg(long, value_parser = objects, allow_negative_numbers = true)]
         objects: usize,
         /// The paper's density: n pi r^2 / area.
         #[arg(long, value_parser = density, allow_negative_numbers = true)]

@@ -3,7 +3,8 @@
 
 use crate::args::{BenchArgs, BenchCommand, Cli, Command};
 use anyhow::{Context as _, Result, anyhow};
-use rearrange::bench::experiments::{self, BenchOptions};
+use rearrange::bench::BenchError;
+use rearrange::bench::experiments::{self, BenchOptions, Report};
 use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::instance::Instance;
 use rearrange::output::write_atomic;
@@ -205,11 +206,11 @@ fn solve(
         .map(|r| format!(": {r}"))
         .unwrap_or_default();
     eprintln!(
-        "{}: {} ({}, {}, {seconds:.3} s){why}",
+        "{}: {} ({}, {} to a buffer, {seconds:.3} s){why}",
         plan.planner,
         plan.status,
         plural(plan.actions.len(), "action"),
-        plural(plan.buffers_used(), "buffer"),
+        plan.buffers_used(),
     );
     Ok(status_code(plan.status == Status::Solved))
 }
@@ -281,13 +282,13 @@ fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
         report.seed
     );
     println!(
-        "plan:     {} by {} in {:.3} s: {} for {} objects, {} (lower bound {}); checker: {}",
+        "plan:     {} by {} in {:.3} s: {} for {} objects, {} to a buffer (lower bound {}); checker: {}",
         plan.status,
         plan.planner,
         plan.stats.time_s.unwrap_or(0.0),
         plural(plan.actions.len(), "action"),
         moving,
-        plural(plan.buffers_used(), "buffer"),
+        plan.buffers_used(),
         plan.stats
             .lower_bound
             .map_or("-".to_string(), |b| b.to_string()),
@@ -359,47 +360,40 @@ fn create(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))
 }
 
+/// One experiment to run with its options.
+type Experiment = Box<dyn FnOnce(&BenchOptions) -> Result<Report, BenchError>>;
+
 fn bench(cmd: BenchCommand) -> Result<ExitCode> {
     let t0 = Instant::now();
-    let report = match cmd {
-        BenchCommand::Fig4(a) => {
-            let o = bench_options("fig4", a)?;
-            create(&o.out)?;
-            experiments::fig4(&o)
-        }
-        BenchCommand::Fig5(a) => {
-            let o = bench_options("fig5", a)?;
-            create(&o.out)?;
-            experiments::fig5(&o)
-        }
-        BenchCommand::Fig6(a) => {
-            let o = bench_options("fig6", a)?;
-            create(&o.out)?;
-            experiments::fig6(&o)
-        }
-        BenchCommand::Sweep(a) => {
-            let o = bench_options("sweep", a)?;
-            create(&o.out)?;
-            experiments::sweep(&o)
-        }
+    // Every setting is checked before the output folder is made; a folder made
+    // here is removed again when the experiment fails.
+    let (opts, experiment): (BenchOptions, Experiment) = match cmd {
+        BenchCommand::Fig4(a) => (bench_options("fig4", a)?, Box::new(experiments::fig4)),
+        BenchCommand::Fig5(a) => (bench_options("fig5", a)?, Box::new(experiments::fig5)),
+        BenchCommand::Fig6(a) => (bench_options("fig6", a)?, Box::new(experiments::fig6)),
+        BenchCommand::Sweep(a) => (bench_options("sweep", a)?, Box::new(experiments::sweep)),
         BenchCommand::Trlb { args, dataset } => {
-            let o = bench_options("trlb", args)?;
+            let opts = bench_options("trlb", args)?;
             experiments::check_dataset(&dataset).map_err(bad)?;
-            create(&o.out)?;
-            experiments::trlb(&o, &dataset)
+            (opts, Box::new(move |o| experiments::trlb(o, &dataset)))
         }
         BenchCommand::Merge { files, out } => {
             let rows = experiments::read_rows(&files).map_err(bad)?;
-            let out = out.unwrap_or_else(|| new_dir("bench-merged"));
-            create(&out)?;
             let opts = BenchOptions {
-                out,
+                out: out.unwrap_or_else(|| new_dir("bench-merged")),
                 ..Default::default()
             };
-            experiments::merge_rows(&opts, rows)
+            (opts, Box::new(move |o| experiments::merge_rows(o, rows)))
         }
-    }
-    .map_err(bad)?;
+    };
+    let made = !opts.out.exists();
+    create(&opts.out)?;
+    let report = experiment(&opts).map_err(|e| {
+        if made {
+            let _ = std::fs::remove_dir_all(&opts.out);
+        }
+        bad(e)
+    })?;
     println!("{}", report.table);
     eprintln!(
         "{} in {:.1} s",

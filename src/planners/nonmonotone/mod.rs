@@ -1,18 +1,25 @@
 //! Non-monotone planners (paper Sec. VI and VII-B): objects may visit buffers.
 //!
-//! All of them grow a tree of arrangements (module `tree`) from the start arrangement,
-//! each edge one move of one object, and stop when the goal arrangement is
-//! reached:
+//! The paper's planners grow a tree of arrangements (module `tree`) from the
+//! start arrangement, each edge one move of one object, with EDFS_DP (module
+//! `edfs_dp`) as local planner, and stop when the goal arrangement is reached:
 //!
 //! - [`informed`]: the paper's Alg. 3 (`informed`);
 //! - [`supernode_rrt`]: Super-Node-RRT(EDFS_DP), random super-node roots and
 //!   random perturbations;
 //! - [`rrt`]: `rrt-dfs-dp`, `rrt-mrs`, `rrt-fmrs`: random node, random
-//!   perturbation, then a monotone local planner towards the goals;
-//! - [`optimal`]: the exhaustive search for the fewest actions.
+//!   perturbation, then a monotone local planner towards the goals.
 //!
-//! Their local planner is EDFS_DP (module `edfs_dp`); their candidate buffers
-//! come from the module `buffers`.
+//! Two search otherwise:
+//!
+//! - [`optimal`]: the exhaustive search for the fewest actions, by iterative
+//!   deepening over the extra actions (no tree, no local planner);
+//! - [`lazy`], the default planner: plans built step by step on the region
+//!   graph, each object's way cleared by parking the objects on it at spots
+//!   chosen from the free space when needed, then improved (beyond the paper).
+//!
+//! Their candidate buffers come from the module `buffers`; `lazy` adds its
+//! own spots as it goes.
 
 pub(crate) mod buffers;
 pub(crate) mod edfs_dp;
@@ -86,6 +93,19 @@ impl<'a> Problem<'a> {
     /// Whether `o` can move from where it stands in `at` to `to` now.
     pub fn can_move(&mut self, at: &[PositionId], o: usize, to: PositionId) -> bool {
         self.dict.can_move(&self.bg.graph, at, o, to)
+    }
+
+    /// A random perturbation at `at`, as the random baselines choose it: an
+    /// object not at its goal, and a free candidate position for it.
+    pub fn random_perturbation(
+        &self,
+        at: &[PositionId],
+        rng: &mut impl rand::Rng,
+    ) -> Option<(usize, PositionId)> {
+        use rand::seq::IndexedRandom;
+        let &o = self.pending(at).choose(rng)?;
+        let &b = self.bg.all_candidates(at, &self.goals, o).choose(rng)?;
+        Some((o, b))
     }
 
     /// Turns decided moves from the start arrangement into an outcome with exact

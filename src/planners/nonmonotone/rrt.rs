@@ -16,7 +16,6 @@ use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::{MonotoneProblem, fmrs, mrs};
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
-use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -133,10 +132,7 @@ impl Planner for Rrt {
             }
             let node = rng.random_range(0..tree.len()) as u32;
             let at = tree.arrangement(node);
-            let Some(&o) = prob.pending(&at).choose(&mut rng) else {
-                continue;
-            };
-            let Some(&b) = bg.all_candidates(&at, &prob.goals, o).choose(&mut rng) else {
+            let Some((o, b)) = prob.random_perturbation(&at, &mut rng) else {
                 continue;
             };
             if !prob.can_move(&at, o, b) {

@@ -9,7 +9,6 @@ use super::tree::Tree;
 use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, Problem};
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
-use rand::seq::IndexedRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
@@ -64,12 +63,7 @@ impl Planner for SupernodeRrt {
             }
             let node = roots[rng.random_range(0..roots.len())];
             let at = tree.arrangement(node);
-            let pending = prob.pending(&at);
-            let Some(&o) = pending.choose(&mut rng) else {
-                continue;
-            };
-            let candidates = bg.all_candidates(&at, &prob.goals, o);
-            let Some(&b) = candidates.choose(&mut rng) else {
+            let Some((o, b)) = prob.random_perturbation(&at, &mut rng) else {
                 continue;
             };
             let (sched, res) = edfs_dp(&mut prob, &at, &[Perturbation::new(o, b)], explore, limits);

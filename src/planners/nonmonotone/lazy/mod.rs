@@ -99,7 +99,7 @@ impl Default for Lazy {
             exhaustive_objects: 24,
             exhaustive_extra: 6,
             final_exhaustive_objects: 20,
-            final_exhaustive_nodes: 4_000_000,
+            final_exhaustive_nodes: 1_000_000,
             backtracks: 64,
             noise: 1.5,
             lookahead: 3,
