@@ -84,9 +84,13 @@ pub struct Stats {
     pub first_plan_s: Option<f64>,
     /// See [`Stats::first_plan_s`].
     pub final_plan_s: Option<f64>,
-    /// A lower bound on the actions of every plan (see `planners::bounds`): a
-    /// plan with this many actions is optimal.
+    /// A lower bound on the actions of every plan, the overhand one (see
+    /// `planners::bounds`): a plan with this many actions is optimal.
     pub lower_bound: Option<usize>,
+    /// The in-plane lower bound, at least [`Stats::lower_bound`]: it adds the
+    /// orderings and the objects that must step aside that the discs' ways
+    /// prove.
+    pub plane_lower_bound: Option<usize>,
     /// Why the planner stopped without a plan or a proof, when it says.
     pub reason: Option<String>,
     /// The settings of the run: the planner's and those of the geometry it used.
@@ -110,6 +114,7 @@ impl Stats {
         put("actions", self.actions.map(Value::from));
         put("buffers", self.buffers.map(Value::from));
         put("lower_bound", self.lower_bound.map(Value::from));
+        put("plane_lower_bound", self.plane_lower_bound.map(Value::from));
         put("first_plan_s", self.first_plan_s.map(Value::from));
         put("final_plan_s", self.final_plan_s.map(Value::from));
         put("reason", self.reason.clone().map(Value::from));
@@ -134,6 +139,7 @@ impl Stats {
             actions: take(&mut m, "actions")?,
             buffers: take(&mut m, "buffers")?,
             lower_bound: take(&mut m, "lower_bound")?,
+            plane_lower_bound: take(&mut m, "plane_lower_bound")?,
             first_plan_s: take(&mut m, "first_plan_s")?,
             final_plan_s: take(&mut m, "final_plan_s")?,
             reason: take(&mut m, "reason")?,

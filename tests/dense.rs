@@ -104,11 +104,21 @@ fn narrow_gap(short: f64) -> Instance {
     Instance::from_json(&text.to_string()).unwrap()
 }
 
+/// The in-plane lower bound of `inst`, as every plan's stats carry it.
+fn plane_bound(inst: &Instance) -> usize {
+    Context::new(inst, 0).plane_bound().actions
+}
+
 #[test]
 fn an_object_at_its_goal_steps_aside_for_one_that_must_pass() {
     let inst = narrow_gap(0.01);
     // One object moves; neither of the others needs to by the overlap graph.
     assert_eq!(lower_bound(&inst).actions, 1);
+    // In the plane the two at their goals cut its way: one steps aside and
+    // back, and the bound meets the optimum.
+    assert_eq!(plane_bound(&inst), 3);
+    // A gap a hair wider than a disc lets it pass: nothing more is proved.
+    assert_eq!(plane_bound(&narrow_gap(-0.01)), 1);
     assert_eq!(
         run(&inst, "dfs-dp", budget(10_000)).status,
         Status::NotMonotone
@@ -127,6 +137,40 @@ fn an_object_at_its_goal_steps_aside_for_one_that_must_pass() {
     }
 }
 
+/// A corridor one disc wide with a pocket above its middle: object 0 goes
+/// from the left end to the right end, object 1 from the right part to the
+/// left part. No goal overlaps the other's start, so the overhand bound is 2;
+/// but every walk of 0 crosses 1's start and 1's goal, so the two must pass
+/// each other through the pocket: 3 actions, which the in-plane bound proves.
+#[test]
+fn two_objects_that_must_pass_each_other_in_a_corridor_need_three_actions() {
+    let ring = [
+        [0.0, 0.0],
+        [14.0, 0.0],
+        [14.0, 2.2],
+        [8.2, 2.2],
+        [8.2, 5.0],
+        [6.0, 5.0],
+        [6.0, 2.2],
+        [0.0, 2.2],
+    ];
+    let text = serde_json::json!({
+        "radius": 1.0, "workspace": {"polygon": ring},
+        "starts": [[1.1, 1.1], [11.0, 1.1]], "goals": [[12.9, 1.1], [3.5, 1.1]]});
+    let inst = Instance::from_json(&text.to_string()).unwrap();
+    assert_eq!(lower_bound(&inst).actions, 2);
+    assert_eq!(plane_bound(&inst), 3);
+    for planner in ["lazy", "optimal"] {
+        let plan = run(&inst, planner, budget(200_000));
+        assert_eq!(
+            (plan.status, plan.actions.len()),
+            (Status::Solved, 3),
+            "{planner}"
+        );
+        assert_eq!(plan.stats.plane_lower_bound, Some(3));
+    }
+}
+
 #[test]
 fn plans_respect_the_lower_bound_and_the_optimum() {
     let mut compared = 0;
@@ -139,6 +183,11 @@ fn plans_respect_the_lower_bound_and_the_optimum() {
         })
         .unwrap();
         let lb = lower_bound(&inst).actions;
+        let plane = plane_bound(&inst);
+        assert!(
+            plane >= lb,
+            "seed {seed}: the in-plane bound below the overhand one"
+        );
         let lazy = run(&inst, "lazy", budget(400_000));
         let opt = run(&inst, "optimal", budget(400_000));
         assert_eq!(lazy.status, Status::Solved, "seed {seed}: {:?}", lazy.stats);
@@ -148,7 +197,9 @@ fn plans_respect_the_lower_bound_and_the_optimum() {
         );
         assert_eq!(lazy.stats.lower_bound, Some(lb));
         if opt.status == Status::Solved {
-            assert!(opt.actions.len() >= lb);
+            // The optimum among the candidate spots is at least the true one,
+            // which no bound exceeds.
+            assert!(opt.actions.len() >= plane, "seed {seed}: {plane} > optimum");
             // The same candidates and the same exhaustive search: never worse.
             assert!(
                 lazy.actions.len() <= opt.actions.len(),
@@ -206,13 +257,22 @@ fn trlb_pair(density: &str, n: usize, start: usize, goal: usize) -> Option<Insta
 
 #[test]
 fn on_small_tables_lazy_reaches_the_optimum() {
-    // TRLB D = 0.3, n = 10, pair (0, 1): the runs end at 15 actions, the
-    // optimum among the candidate spots is 13 (3 above the lower bound) and
-    // takes the exhaustive search about 700 000 nodes, past the capped attempt.
+    // TRLB D = 0.3, n = 10, pair (0, 1): the runs and ruin and recreate end at
+    // 15 actions; the optimum among the candidate spots is 13 (3 above the
+    // lower bound) and takes the exhaustive search about 1.1 million nodes,
+    // past the default solve's attempts: asked to keep improving, lazy gives
+    // the exhaustive search all that is left.
     let Some(inst) = trlb_pair("0.3", 10, 0, 1) else {
         return;
     };
-    let lazy = run(&inst, "lazy", budget(3_000_000));
+    let lazy = run(
+        &inst,
+        "lazy",
+        Limits {
+            keep_improving: true,
+            ..budget(3_000_000)
+        },
+    );
     let opt = run(&inst, "optimal", budget(3_000_000));
     assert_eq!(opt.status, Status::Solved, "{:?}", opt.stats);
     assert_eq!(opt.actions.len(), 13);

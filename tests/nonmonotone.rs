@@ -129,8 +129,8 @@ fn the_same_seed_gives_the_same_plan() {
         let planner = planners::by_name(p).unwrap();
         let ctx = Context::new(&inst, 9);
         let limits = Limits {
-            deadline: None,
             max_nodes: Some(3000),
+            ..Limits::default()
         };
         planners::solve(planner.as_ref(), &ctx, &limits)
     };

@@ -170,8 +170,8 @@ fn a_node_budget_stops_every_search_with_exhausted() {
         }
         let ctx = Context::new(&i, 0);
         let limits = Limits {
-            deadline: None,
             max_nodes: Some(1),
+            ..Limits::default()
         };
         let plan = planners::solve(p.as_ref(), &ctx, &limits);
         assert!(
@@ -352,6 +352,24 @@ proptest! {
             if p.status == Status::Solved && opt.status == Status::Solved {
                 prop_assert!(p.actions.len() >= opt.actions.len(), "{} beat the optimum", p.planner);
             }
+        }
+    }
+
+    #[test]
+    fn the_in_plane_bound_never_exceeds_the_optimum(
+        (n, seed, density) in (2usize..6, any::<u64>(), 0.3f64..0.45)
+    ) {
+        // Dense little tables, where discs cut each other's ways.
+        let Ok(i) = generate(&GenerateSpec { objects: n, density, seed, workspace_width: None }) else {
+            return Ok(());
+        };
+        let ctx = Context::new(&i, 0);
+        let limits = Limits { max_nodes: Some(200_000), ..Limits::with_time(Some(300.0)) };
+        let opt = planners::solve(planners::by_name("optimal").unwrap().as_ref(), &ctx, &limits);
+        let (overhand, plane) = (ctx.lower_bound().actions, ctx.plane_bound().actions);
+        prop_assert!(plane >= overhand);
+        if opt.status == Status::Solved {
+            prop_assert!(opt.actions.len() >= plane, "bound {} above the optimum {}", plane, opt.actions.len());
         }
     }
 }

@@ -120,10 +120,13 @@ def solve(
     time_limit: Optional[float] = 60.0,
     seed: int = 0,
     max_nodes: Optional[int] = None,
+    keep_improving: bool = False,
 ) -> Plan:
     """Plans with `planner` (default: DEFAULT_PLANNER) within `time_limit` seconds
-    (None: no limit) and `max_nodes` search nodes. Releases the GIL; Ctrl-C
-    stops the planner and raises KeyboardInterrupt."""
+    (None: no limit) and `max_nodes` search nodes. The default planner returns
+    once further search has stopped paying; with `keep_improving` it improves
+    its plan until the limit. Releases the GIL; Ctrl-C stops the planner and
+    raises KeyboardInterrupt."""
 
 def check(instance: Instance, plan: Plan) -> None:
     """Replays the plan on the instance; raises InvalidPlanError."""

@@ -339,10 +339,12 @@ impl Plan {
 }
 
 /// Plans with `planner` within `time_limit` seconds (`None`: no limit) and at
-/// most `max_nodes` search nodes. The GIL is released meanwhile; Ctrl-C stops
-/// the planner and raises `KeyboardInterrupt`.
+/// most `max_nodes` search nodes; with `keep_improving`, an anytime planner
+/// (`lazy`) improves its plan until the limit instead of returning once
+/// further search has stopped paying. The GIL is released meanwhile; Ctrl-C
+/// stops the planner and raises `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (instance, planner = None, time_limit = Some(60.0), seed = 0, max_nodes = None))]
+#[pyo3(signature = (instance, planner = None, time_limit = Some(60.0), seed = 0, max_nodes = None, keep_improving = false))]
 fn solve(
     py: Python<'_>,
     instance: &Instance,
@@ -350,6 +352,7 @@ fn solve(
     time_limit: Option<f64>,
     seed: u64,
     max_nodes: Option<u64>,
+    keep_improving: bool,
 ) -> PyResult<Plan> {
     let name = planner.unwrap_or(planners::default_name()).to_string();
     planners::by_name(&name).map_err(|e| PyValueError::new_err(e.to_string()))?;
@@ -370,8 +373,11 @@ fn solve(
         std::thread::spawn(move || {
             let _guard = planners::stop_when(stop);
             let p = planners::by_name(&name).expect("checked above");
-            let mut limits = Limits::with_time(time_limit);
-            limits.max_nodes = max_nodes;
+            let limits = Limits {
+                max_nodes,
+                keep_improving,
+                ..Limits::with_time(time_limit)
+            };
             let ctx = Context::new(&inst, seed);
             let plan = planners::solve(p.as_ref(), &ctx, &limits);
             *slot.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(plan);
@@ -474,9 +480,7 @@ fn generate(
         seed,
         workspace_width,
     };
-    let made = py.detach(|| {
-        generate_kind(&spec, kind)
-    });
+    let made = py.detach(|| generate_kind(&spec, kind));
     match made {
         Ok((inner, _)) => Ok(Instance {
             inner: Arc::new(inner),

@@ -201,6 +201,13 @@ pub struct Row {
     pub lower_bound: Option<usize>,
     /// Actions above the lower bound, when solved.
     pub gap: Option<usize>,
+    /// The in-plane lower bound (see `planners::bounds`), at least
+    /// [`Row::lower_bound`] (empty in rows written before it existed).
+    #[serde(default)]
+    pub plane_lower_bound: Option<usize>,
+    /// Actions above the in-plane lower bound, when solved.
+    #[serde(default)]
+    pub plane_gap: Option<usize>,
     /// Seconds to the first plan, for planners that keep improving it.
     pub first_plan_s: Option<f64>,
     /// The time limit of the run.
@@ -305,14 +312,18 @@ pub(crate) fn run_one(t: &Task, budget: Budget) -> Row {
         peak_mem_bytes: peak,
         regions: plan.stats.regions.unwrap_or(0),
         lower_bound: plan.stats.lower_bound,
-        gap: plan
-            .stats
-            .lower_bound
-            .filter(|_| plan.status == Status::Solved)
-            .map(|lb| plan.actions.len().saturating_sub(lb)),
+        gap: gap(&plan, plan.stats.lower_bound),
+        plane_lower_bound: plan.stats.plane_lower_bound,
+        plane_gap: gap(&plan, plan.stats.plane_lower_bound),
         first_plan_s: plan.stats.first_plan_s,
         time_limit_s: budget.seconds,
     }
+}
+
+/// Actions of a solved plan above the bound `lb`.
+fn gap(plan: &crate::plan::Plan, lb: Option<usize>) -> Option<usize> {
+    lb.filter(|_| plan.status == Status::Solved)
+        .map(|lb| plan.actions.len().saturating_sub(lb))
 }
 
 /// Writes rows as CSV.
@@ -370,6 +381,8 @@ pub(crate) struct Cell {
     pub(crate) median_first_s: f64,
     /// Mean gap (actions minus the lower bound) over solved runs.
     pub(crate) mean_gap: f64,
+    /// Mean gap to the in-plane lower bound over solved runs.
+    pub(crate) mean_plane_gap: f64,
 }
 
 /// The key of a [`Cell`]: density (three decimals), objects, class, planner.
@@ -423,6 +436,7 @@ pub(crate) fn summarise(rows: &[Row]) -> BTreeMap<CellKey, Cell> {
                     median(&first)
                 },
                 mean_gap: mean(&|r| r.gap.map_or(f64::NAN, |g| g as f64)),
+                mean_plane_gap: mean(&|r| r.plane_gap.map_or(f64::NAN, |g| g as f64)),
             };
             (k, cell)
         })
@@ -445,12 +459,12 @@ pub(crate) fn median(sorted: &[f64]) -> f64 {
 /// `proofs_count` (the monotone experiments), only plans otherwise.
 pub(crate) fn markdown(rows: &[Row], proofs_count: bool) -> String {
     let mut s = String::from(
-        "| density | objects | class | planner | runs | success | solved | proved | median s | mean s | max s | first plan median s | mean actions | mean gap | mean buffers |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| density | objects | class | planner | runs | success | solved | proved | median s | mean s | max s | first plan median s | mean actions | mean gap | mean gap (plane) | mean buffers |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for ((d, n, class, planner), c) in summarise(rows) {
         let ok = c.solved + if proofs_count { c.proved } else { 0 };
         s.push_str(&format!(
-            "| {d} | {n} | {} | {planner} | {} | {:.0}% | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {} |\n",
+            "| {d} | {n} | {} | {planner} | {} | {:.0}% | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {} | {} |\n",
             if class == Class::None { "-" } else { class.as_str() },
             c.runs,
             100.0 * ok as f64 / c.runs as f64,
@@ -462,6 +476,7 @@ pub(crate) fn markdown(rows: &[Row], proofs_count: bool) -> String {
             fmt_opt(c.median_first_s, 3),
             fmt_opt(c.mean_actions, 2),
             fmt_opt(c.mean_gap, 2),
+            fmt_opt(c.mean_plane_gap, 2),
             fmt_opt(c.mean_buffers, 2),
         ));
     }

@@ -1,18 +1,37 @@
-//! A lower bound on the actions of every plan: each object away from its goal
-//! moves at least once, and the objects of a minimum feedback vertex set of the
+//! Lower bounds on the actions of every plan.
+//!
+//! **Overhand** ([`lower_bound`]): each object away from its goal moves at
+//! least once, and the objects of a minimum feedback vertex set of the
 //! dependency graph at least twice (Han et al., IJRR 2018, for overhand
 //! rearrangement; it holds in the plane too, where every overhand constraint
-//! still applies and more are added).
+//! still applies). The dependency graph has an edge `j -> i` when `i`'s goal
+//! overlaps `j`'s start (`j` must leave before `i` arrives): on a cycle, some
+//! object must be put down somewhere else first.
 //!
-//! The dependency graph has an edge `j -> i` when `i`'s goal overlaps `j`'s
-//! start (`j` must leave before `i` arrives): on a cycle, some object must be
-//! put down somewhere else first. The feedback vertex set is computed exactly
-//! per strongly connected part by iterative deepening within a node budget;
-//! past the budget the bound keeps the size proved impossible plus one, which
-//! is still a valid (weaker) bound.
+//! **In the plane** (`plane_bound`, in every plan's stats) the discs also block each other's ways.
+//! Two facts are proved on the outer decomposition, whose free space contains
+//! the true one (so "no walk there" means no path at all), with every other
+//! disc removed:
+//!
+//! - when every walk of `i` crosses `j`'s start, an `i` moved once goes after
+//!   a `j` moved once has left (edge `j -> i`); when it crosses `j`'s goal, it
+//!   goes before `j` arrives (edge `i -> j`). The argument of the overhand bound
+//!   holds with these edges added: objects moved once follow an order that
+//!   respects every edge among them, so the others form a feedback vertex set;
+//! - an object whose start is its goal need not move, but when it lies on
+//!   every walk of an object that must move, it leaves and comes back (two
+//!   actions). And when the objects at their goals that must move so are not
+//!   enough, the others still cutting some object's way (all of them present)
+//!   send one more away and back.
+//!
+//! The feedback vertex set is computed exactly per strongly connected part by
+//! iterative deepening within a node budget; past the budget the bound keeps
+//! the size proved impossible plus one, which is still a valid (weaker) bound.
 
+use crate::bitset::PosSet;
 use crate::geometry::Point;
-use crate::instance::{Instance, discs_collide};
+use crate::instance::{Instance, discs_collide, goal_id};
+use crate::regions::RegionGraph;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::DiGraph;
 use serde::Serialize;
@@ -31,11 +50,16 @@ pub struct LowerBound {
     pub moving: usize,
     /// The feedback vertex set part: at least this many objects move twice.
     pub fvs: usize,
+    /// Objects at their goals that must leave and come back (two actions
+    /// each); 0 for the overhand bound.
+    pub blockers: usize,
+    /// Edges the walks added to the dependency graph; 0 for the overhand bound.
+    pub orderings: usize,
     /// Whether the feedback vertex set is the exact minimum (otherwise a bound).
     pub exact: bool,
 }
 
-/// The lower bound of `inst`.
+/// The overhand lower bound of `inst`.
 ///
 /// # Examples
 /// ```
@@ -47,14 +71,107 @@ pub struct LowerBound {
 /// assert_eq!(lower_bound(&inst).actions, 3);
 /// ```
 pub fn lower_bound(inst: &Instance) -> LowerBound {
-    let n = inst.n();
-    let moving: Vec<usize> = (0..n)
-        .filter(|&i| inst.starts[i] != inst.goals[i])
-        .collect();
+    let moving = moving_objects(inst);
     let g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
+    let (fvs, exact) = min_fvs_of_graph(&g);
+    LowerBound {
+        actions: moving.len() + fvs,
+        moving: moving.len(),
+        fvs,
+        blockers: 0,
+        orderings: 0,
+        exact,
+    }
+}
+
+/// The in-plane lower bound of `inst` (see the module doc), at least the
+/// overhand one; `outer` is the outer decomposition of the instance's
+/// positions.
+pub(crate) fn plane_bound(inst: &Instance, outer: &RegionGraph) -> LowerBound {
+    let n = inst.n();
+    let moving = moving_objects(inst);
+    let mut g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
+    let node = |i: usize| {
+        moving
+            .iter()
+            .position(|&m| m == i)
+            .map(petgraph::graph::NodeIndex::new)
+    };
+    let at_goal: Vec<usize> = (0..n)
+        .filter(|&j| inst.starts[j] == inst.goals[j])
+        .collect();
+    let at_goal_set: PosSet = at_goal.iter().map(|&j| goal_id(n, j)).collect();
+    let mut blockers: Vec<usize> = Vec::new();
+    let mut cut_by_others: Vec<usize> = Vec::new();
+    let mut orderings = 0;
+    for &i in &moving {
+        let (s, t) = (i, goal_id(n, i));
+        // Every position on all walks lies on this one.
+        let Some(walk) = outer.walk(s, t, &PosSet::new()) else {
+            continue;
+        };
+        for q in walk.interference.iter() {
+            let (kind, j) = crate::instance::kind_of(n, q);
+            if j == i || kind == crate::instance::PositionKind::Buffer {
+                continue;
+            }
+            if outer.connected(s, t, &PosSet::single(q)) {
+                continue;
+            }
+            match (node(j), kind) {
+                (None, _) => blockers.push(j),
+                (Some(nj), crate::instance::PositionKind::Start) => {
+                    g.update_edge(nj, node(i).expect("moving"), ());
+                    orderings += 1;
+                }
+                (Some(nj), _) => {
+                    g.update_edge(node(i).expect("moving"), nj, ());
+                    orderings += 1;
+                }
+            }
+        }
+        // With every object at its goal present, some of them must step aside.
+        if !outer.connected(s, t, &at_goal_set) {
+            cut_by_others.push(i);
+        }
+    }
+    blockers.sort_unstable();
+    blockers.dedup();
+    // One more object at its goal moves when those that must are not enough
+    // for some object's way.
+    let without: PosSet = at_goal
+        .iter()
+        .filter(|j| !blockers.contains(j))
+        .map(|&j| goal_id(n, j))
+        .collect();
+    let one_more = cut_by_others
+        .iter()
+        .any(|&i| !outer.connected(i, goal_id(n, i), &without));
+    let stepping_aside = blockers.len() + usize::from(one_more);
+    let (fvs, exact) = min_fvs_of_graph(&g);
+    LowerBound {
+        actions: moving.len() + fvs + 2 * stepping_aside,
+        moving: moving.len(),
+        fvs,
+        blockers: stepping_aside,
+        orderings,
+        exact,
+    }
+}
+
+/// Objects away from their goals.
+fn moving_objects(inst: &Instance) -> Vec<usize> {
+    (0..inst.n())
+        .filter(|&i| inst.starts[i] != inst.goals[i])
+        .collect()
+}
+
+/// The size of a minimum feedback vertex set of `g` (summed over its
+/// strongly connected parts), and whether it is exact.
+fn min_fvs_of_graph(g: &DiGraph<usize, ()>) -> (usize, bool) {
     let mut fvs = 0;
     let mut exact = true;
-    for part in tarjan_scc(&g) {
+    for part in tarjan_scc(g) {
         if part.len() < 2 {
             continue;
         }
@@ -72,12 +189,7 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
         fvs += k;
         exact &= done;
     }
-    LowerBound {
-        actions: moving.len() + fvs,
-        moving: moving.len(),
-        fvs,
-        exact,
-    }
+    (fvs, exact)
 }
 
 /// The dependency graph of `objects` between two arrangements: node `k`

@@ -47,6 +47,7 @@ pub struct Context<'a> {
     /// The buffered graphs built so far, one per candidate setting.
     buffered: RefCell<Vec<(BufferSettings, Rc<BufferedGraph>)>>,
     lower_bound: OnceCell<bounds::LowerBound>,
+    plane_bound: OnceCell<bounds::LowerBound>,
     infeasibility: OnceCell<Option<String>>,
 }
 
@@ -67,6 +68,7 @@ impl<'a> Context<'a> {
             refined: RefCell::new(Vec::new()),
             buffered: RefCell::new(Vec::new()),
             lower_bound: OnceCell::new(),
+            plane_bound: OnceCell::new(),
             infeasibility: OnceCell::new(),
         }
     }
@@ -77,6 +79,18 @@ impl<'a> Context<'a> {
         *self
             .lower_bound
             .get_or_init(|| bounds::lower_bound(self.instance))
+    }
+
+    /// The instance's in-plane lower bound (see [`bounds::plane_bound`]; at
+    /// least [`Context::lower_bound`]), computed once on the outer
+    /// decomposition of the instance's positions.
+    pub fn plane_bound(&self) -> bounds::LowerBound {
+        *self.plane_bound.get_or_init(|| {
+            let outer = self
+                .graph_at(self.settings.segments, Bound::Outer, &Limits::default())
+                .expect("no limit to stop it");
+            bounds::plane_bound(self.instance, &outer)
+        })
     }
 
     /// The region graph over starts, goals, the instance's buffers and the
@@ -91,10 +105,12 @@ impl<'a> Context<'a> {
             return Some(g.clone());
         }
         let base = self.graph(limits)?;
+        let extra = super::nonmonotone::lazy::parking_spots(base, buffers.lazy_runs, limits);
         let g = Rc::new(BufferedGraph::build(
             self.instance,
             base,
             buffers,
+            &extra,
             self.seed,
             limits,
         )?);

@@ -18,6 +18,10 @@ pub struct Limits {
     pub deadline: Option<Instant>,
     /// Most search nodes (arrangements) a planner may create; `exhausted` past it.
     pub max_nodes: Option<u64>,
+    /// Anytime planners (`lazy`) keep improving their plan until the deadline
+    /// or the node budget, instead of stopping once further search has stopped
+    /// paying. The plan may then depend on the machine's speed.
+    pub keep_improving: bool,
 }
 
 impl Limits {
@@ -34,6 +38,7 @@ impl Limits {
                     .and_then(|d| Instant::now().checked_add(d))
             }),
             max_nodes: None,
+            keep_improving: false,
         }
     }
 

@@ -40,6 +40,7 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     }
     stats.config = Some(config_of(&ctx.run_config(planner)));
     stats.lower_bound = Some(ctx.lower_bound().actions);
+    stats.plane_lower_bound = Some(ctx.plane_bound().actions);
     let mut plan = Plan {
         status: out.status,
         planner: planner.name().into(),

@@ -88,6 +88,8 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
                         regions: 0,
                         lower_bound: None,
                         gap: None,
+                        plane_lower_bound: None,
+                        plane_gap: None,
                         first_plan_s: None,
                         time_limit_s: 0.0,
                     });

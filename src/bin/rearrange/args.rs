@@ -278,9 +278,15 @@ pub enum Command {
         #[arg(long, value_parser = nodes, allow_negative_numbers = true)]
         max_nodes: Option<u64>,
         /// Leave wall-clock figures out of the plan's stats, so that the same
-        /// instance, planner and seed give byte-identical plan files.
+        /// instance, planner and seed give byte-identical plan files (as long
+        /// as the time limit is not what stopped the search).
         #[arg(long)]
         stable: bool,
+        /// Keep improving the plan until the time limit (lazy): by default the
+        /// solve returns once further search has stopped paying. The plan may
+        /// then depend on the machine's speed.
+        #[arg(long)]
+        keep_improving: bool,
         /// No progress display (shown on a terminal otherwise).
         #[arg(short, long)]
         quiet: bool,

@@ -134,6 +134,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             seed,
             max_nodes,
             stable,
+            keep_improving,
             quiet,
             output,
         } => {
@@ -141,6 +142,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             let planner = planners::by_name(&planner).map_err(bad)?;
             let limits = Limits {
                 max_nodes,
+                keep_improving,
                 ..Limits::with_time(Some(time_limit))
             };
             solve(

@@ -30,6 +30,9 @@ pub struct BufferSettings {
     /// Spots from the free space: at most this many, one inside each region of
     /// the start and goal decomposition (0: none, as in the paper).
     pub free_space: usize,
+    /// The spots where the first this many runs of `lazy` park objects (the
+    /// greedy run, then one with the lookahead; 0: none).
+    pub lazy_runs: u32,
 }
 
 impl BufferSettings {
@@ -38,6 +41,7 @@ impl BufferSettings {
         count: 6,
         samples: 300,
         free_space: 0,
+        lazy_runs: 0,
     };
 
     /// The paper's buffers and up to `spots` spots from the free space.
@@ -45,6 +49,14 @@ impl BufferSettings {
         BufferSettings {
             free_space: spots,
             ..Self::PAPER
+        }
+    }
+
+    /// These settings with the spots of `lazy`'s first `runs` runs added.
+    pub const fn with_lazy_runs(self, runs: u32) -> BufferSettings {
+        BufferSettings {
+            lazy_runs: runs,
+            ..self
         }
     }
 }
@@ -195,11 +207,13 @@ pub struct BufferedGraph {
 
 impl BufferedGraph {
     /// Chooses the candidate buffers and builds the graph over them; `base` is
-    /// the graph of the instance's own positions. `None` when interrupted.
+    /// the graph of the instance's own positions, `extra` more spots (those of
+    /// `lazy`'s runs). `None` when interrupted.
     pub fn build(
         inst: &Instance,
         base: &RegionGraph,
         buffers: BufferSettings,
+        extra: &[Point],
         seed: u64,
         interrupt: &dyn Interrupt,
     ) -> Option<Self> {
@@ -207,6 +221,7 @@ impl BufferedGraph {
         let mut centres = inst.positions();
         centres.extend(sample(inst, &base.space, buffers, seed));
         centres.extend(free_space_spots(base, buffers.free_space));
+        centres.extend(extra.iter().copied());
         let space = Space::with_positions(inst, &centres, region);
         let graph = RegionGraph::build_interruptible(&space, interrupt)?;
         let n = inst.n();
@@ -338,9 +353,10 @@ mod tests {
             count: 0,
             samples: 0,
             free_space: 0,
+            lazy_runs: 0,
         };
         let base = RegionGraph::build(&inst, RegionSettings::default());
-        let bg = BufferedGraph::build(&inst, &base, none, 0, &()).unwrap();
+        let bg = BufferedGraph::build(&inst, &base, none, &[], 0, &()).unwrap();
         let (n, buffer) = (3, 6);
         let goals: Vec<PositionId> = goal_ids(n).collect();
         let at = vec![0, goals[1], 2];

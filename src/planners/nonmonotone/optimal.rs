@@ -39,11 +39,16 @@ pub struct Optimal {
 /// search stays fast on them.
 pub(crate) const FREE_SPACE_SPOTS: usize = 24;
 
+/// Runs of `lazy` whose parking spots the exhaustive search considers too: the
+/// spots `lazy` finds as moves need them (a pocket the free-space spots miss),
+/// so that its plans are among the exhaustive search's.
+pub(crate) const LAZY_RUNS: u32 = 2;
+
 impl Default for Optimal {
     fn default() -> Self {
         Optimal {
             max_extra: 4,
-            buffers: BufferSettings::with_free_space(FREE_SPACE_SPOTS),
+            buffers: BufferSettings::with_free_space(FREE_SPACE_SPOTS).with_lazy_runs(LAZY_RUNS),
         }
     }
 }

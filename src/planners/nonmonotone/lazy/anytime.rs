@@ -21,8 +21,9 @@
 //! stopped it.
 
 use super::Lazy;
+use super::reinsert::{Moves, plan_around, reinsert};
 use super::run::{Run, Stuck, Style, World};
-use super::shorten::shorten;
+use super::shorten::{replay_ok, shorten};
 use crate::instance::PositionId;
 use crate::plan::{Action, Status};
 use crate::planners::nonmonotone::buffers::BufferedGraph;
@@ -30,6 +31,9 @@ use crate::planners::nonmonotone::optimal::{self, Deepening};
 use crate::planners::nonmonotone::{Problem, start_arrangement};
 use crate::planners::{Context, Limits, Outcome, realize_moves};
 use crate::regions::{RealizeError, RegionGraph};
+use rand::seq::{IndexedRandom, SliceRandom};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -38,6 +42,11 @@ const RUN_SHARE: u64 = 5;
 /// ... and at least this many: on small tables the first run is a few dozen
 /// nodes, and a run that backtracks needs room.
 const MIN_RUN_NODES: u64 = 2_000;
+
+/// Mixed into the solve's seed for the choices of ruin and recreate.
+const RECREATE_STREAM: u64 = 0x5EED_0F_7E_C7EA7E;
+/// Moves before and after a pivot's move whose objects are taken out with it.
+const RUIN_WINDOW: usize = 3;
 
 /// A plan with exact paths.
 struct Found {
@@ -70,7 +79,8 @@ enum Stop {
     /// The exhaustive search proved that no plan with fewer actions exists
     /// among its candidates.
     OptimalAmongCandidates,
-    /// [`Lazy::patience`] runs in a row found no better plan.
+    /// [`Lazy::patience`] runs in a row found no better plan, and then
+    /// [`Lazy::recreate_patience`] tries of ruin and recreate.
     Patience,
     /// [`Lazy::runs`] runs were made.
     Runs,
@@ -85,7 +95,9 @@ impl Stop {
         match self {
             Stop::LowerBound => "the plan meets the lower bound",
             Stop::OptimalAmongCandidates => "no plan with fewer actions among the candidate spots",
-            Stop::Patience => "no better plan in the last runs",
+            Stop::Patience => {
+                "no better plan in the last runs, nor in the last tries of ruin and recreate"
+            }
             Stop::Runs => "every run was made",
             Stop::NodeBudget => "the node budget was spent",
             Stop::Deadline => "the time limit was reached",
@@ -103,6 +115,8 @@ pub(super) struct Anytime<'c> {
     start: Vec<PositionId>,
     started: Instant,
     best: Option<Found>,
+    /// The decisions of the best plan and the world they were made in.
+    best_plan: Option<(Moves, World)>,
     first_plan_s: Option<f64>,
     final_plan_s: Option<f64>,
     first_run_nodes: Option<u64>,
@@ -131,6 +145,7 @@ impl<'c> Anytime<'c> {
             start: start_arrangement(&base.space),
             started,
             best: None,
+            best_plan: None,
             first_plan_s: None,
             final_plan_s: None,
             first_run_nodes: None,
@@ -170,9 +185,9 @@ impl<'c> Anytime<'c> {
         }
     }
 
-    /// One run from a fresh copy of the graph of the instance's positions; the
-    /// plan with exact paths, or why there is none.
-    fn one_run(&mut self, limits: &Limits) -> Result<Found, Failure> {
+    /// One run from a fresh copy of the graph of the instance's positions: its
+    /// shortened plan and the world it was made in, or why there is none.
+    fn one_run(&mut self, limits: &Limits) -> Result<(Moves, World), Failure> {
         let mut world = World::new(self.base);
         let mut run = Run::new(
             &mut world,
@@ -190,7 +205,159 @@ impl<'c> Anytime<'c> {
         self.ctx.progress.set_nodes(self.nodes);
         result.map_err(Failure::Stuck)?;
         let moves = shorten(&world.graph, &mut world.dict, &self.start, moves);
-        realize_moves(&world.graph.space, self.start.clone(), &moves)
+        Ok((moves, world))
+    }
+
+    /// Improves a run's plan as a whole: every object that moves more than once
+    /// (or at all, when it starts at its goal) is reinserted, most moves first
+    /// (see [`reinsert`]), and the plan shortened again, until a pass over them
+    /// gains nothing or the node budget runs out. Each reinsertion counts one
+    /// node per move of the others.
+    fn improve(&mut self, world: &mut World, mut moves: Moves) -> Moves {
+        loop {
+            let mut count = vec![0usize; self.goals.len()];
+            for &(o, _) in &moves {
+                count[o] += 1;
+            }
+            let mut objects: Vec<usize> = (0..count.len())
+                .filter(|&o| count[o] >= 2 || (count[o] == 1 && self.start[o] == self.goals[o]))
+                .collect();
+            objects.sort_by_key(|&o| (std::cmp::Reverse(count[o]), o));
+            let mut gained = false;
+            for b in objects {
+                let limits = self.limits.after(self.nodes);
+                if limits.expired() || limits.over_budget(moves.len()) {
+                    return moves;
+                }
+                let mut work = 0;
+                let better = reinsert(
+                    &world.graph,
+                    &mut world.dict,
+                    &self.start,
+                    &self.goals,
+                    &moves,
+                    b,
+                    &mut work,
+                );
+                self.nodes += (moves.len() + 1) as u64;
+                self.ctx.progress.set_nodes(self.nodes);
+                if let Some(better) = better {
+                    moves = shorten(&world.graph, &mut world.dict, &self.start, better);
+                    gained = true;
+                }
+            }
+            if !gained {
+                return moves;
+            }
+        }
+    }
+
+    /// Ruin and recreate on the best plan: a few objects that interact (one
+    /// that moves more than once, and some of those that move just before or
+    /// after its moves) are taken out and inserted again one by one, each with
+    /// its fewest moves around the rest (see [`plan_around`]); the result is
+    /// kept when it has no more actions than the plan (a plan with as many
+    /// lets the search move on). Stops after [`Lazy::recreate_patience`] tries
+    /// in a row without a better plan, at the bound, or at a limit.
+    fn recreate(&mut self, bound: usize) {
+        let Some((mut moves, mut world)) = self.best_plan.take() else {
+            return;
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(self.ctx.seed ^ RECREATE_STREAM);
+        let mut fails = 0;
+        while fails < self.cfg.recreate_patience && moves.len() > bound {
+            if self.limit_reached().is_some() {
+                break;
+            }
+            let mut count = vec![0usize; self.goals.len()];
+            for &(o, _) in &moves {
+                count[o] += 1;
+            }
+            let pivots: Vec<usize> = (0..count.len())
+                .filter(|&o| count[o] >= 2 || (count[o] == 1 && self.start[o] == self.goals[o]))
+                .collect();
+            let Some(&pivot) = pivots.choose(&mut rng) else {
+                break;
+            };
+            // Objects that move around the pivot's moves.
+            let mut near: Vec<usize> = Vec::new();
+            for (k, &(o, _)) in moves.iter().enumerate() {
+                if o != pivot {
+                    continue;
+                }
+                let (lo, hi) = (
+                    k.saturating_sub(RUIN_WINDOW),
+                    (k + RUIN_WINDOW + 1).min(moves.len()),
+                );
+                near.extend(moves[lo..hi].iter().map(|m| m.0).filter(|&j| j != pivot));
+            }
+            near.sort_unstable();
+            near.dedup();
+            near.shuffle(&mut rng);
+            let size = rng.random_range(2..=self.cfg.ruin_size.max(2));
+            near.truncate(size - 1);
+            let mut removed = near;
+            removed.push(pivot);
+            removed.shuffle(&mut rng);
+            let mut plan: Moves = moves
+                .iter()
+                .copied()
+                .filter(|m| !removed.contains(&m.0))
+                .collect();
+            let mut rebuilt = true;
+            for k in 0..removed.len() {
+                let mut work = 0;
+                self.nodes += (plan.len() + 1) as u64;
+                match plan_around(
+                    &world.graph,
+                    &mut world.dict,
+                    &self.start,
+                    &self.goals,
+                    &plan,
+                    removed[k],
+                    &removed[k + 1..],
+                    usize::MAX,
+                    &mut work,
+                ) {
+                    Some(p) => plan = p,
+                    None => {
+                        rebuilt = false;
+                        break;
+                    }
+                }
+            }
+            self.ctx.progress.set_nodes(self.nodes);
+            if !rebuilt {
+                fails += 1;
+                continue;
+            }
+            let plan = shorten(&world.graph, &mut world.dict, &self.start, plan);
+            if plan.len() > moves.len()
+                || !replay_ok(&world.graph, &mut world.dict, &self.start, &plan)
+            {
+                fails += 1;
+                continue;
+            }
+            if plan.len() == moves.len() {
+                fails += 1;
+                moves = plan;
+                continue;
+            }
+            match self.realize(&world, &plan) {
+                Ok(found) => {
+                    self.offer(found);
+                    moves = plan;
+                    fails = 0;
+                }
+                Err(_) => fails += 1,
+            }
+        }
+        self.best_plan = Some((moves, world));
+    }
+
+    /// The plan `moves` of `world` with exact paths, or why there is none.
+    fn realize(&self, world: &World, moves: &Moves) -> Result<Found, Failure> {
+        realize_moves(&world.graph.space, self.start.clone(), moves)
             .map(|actions| Found { actions })
             .map_err(Failure::NoExactPath)
     }
@@ -229,7 +396,9 @@ impl<'c> Anytime<'c> {
 
     /// The loop (see the module doc).
     pub fn search(&mut self) {
-        let bound = self.ctx.lower_bound().actions;
+        // The in-plane bound costs an outer decomposition: it is computed once
+        // the first plan is out.
+        let mut bound = usize::MAX;
         let moving = self.goals.len()
             - self
                 .start
@@ -237,13 +406,14 @@ impl<'c> Anytime<'c> {
                 .zip(&self.goals)
                 .filter(|(a, g)| a == g)
                 .count();
-        let mut exhaustive_tried = false;
+        let keep_improving = self.limits.keep_improving;
+        let (mut exhaustive_tried, mut final_tried) = (false, false);
         let mut stale = 0u32;
         let stop = loop {
             if let Some(stop) = self.limit_reached() {
                 break stop;
             }
-            if self.runs >= self.cfg.runs {
+            if self.runs >= self.cfg.runs && !keep_improving {
                 break Stop::Runs;
             }
             let limits = self.run_limits();
@@ -251,9 +421,34 @@ impl<'c> Anytime<'c> {
             self.runs += 1;
             stale += 1;
             match result {
-                Ok(found) => {
-                    if self.offer(found) {
+                Ok((moves, mut world)) => {
+                    // The first plan as it comes, for a fast first answer.
+                    if self.best.is_none()
+                        && let Ok(found) = self.realize(&world, &moves)
+                    {
+                        self.offer(found);
                         stale = 0;
+                    }
+                    let raw = moves.len();
+                    let moves = self.improve(&mut world, moves);
+                    if std::env::var("LAZY_PROBE").is_ok() {
+                        eprintln!(
+                            "run {} raw {} improved {} nodes {} t {:.2}",
+                            self.runs,
+                            raw,
+                            moves.len(),
+                            self.nodes,
+                            self.started.elapsed().as_secs_f64()
+                        );
+                    }
+                    match self.realize(&world, &moves) {
+                        Ok(found) => {
+                            if self.offer(found) {
+                                stale = 0;
+                                self.best_plan = Some((moves, world));
+                            }
+                        }
+                        Err(why) => self.failures.push(why),
                     }
                 }
                 Err(why) => self.failures.push(why),
@@ -261,11 +456,31 @@ impl<'c> Anytime<'c> {
             let Some(best) = self.best_len() else {
                 continue;
             };
+            if bound == usize::MAX {
+                bound = self.ctx.plane_bound().actions;
+            }
             if best <= bound {
                 break Stop::LowerBound;
             }
             if stale >= self.cfg.patience {
-                break Stop::Patience;
+                if !keep_improving {
+                    break Stop::Patience;
+                }
+                // Asked to keep improving: once the runs stop paying, ruin and
+                // recreate on the best plan, the exhaustive search with all
+                // that is left (once, on small instances), then more runs.
+                self.recreate(bound);
+                if self.best_len().is_some_and(|b| b <= bound) {
+                    break Stop::LowerBound;
+                }
+                let best = self.best_len().unwrap_or(best);
+                if !final_tried && moving <= self.cfg.final_exhaustive_objects {
+                    final_tried = true;
+                    if self.exhaustive(best, moving, u64::MAX) {
+                        break Stop::OptimalAmongCandidates;
+                    }
+                }
+                stale = 0;
             }
             // Once a plan exists, look for one with fewer extra actions among the
             // exhaustive search's candidates, on instances small enough for it:
@@ -281,6 +496,17 @@ impl<'c> Anytime<'c> {
             }
         };
         self.stop = Some(stop);
+        if matches!(stop, Stop::Patience | Stop::Runs) {
+            self.recreate(bound);
+            if self.best_len().is_some_and(|b| b <= bound) {
+                self.stop = Some(Stop::LowerBound);
+                return;
+            }
+            if let Some(limit) = self.limit_reached() {
+                self.stop = Some(limit);
+                return;
+            }
+        }
         // On small instances the exhaustive search runs again, with more nodes.
         if let Some(best) = self.best_len()
             && matches!(stop, Stop::Patience | Stop::Runs)
@@ -303,6 +529,11 @@ impl<'c> Anytime<'c> {
     /// plan it finds. Whether the best plan is then known to be optimal among
     /// those candidates (the search ran to completion).
     fn exhaustive(&mut self, best: usize, moving: usize, nodes: u64) -> bool {
+        // A search that cannot reach one action fewer than the best plan only
+        // costs time.
+        if best - moving > self.cfg.exhaustive_extra as usize + 1 {
+            return false;
+        }
         let limits = self.limits.after(self.nodes).capped(nodes);
         let Some(bg) = self.ctx.buffered(self.cfg.buffers, &limits) else {
             return false;

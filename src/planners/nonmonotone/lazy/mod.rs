@@ -36,6 +36,7 @@
 
 mod anytime;
 mod parking;
+mod reinsert;
 mod run;
 mod shorten;
 mod ways;
@@ -82,8 +83,14 @@ pub struct Lazy {
     /// their outcome (the first run takes the cheapest that works, for a fast
     /// first plan).
     pub lookahead: usize,
-    /// Runs in a row without a better plan after which the search stops.
+    /// Runs in a row without a better plan after which the runs stop.
     pub patience: u32,
+    /// Most objects taken out and inserted again at once by ruin and recreate
+    /// (each try takes between two and this many).
+    pub ruin_size: usize,
+    /// Tries of ruin and recreate in a row without a better plan after which
+    /// the search stops.
+    pub recreate_patience: u32,
     /// The candidate positions of the exhaustive search (those of `optimal`).
     pub buffers: BufferSettings,
 }
@@ -99,14 +106,64 @@ impl Default for Lazy {
             exhaustive_objects: 24,
             exhaustive_extra: 6,
             final_exhaustive_objects: 20,
-            final_exhaustive_nodes: 1_000_000,
+            final_exhaustive_nodes: 300_000,
             backtracks: 64,
             noise: 1.5,
             lookahead: 3,
-            patience: 24,
-            buffers: BufferSettings::with_free_space(optimal::FREE_SPACE_SPOTS),
+            patience: 3,
+            ruin_size: 5,
+            recreate_patience: 300,
+            buffers: BufferSettings::with_free_space(optimal::FREE_SPACE_SPOTS)
+                .with_lazy_runs(optimal::LAZY_RUNS),
         }
     }
+}
+
+/// Nodes each run of [`parking_spots`] may make.
+const SPOT_RUN_NODES: u64 = 20_000;
+
+/// Where the first `runs` runs of `lazy` (greedy, then with the lookahead)
+/// park objects on the graph `base` of an instance's positions: the centres
+/// of the spots their shortened plans use, for the candidates of the
+/// exhaustive search.
+pub(crate) fn parking_spots(
+    base: &crate::regions::RegionGraph,
+    runs: u32,
+    limits: &Limits,
+) -> Vec<crate::geometry::Point> {
+    let cfg = Lazy::default();
+    let start = super::start_arrangement(&base.space);
+    let goals: Vec<_> = crate::instance::goal_ids(base.space.n).collect();
+    let limits = limits.capped(SPOT_RUN_NODES);
+    let mut spots = Vec::new();
+    for k in 0..runs {
+        let style = run::Style {
+            noise: 0.0,
+            lookahead: if k == 0 { 1 } else { cfg.lookahead },
+            seed: 0,
+        };
+        let mut world = run::World::new(base);
+        let mut run = run::Run::new(
+            &mut world,
+            &cfg,
+            start.clone(),
+            goals.clone(),
+            style,
+            &limits,
+        );
+        if run.run().is_err() {
+            continue;
+        }
+        let moves = run.decisions();
+        let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves);
+        for (_, p) in moves {
+            let c = world.graph.space.centres[p];
+            if p >= base.space.num_positions() && !spots.contains(&c) {
+                spots.push(c);
+            }
+        }
+    }
+    spots
 }
 
 impl Planner for Lazy {

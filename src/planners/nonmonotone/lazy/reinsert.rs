@@ -1,0 +1,252 @@
+//! Reinsertion: a plan improved as a whole, one object at a time (a
+//! large-neighbourhood search).
+//!
+//! One object's moves are taken out of the plan and planned again around the
+//! others' moves, which keep their order: the object may stand at any position
+//! of the region graph (the instance's and every spot the run added) that no
+//! other object overlaps, must stay out of the way of each of the others'
+//! moves while it stands there, and moves whenever a walk joins where it is
+//! and where it goes. The fewest moves that bring it from its start to its
+//! goal that way are found exactly, by a sweep over the others' moves
+//! (time) and the positions: between two of the others' moves, every free
+//! position of one connected part of the free space is one move from the
+//! cheapest position of that part. Its old moves are one such plan, so the
+//! object never needs more moves than before; it often needs fewer, parked once
+//! where it was parked twice, or not at all where it waited in vain.
+
+use crate::bitset::PosSet;
+use crate::instance::PositionId;
+use crate::planners::dictionary::PathDictionary;
+use crate::regions::RegionGraph;
+
+/// An object's moves in a plan: (object, target position), in order.
+pub(super) type Moves = Vec<(usize, PositionId)>;
+
+const UNREACHED: u32 = u32::MAX;
+/// How a position was reached at one time: by waiting from the time before,
+/// or from the start.
+const WAITED: u32 = u32::MAX - 1;
+
+/// `moves` (a valid plan from `start`) with object `b`'s moves planned again
+/// around the others' (see the module doc), when that takes `b` fewer moves
+/// than now; `work` grows by the states looked at.
+pub(super) fn reinsert(
+    graph: &RegionGraph,
+    dict: &mut PathDictionary,
+    start: &[PositionId],
+    goals: &[PositionId],
+    moves: &[(usize, PositionId)],
+    b: usize,
+    work: &mut u64,
+) -> Option<Moves> {
+    let others: Moves = moves.iter().copied().filter(|m| m.0 != b).collect();
+    let now = moves.len() - others.len();
+    if now == 0 {
+        return None;
+    }
+    plan_around(graph, dict, start, goals, &others, b, &[], now, work)
+}
+
+/// The plan `others` (valid from `start` without object `b`) with the fewest
+/// moves of `b` inserted that bring it from its start to its goal without
+/// getting in the others' way, when that is fewer than `fewer_than`. The
+/// objects of `absent` are left out altogether (they are planned later);
+/// every other object stands at its start until its first move. `work` grows
+/// by the states looked at.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn plan_around(
+    graph: &RegionGraph,
+    dict: &mut PathDictionary,
+    start: &[PositionId],
+    goals: &[PositionId],
+    others: &[(usize, PositionId)],
+    b: usize,
+    absent: &[usize],
+    fewer_than: usize,
+    work: &mut u64,
+) -> Option<Moves> {
+    let times = others.len();
+    let positions = graph.space.num_positions();
+    // What the others hold before each of their moves (and after the last),
+    // and where each mover starts from.
+    let mut at = start.to_vec();
+    let present = |at: &[PositionId]| -> PosSet {
+        at.iter()
+            .enumerate()
+            .filter(|&(j, _)| j != b && !absent.contains(&j))
+            .map(|(_, &p)| p)
+            .collect()
+    };
+    let mut held: Vec<PosSet> = Vec::with_capacity(times + 1);
+    let mut from: Vec<PositionId> = Vec::with_capacity(times);
+    for &(o, to) in others {
+        held.push(present(&at));
+        from.push(at[o]);
+        at[o] = to;
+    }
+    held.push(present(&at));
+    let free = |t: usize, p: PositionId| {
+        !held[t].contains(p)
+            && graph.position_region[p]
+                .is_some_and(|r| !graph.regions[r as usize].interference.intersects(&held[t]))
+    };
+    // cost[t][p]: fewest moves of `b` to stand at `p` after the others' first
+    // `t` moves; how[t][p]: where that last move came from (or WAITED).
+    let mut cost = vec![vec![UNREACHED; positions]; times + 1];
+    let mut how = vec![vec![UNREACHED; positions]; times + 1];
+    let (first, goal) = (start[b], goals[b]);
+    if !free(0, first) {
+        return None;
+    }
+    cost[0][first] = 0;
+    how[0][first] = WAITED;
+    for t in 0..=times {
+        let part = graph.component_labels(&held[t]);
+        let part_of = |p: PositionId| {
+            graph.position_region[p]
+                .map(|r| part[r as usize])
+                .filter(|&c| c != UNREACHED)
+        };
+        // The cheapest position of each part, before any move at this time.
+        let mut best: rustc_hash::FxHashMap<u32, (u32, PositionId)> = Default::default();
+        for p in 0..positions {
+            if cost[t][p] != UNREACHED
+                && let Some(c) = part_of(p)
+            {
+                let e = best.entry(c).or_insert((cost[t][p], p));
+                if cost[t][p] < e.0 {
+                    *e = (cost[t][p], p);
+                }
+            }
+        }
+        for q in 0..positions {
+            *work += 1;
+            let Some((c, p)) = part_of(q).and_then(|c| best.get(&c).copied()) else {
+                continue;
+            };
+            if c + 1 < cost[t][q] && free(t, q) {
+                cost[t][q] = c + 1;
+                how[t][q] = p as u32;
+            }
+        }
+        if t == times {
+            break;
+        }
+        // Standing through the others' move number `t`.
+        let to = others[t].1;
+        for p in 0..positions {
+            if cost[t][p] == UNREACHED || !free(t + 1, p) {
+                continue;
+            }
+            *work += 1;
+            let mut forbidden = held[t].without(from[t]);
+            forbidden.insert(p);
+            if !forbidden.contains(to) && dict.reachable(graph, from[t], to, &forbidden) {
+                cost[t + 1][p] = cost[t][p];
+                how[t + 1][p] = WAITED;
+            }
+        }
+    }
+    if cost[times][goal] == UNREACHED || cost[times][goal] as usize >= fewer_than {
+        return None;
+    }
+    // Walk back from the goal at the end: `b`'s moves, each with the time it
+    // is made at.
+    let mut mine: Vec<(usize, PositionId)> = Vec::new();
+    let (mut t, mut p) = (times, goal);
+    loop {
+        match how[t][p] {
+            WAITED if t == 0 => break,
+            WAITED => t -= 1,
+            q => {
+                mine.push((t, p));
+                p = q as usize;
+            }
+        }
+    }
+    mine.reverse();
+    let mut out = Moves::with_capacity(others.len() + mine.len());
+    let mut k = 0;
+    for (t, m) in others.iter().enumerate() {
+        while k < mine.len() && mine[k].0 == t {
+            out.push((b, mine[k].1));
+            k += 1;
+        }
+        out.push(*m);
+    }
+    out.extend(mine[k..].iter().map(|&(_, q)| (b, q)));
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::instance::Instance;
+    use crate::planners::nonmonotone::lazy::shorten::replay_ok;
+    use crate::regions::RegionSettings;
+
+    /// Object 0 crosses a room too low to pass another disc in the middle;
+    /// object 1 stands in its way, and so does its goal. The plan parks object 1
+    /// twice (at two spots by the upper wall) before it goes home: once is
+    /// enough.
+    #[test]
+    fn an_object_parked_twice_is_parked_once() {
+        let inst = Instance::from_json(
+            &serde_json::json!({
+                "radius": 1.0, "workspace": {"width": 14.0, "height": 5.0},
+                "starts": [[1.5, 2.5], [5.0, 2.5]], "goals": [[12.5, 2.5], [9.0, 2.5]],
+                "buffers": [[7.0, 4.0], [3.0, 4.0]]})
+            .to_string(),
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let mut dict = PathDictionary::default();
+        let (start, goals): (Vec<PositionId>, Vec<PositionId>) = (vec![0, 1], vec![2, 3]);
+        let (buffer_a, buffer_b) = (4, 5);
+        let plan = vec![(1, buffer_a), (1, buffer_b), (0, 2), (1, 3)];
+        assert!(replay_ok(&g, &mut dict, &start, &plan));
+        let mut work = 0;
+        let better = reinsert(&g, &mut dict, &start, &goals, &plan, 1, &mut work).unwrap();
+        assert!(replay_ok(&g, &mut dict, &start, &better), "{better:?}");
+        assert_eq!(better.iter().filter(|m| m.0 == 1).count(), 2, "{better:?}");
+        assert_eq!(better.iter().filter(|m| m.0 == 0).count(), 1);
+        assert!(work > 0);
+        // Nothing to gain for object 0, which moves once.
+        assert_eq!(
+            reinsert(&g, &mut dict, &start, &goals, &better, 0, &mut work),
+            None
+        );
+    }
+
+    /// In a corridor one disc wide with a pocket, object 1 must wait in the
+    /// pocket while object 0 passes: reinsertion keeps its two moves.
+    #[test]
+    fn a_needed_parking_stays() {
+        let ring = [
+            [0.0, 0.0],
+            [14.0, 0.0],
+            [14.0, 2.2],
+            [8.2, 2.2],
+            [8.2, 5.0],
+            [6.0, 5.0],
+            [6.0, 2.2],
+            [0.0, 2.2],
+        ];
+        let inst = Instance::from_json(
+            &serde_json::json!({
+                "radius": 1.0, "workspace": {"polygon": ring},
+                "starts": [[1.1, 1.1], [12.9, 1.1]], "goals": [[12.9, 1.1], [1.1, 1.1]],
+                "buffers": [[7.1, 3.9]]})
+            .to_string(),
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let mut dict = PathDictionary::default();
+        let plan = vec![(1, 4), (0, 2), (1, 3)];
+        let mut work = 0;
+        assert_eq!(
+            reinsert(&g, &mut dict, &[0, 1], &[2, 3], &plan, 1, &mut work),
+            None
+        );
+    }
+}
