@@ -87,6 +87,20 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     p.dist(a.plus(ab.scale(t)))
 }
 
+/// Squared distance from `p` to the segment `[a, b]` (no square root, for
+/// comparisons in hot loops).
+pub(crate) fn point_segment_distance_sq(p: Point, a: Point, b: Point) -> f64 {
+    let ab = b.minus(a);
+    let len2 = ab.dot(ab);
+    let t = if len2 == 0.0 {
+        0.0
+    } else {
+        (p.minus(a).dot(ab) / len2).clamp(0.0, 1.0)
+    };
+    let d = p.minus(a.plus(ab.scale(t)));
+    d.dot(d)
+}
+
 /// Distance from `p` to the polyline (infinite for an empty one).
 pub(crate) fn point_polyline_distance(p: Point, path: &[Point]) -> f64 {
     match path {

@@ -79,6 +79,13 @@ pub(crate) fn difference(subject: &[IntShape], clip: &[IntShape]) -> Vec<IntShap
     o.overlay(OverlayRule::Difference, FillRule::NonZero)
 }
 
+/// The union of the given shapes (non-zero rule).
+pub(crate) fn union(shapes: &[IntShape]) -> Vec<IntShape> {
+    let mut o = Overlay::new(shapes.iter().flatten().map(Vec::len).sum());
+    o.add_source(shapes, ShapeType::Subject);
+    o.overlay(OverlayRule::Subject, FillRule::NonZero)
+}
+
 /// Splits `shape` by the contour `cutter` into `(shape ∩ cutter, shape \ cutter)`,
 /// each as its connected pieces, with one graph build for both.
 pub(crate) fn split(shape: &IntShape, cutter: &[IntPoint<i32>]) -> (Vec<IntShape>, Vec<IntShape>) {

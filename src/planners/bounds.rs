@@ -30,7 +30,7 @@
 
 use crate::bitset::PosSet;
 use crate::geometry::Point;
-use crate::instance::{Instance, discs_collide, goal_id};
+use crate::instance::{Instance, PositionId, discs_collide, goal_id};
 use crate::regions::RegionGraph;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::DiGraph;
@@ -85,9 +85,15 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
 }
 
 /// The in-plane lower bound of `inst` (see the module doc), at least the
-/// overhand one; `outer` is the outer decomposition of the instance's
-/// positions.
-pub(crate) fn plane_bound(inst: &Instance, outer: &RegionGraph) -> LowerBound {
+/// overhand one. `outer` is an outer decomposition of the instance's
+/// positions (every position on all walks lies on each of its walks); `cut`
+/// says whether it is proved that no path joins two positions avoiding the
+/// forbidden ones.
+pub(crate) fn plane_bound(
+    inst: &Instance,
+    outer: &RegionGraph,
+    mut cut: impl FnMut(PositionId, PositionId, &PosSet) -> bool,
+) -> LowerBound {
     let n = inst.n();
     let moving = moving_objects(inst);
     let mut g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
@@ -115,7 +121,7 @@ pub(crate) fn plane_bound(inst: &Instance, outer: &RegionGraph) -> LowerBound {
             if j == i || kind == crate::instance::PositionKind::Buffer {
                 continue;
             }
-            if outer.connected(s, t, &PosSet::single(q)) {
+            if !cut(s, t, &PosSet::single(q)) {
                 continue;
             }
             match (node(j), kind) {
@@ -131,7 +137,7 @@ pub(crate) fn plane_bound(inst: &Instance, outer: &RegionGraph) -> LowerBound {
             }
         }
         // With every object at its goal present, some of them must step aside.
-        if !outer.connected(s, t, &at_goal_set) {
+        if cut(s, t, &at_goal_set) {
             cut_by_others.push(i);
         }
     }
@@ -146,7 +152,7 @@ pub(crate) fn plane_bound(inst: &Instance, outer: &RegionGraph) -> LowerBound {
         .collect();
     let one_more = cut_by_others
         .iter()
-        .any(|&i| !outer.connected(i, goal_id(n, i), &without));
+        .any(|&i| cut(i, goal_id(n, i), &without));
     let stepping_aside = blockers.len() + usize::from(one_more);
     let (fvs, exact) = min_fvs_of_graph(&g);
     LowerBound {

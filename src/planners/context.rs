@@ -27,6 +27,9 @@ pub(crate) struct RunConfig {
     pub(crate) buffers: Option<BufferSettings>,
 }
 
+/// Refinement levels of the outer decomposition the in-plane bound may use.
+const BOUND_LEVELS: usize = 2;
+
 /// A decomposition built for a proof: its sides, its bound, the graph.
 type RefinedGraph = ((usize, Bound), Rc<RegionGraph>);
 
@@ -86,10 +89,34 @@ impl<'a> Context<'a> {
     /// decomposition of the instance's positions.
     pub fn plane_bound(&self) -> bounds::LowerBound {
         *self.plane_bound.get_or_init(|| {
-            let outer = self
-                .graph_at(self.settings.segments, Bound::Outer, &Limits::default())
-                .expect("no limit to stop it");
-            bounds::plane_bound(self.instance, &outer)
+            let none = Limits::default();
+            let at = |segments: usize, bound: Bound| {
+                self.graph_at(segments, bound, &none)
+                    .expect("no limit to stop it")
+            };
+            let coarse = at(
+                super::monotone::proof::coarse_segments(&self.settings),
+                Bound::Outer,
+            );
+            let inner = self.graph(&none).expect("no limit to stop it");
+            let levels = super::monotone::proof::levels(&self.settings);
+            // Proved cut: the coarse outer graph has no walk; or it has one,
+            // the conservative graph has none, and a finer outer graph has
+            // none either (the proofs' refinement, its first two levels: the
+            // finer ones cost more than the bound is worth).
+            let cut = |s, t, forbidden: &crate::bitset::PosSet| {
+                if !coarse.connected(s, t, forbidden) {
+                    return true;
+                }
+                if inner.connected(s, t, forbidden) {
+                    return false;
+                }
+                levels
+                    .iter()
+                    .take(BOUND_LEVELS)
+                    .any(|&k| !at(k, Bound::Outer).connected(s, t, forbidden))
+            };
+            bounds::plane_bound(self.instance, &coarse, cut)
         })
     }
 

@@ -4,7 +4,7 @@
 use crate::bitset::PosSet;
 use crate::instance::PositionId;
 use crate::plan::Action;
-use crate::regions::{RealizeError, Space, realize};
+use crate::regions::{RealizeError, RegionGraph, realize};
 
 /// The positions held in arrangement `at` by every object but `o`: what `o`'s
 /// walks must avoid.
@@ -24,13 +24,13 @@ pub(crate) fn held_by_others(at: &[PositionId], o: usize) -> PosSet {
 /// # Errors
 /// The first move for which no exact path is found.
 pub(crate) fn realize_moves(
-    space: &Space,
+    graph: &RegionGraph,
     mut at: Vec<PositionId>,
     moves: &[(usize, PositionId)],
 ) -> Result<Vec<Action>, RealizeError> {
     let mut actions = Vec::with_capacity(moves.len());
     for &(o, to) in moves {
-        let path = realize(space, at[o], to, &held_by_others(&at, o))?;
+        let path = realize(graph, at[o], to, &held_by_others(&at, o))?;
         actions.push(Action { object: o, path });
         at[o] = to;
     }

@@ -39,8 +39,17 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         stats.regions = ctx.built_graph().map(|g| g.len());
     }
     stats.config = Some(config_of(&ctx.run_config(planner)));
-    stats.lower_bound = Some(ctx.lower_bound().actions);
-    stats.plane_lower_bound = Some(ctx.plane_bound().actions);
+    let overhand = ctx.lower_bound().actions;
+    stats.lower_bound = Some(overhand);
+    // A plan that meets the overhand bound meets every bound: no outer
+    // decomposition is needed to say so.
+    stats.plane_lower_bound = Some(
+        if out.status == Status::Solved && out.actions.len() == overhand {
+            overhand
+        } else {
+            ctx.plane_bound().actions
+        },
+    );
     let mut plan = Plan {
         status: out.status,
         planner: planner.name().into(),

@@ -236,6 +236,35 @@ impl RegionGraph {
             .map(|i| i as RegionId)
     }
 
+    /// An exact path for a disc moving from position `from` to position `to`
+    /// while the positions `occupied` hold other discs: a polyline of its
+    /// centre, from the one position's centre to the other's, that keeps `2r`
+    /// from every occupied centre and `r` from the walls (checked exactly);
+    /// `None` when the free space does not join them. Positions are numbered
+    /// as in the instance: starts `0..n`, goals `n..2n`, buffers after.
+    ///
+    /// # Examples
+    /// ```
+    /// use rearrange::instance::Instance;
+    /// use rearrange::regions::{RegionGraph, RegionSettings};
+    /// let inst = Instance::from_json(r#"{"radius": 1, "workspace": {"width": 10, "height": 8},
+    ///     "starts": [[2, 4], [5, 4]], "goals": [[8, 4], [5, 4]]}"#).unwrap();
+    /// let g = RegionGraph::build(&inst, RegionSettings::default());
+    /// // Object 0 goes round object 1, which stands in the middle; straight
+    /// // when object 1 is not there.
+    /// assert!(g.path(0, 2, &[1]).unwrap().len() > 2);
+    /// assert_eq!(g.path(0, 2, &[]).unwrap().len(), 2);
+    /// ```
+    pub fn path(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        occupied: &[PositionId],
+    ) -> Option<Vec<Point>> {
+        let occupied: PosSet = occupied.iter().copied().collect();
+        super::path::realize(self, from, to, &occupied).ok()
+    }
+
     /// Number of regions.
     pub fn len(&self) -> usize {
         self.regions.len()

@@ -1,7 +1,18 @@
-//! Exact paths: a polyline for the moving centre, found as a shortest path in
-//! the conservative free space left by the occupied positions, then checked
-//! with exact distances (not with the polygons that found it).
+//! Exact paths: a polyline for the moving centre, checked with exact
+//! distances (not with the polygons that found it).
+//!
+//! The cheapest way that works is taken: the straight segment when it keeps
+//! clear of every occupied disc and wall; else a detour round the discs near
+//! it (the shortest path over the corners of polygons drawn round them, each
+//! leg checked exactly); else the shortest path inside the regions of a walk
+//! of the region graph and the allowed regions around them (they lie in the
+//! conservative free space left by the occupied positions, so a path inside
+//! them is clear); else the shortest path in the whole conservative free space
+//! left by the occupied positions. The first two are distance tests; the third
+//! a union of a few region polygons; only the last subtracts every occupied
+//! disc from the free space.
 
+use super::graph::RegionGraph;
 use super::space::Space;
 use crate::bitset::PosSet;
 use crate::geometry::Point;
@@ -25,27 +36,248 @@ pub(crate) enum RealizeError {
     Unverified(PositionId, PositionId),
 }
 
-/// A polyline for a disc moving from position `from` to position `to` while the
-/// positions in `occupied` hold other discs. The polyline starts exactly at the
-/// centre of `from`, ends exactly at the centre of `to`, and keeps at least `2r`
-/// from every occupied centre and `r` from every wall, checked exactly.
+/// A polyline for a disc moving from position `from` to position `to` of
+/// `graph` while the positions in `occupied` hold other discs (see the module
+/// doc for how it is found). The polyline starts exactly at the centre of
+/// `from`, ends exactly at the centre of `to`, and keeps at least `2r` from
+/// every occupied centre and `r` from every wall, checked exactly.
 ///
 /// # Errors
 /// [`RealizeError`] when the free space does not join the two positions.
 pub(crate) fn realize(
-    space: &Space,
+    graph: &RegionGraph,
     from: PositionId,
     to: PositionId,
     occupied: &PosSet,
 ) -> Result<Vec<Point>, RealizeError> {
+    let space = &graph.space;
     let (src, dst) = (space.centres[from], space.centres[to]);
-    let others: Vec<Point> = occupied.iter().map(|q| space.centres[q]).collect();
     if from == to || src == dst {
         return Ok(vec![src, dst]);
     }
+    let others: Vec<Point> = occupied.iter().map(|q| space.centres[q]).collect();
+    if space.segment_clear(src, dst, others.iter().copied()) {
+        return Ok(vec![src, dst]);
+    }
+    if let Some(path) = detour(space, src, dst, &others) {
+        return Ok(path);
+    }
+    if let Some(walk) = graph.walk(from, to, occupied)
+        && let Some(path) = path_along(graph, &walk.regions, occupied, from, to, &others)
+    {
+        return Ok(path);
+    }
+    realize_in(space, from, to, occupied, &others)
+}
+
+/// Corners of the polygon drawn round each disc for a detour: the polygon
+/// reaches 15% beyond the disc, a detour 2% longer than with 8 corners on
+/// tables of 500 objects, found in two thirds of the time.
+const DETOUR_SIDES: usize = 6;
+/// How much farther than `2r` the detour polygons' sides keep from a disc's
+/// centre, relative to `2r`: rounding may bring a corner that close but never
+/// into the disc.
+const DETOUR_MARGIN: f64 = 1e-6;
+/// Most discs a detour goes round (rounds of growth included); past them the
+/// region graph decides.
+const DETOUR_DISCS: usize = 60;
+/// Most rounds of growth of a detour's set of discs.
+const DETOUR_ROUNDS: usize = 12;
+
+/// A short path from `src` to `dst` round the occupied discs: the shortest
+/// path (A*) over the corners of polygons circumscribing a disc of radius
+/// `2r (1 + DETOUR_MARGIN)` round a set of discs, first those in the way of the
+/// straight segment; when a leg of that path meets another disc, that disc
+/// joins the set and the search runs again. Each leg is checked against the
+/// set and the walls while searching, and against every occupied disc at the
+/// end. `None` when the set grows too large or no such path exists (the walls
+/// or a crowd in the way).
+fn detour(space: &Space, src: Point, dst: Point, others: &[Point]) -> Option<Vec<Point>> {
+    let reach = 2.0 * space.radius * (1.0 + DETOUR_MARGIN);
+    let in_way = |a: Point, b: Point| -> Vec<usize> {
+        let (lo_x, hi_x) = (a.x.min(b.x) - reach, a.x.max(b.x) + reach);
+        let (lo_y, hi_y) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
+        (0..others.len())
+            .filter(|&k| {
+                let c = others[k];
+                c.x > lo_x
+                    && c.x < hi_x
+                    && c.y > lo_y
+                    && c.y < hi_y
+                    && crate::geometry::point_segment_distance_sq(c, a, b) < reach * reach
+            })
+            .collect()
+    };
+    let mut set: Vec<usize> = in_way(src, dst);
+    for _ in 0..DETOUR_ROUNDS {
+        if set.is_empty() || set.len() > DETOUR_DISCS {
+            return None;
+        }
+        let discs: Vec<Point> = set.iter().map(|&k| others[k]).collect();
+        let path = shortest_round(space, src, dst, &discs, reach)?;
+        let mut met: Vec<usize> = path
+            .windows(2)
+            .flat_map(|w| in_way(w[0], w[1]))
+            .filter(|k| !set.contains(k))
+            .collect();
+        if met.is_empty() {
+            return Some(path);
+        }
+        met.sort_unstable();
+        met.dedup();
+        set.extend(met);
+    }
+    None
+}
+
+/// The shortest path from `src` to `dst` over the corners of the detour
+/// polygons round `discs` (each `reach` from its centre), every leg clear of
+/// `discs` and the walls.
+fn shortest_round(
+    space: &Space,
+    src: Point,
+    dst: Point,
+    discs: &[Point],
+    reach: f64,
+) -> Option<Vec<Point>> {
+    let clear = |a: Point, b: Point| space.segment_clear(a, b, discs.iter().copied());
+    let mut nodes = vec![src, dst];
+    nodes.extend(
+        discs
+            .iter()
+            .flat_map(|&c| crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES))
+            .filter(|&v| clear(v, v)),
+    );
+    // Where a disc stands near a wall, the way between them hugs the wall: a
+    // corner `r` from the wall, level with the disc.
+    let r = space.radius * (1.0 + DETOUR_MARGIN);
+    for wall in &space.walls {
+        for (a, b) in crate::geometry::ring_edges(wall) {
+            let along = b.minus(a);
+            let len = along.dot(along).sqrt();
+            if len == 0.0 {
+                continue;
+            }
+            let (u, normal) = (
+                along.scale(1.0 / len),
+                Point::new(-along.y / len, along.x / len),
+            );
+            for &c in discs {
+                let t = c.minus(a).dot(u);
+                if !(0.0..=len).contains(&t)
+                    || crate::geometry::point_segment_distance(c, a, b) > reach + 2.0 * r
+                {
+                    continue;
+                }
+                let foot = a.plus(u.scale(t));
+                nodes.extend(
+                    [foot.plus(normal.scale(r)), foot.minus(normal.scale(r))]
+                        .into_iter()
+                        .filter(|&v| clear(v, v)),
+                );
+            }
+        }
+    }
+    // Lazy A*: a leg is checked only when the corner it reaches is taken off
+    // the heap, since most candidate legs are never needed.
+    let m = nodes.len();
+    let h: Vec<f64> = nodes.iter().map(|v| v.dist(dst)).collect();
+    let mut parent = vec![usize::MAX; m];
+    let mut done = vec![false; m];
+    let mut heap: BinaryHeap<Candidate> = BinaryHeap::new();
+    heap.push(Candidate {
+        f: -h[0],
+        g: 0.0,
+        to: 0,
+        from: usize::MAX,
+    });
+    while let Some(Candidate {
+        g, to: v, from: u, ..
+    }) = heap.pop()
+    {
+        if done[v] || (u != usize::MAX && !clear(nodes[u], nodes[v])) {
+            continue;
+        }
+        done[v] = true;
+        parent[v] = u;
+        if v == 1 {
+            break;
+        }
+        for w in 1..m {
+            if !done[w] {
+                let gw = g + nodes[v].dist(nodes[w]);
+                heap.push(Candidate {
+                    f: -(gw + h[w]),
+                    g: gw,
+                    to: w,
+                    from: v,
+                });
+            }
+        }
+    }
+    if !done[1] {
+        return None;
+    }
+    let mut path = vec![dst];
+    let mut v = 1;
+    while v != 0 {
+        v = parent[v];
+        path.push(nodes[v]);
+    }
+    path.reverse();
+    Some(path)
+}
+
+/// The shortest path inside the union of the walk's `regions` and the regions
+/// next to them that overlap no `occupied` position, if it passes the exact
+/// check.
+fn path_along(
+    graph: &RegionGraph,
+    regions: &[super::graph::RegionId],
+    occupied: &PosSet,
+    from: PositionId,
+    to: PositionId,
+    others: &[Point],
+) -> Option<Vec<Point>> {
+    let space = &graph.space;
+    let allowed =
+        |r: super::graph::RegionId| !graph.regions[r as usize].interference.intersects(occupied);
+    let mut ids: Vec<super::graph::RegionId> = regions.to_vec();
+    for &r in regions {
+        ids.extend(
+            graph.adjacency[r as usize]
+                .iter()
+                .copied()
+                .filter(|&nb| allowed(nb)),
+        );
+    }
+    ids.sort_unstable();
+    ids.dedup();
+    let shapes: Vec<IntShape> = ids
+        .iter()
+        .flat_map(|&r| graph.regions[r as usize].shape.iter().cloned())
+        .map(|ring| vec![ring])
+        .collect();
+    let union = overlay::union(&shapes);
+    let piece = union
+        .iter()
+        .find(|s| overlay::shape_contains(s, space.grid.to_int(space.anchors[from])))?;
+    if !overlay::shape_contains(piece, space.grid.to_int(space.anchors[to])) {
+        return None;
+    }
+    let middle = shortest_path(space, piece, space.anchors[from], space.anchors[to])?;
+    verified(space, from, to, middle, others).ok()
+}
+
+/// The shortest path in the whole conservative free space left by `occupied`.
+fn realize_in(
+    space: &Space,
+    from: PositionId,
+    to: PositionId,
+    occupied: &PosSet,
+    others: &[Point],
+) -> Result<Vec<Point>, RealizeError> {
     let (a_src, a_dst) = (space.anchors[from], space.anchors[to]);
-    // Only discs that could touch the bounding box of the free piece matter; all
-    // occupied discs are subtracted (cheap next to the triangulation).
     let clip: Vec<IntShape> = occupied
         .iter()
         .map(|q| vec![space.discs[q].clone()])
@@ -69,6 +301,19 @@ pub(crate) fn realize(
     }
     let middle =
         shortest_path(space, piece, a_src, a_dst).ok_or(RealizeError::Disconnected(from, to))?;
+    verified(space, from, to, middle, others)
+}
+
+/// The polyline from `from`'s centre through `middle` (anchor to anchor) to
+/// `to`'s centre, if every segment passes the exact check.
+fn verified(
+    space: &Space,
+    from: PositionId,
+    to: PositionId,
+    middle: Vec<Point>,
+    others: &[Point],
+) -> Result<Vec<Point>, RealizeError> {
+    let (src, dst) = (space.centres[from], space.centres[to]);
     let mut path = Vec::with_capacity(middle.len() + 2);
     path.push(src);
     for p in middle {
@@ -175,6 +420,34 @@ fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<
     }
     portals.push((b, b));
     Some(funnel(&portals))
+}
+
+/// A leg of a detour waiting on the heap: its end's estimated total length
+/// (negated, for the max-heap), its length so far, where it goes and from.
+struct Candidate {
+    f: f64,
+    g: f64,
+    to: usize,
+    from: usize,
+}
+impl PartialEq for Candidate {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == std::cmp::Ordering::Equal
+    }
+}
+impl Eq for Candidate {}
+impl PartialOrd for Candidate {
+    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Candidate {
+    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
+        self.f
+            .total_cmp(&o.f)
+            .then(o.to.cmp(&self.to))
+            .then(o.from.cmp(&self.from))
+    }
 }
 
 struct HeapItem(f64, usize);

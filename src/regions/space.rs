@@ -5,7 +5,8 @@
 use crate::geometry::disc::{circumscribed_polygon, inscribed_polygon, overshoot, undershoot};
 use crate::geometry::overlay::{self, Grid, IntRing, IntShape};
 use crate::geometry::{
-    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, ring_edges, segment_ring_distance,
+    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, point_ring_distance, ring_edges,
+    segment_ring_distance,
 };
 use crate::instance::{Instance, PositionId, Workspace};
 
@@ -64,6 +65,11 @@ const OUTER_STEPS: f64 = 4.0;
 /// the polygons' overshoot (or undershoot) grows past a tenth of the radius.
 pub(crate) const MIN_SIDES: usize = 8;
 
+/// How much stricter than the checker the clearance test of paths under
+/// construction is, relative: squared distances round differently from the
+/// checker's, by far less than this.
+const SQUARED_SAFETY: f64 = 1e-12;
+
 /// Grid steps of rounding between a disc polygon as built and as it lies on
 /// the grid, allowed for when a point must stay clear of a polygon.
 const ROUNDING_STEPS: f64 = 4.0;
@@ -71,6 +77,17 @@ const ROUNDING_STEPS: f64 = 4.0;
 /// Sides of the disc polygons under `settings`.
 fn sides(settings: RegionSettings) -> usize {
     settings.segments.max(MIN_SIDES)
+}
+
+/// Whether a ring turns the same way at every corner (collinear corners
+/// allowed).
+fn is_convex(ring: &[Point]) -> bool {
+    let m = ring.len();
+    let turn = |k: usize| {
+        let (a, b, c) = (ring[k], ring[(k + 1) % m], ring[(k + 2) % m]);
+        b.minus(a).cross(c.minus(b))
+    };
+    (0..m).all(|k| turn(k) >= 0.0) || (0..m).all(|k| turn(k) <= 0.0)
 }
 
 /// How far (relative to `r`) an anchor may lie from its position: enough to
@@ -104,6 +121,9 @@ pub(crate) struct Space {
     pub(crate) anchors: Vec<Point>,
     /// The workspace boundary and the obstacles, for exact clearance checks.
     pub(crate) walls: Vec<Vec<Point>>,
+    /// Whether the walls are one convex polygon (no obstacle): then a segment
+    /// whose ends keep `r` from the walls keeps it all along.
+    pub(crate) convex_room: bool,
     /// Number of objects (positions `0..n` are starts, `n..2n` goals).
     pub(crate) n: usize,
     /// The radius the discs' polygons are built on: for the inner bound their
@@ -183,6 +203,7 @@ impl Space {
             centres: centres.to_vec(),
             discs,
             anchors: Vec::new(),
+            convex_room: inst.obstacles.is_empty() && is_convex(&walls[0]),
             walls,
             n: inst.n(),
             disc_radius,
@@ -267,7 +288,12 @@ impl Space {
         if !point_in_ring(a, outer) || !point_in_ring(b, outer) {
             return false;
         }
-        if segment_ring_distance(a, b, outer) < rmin {
+        // In a convex room the points that keep `r` from the walls form a
+        // convex set: two ends well inside it keep the segment inside. Ends
+        // near the walls get the exact test of the whole segment.
+        let inside = |p: Point| point_ring_distance(p, outer) >= rmin * (1.0 + SQUARED_SAFETY);
+        let fast = self.convex_room && inside(a) && inside(b);
+        if !fast && segment_ring_distance(a, b, outer) < rmin {
             return false;
         }
         for o in obstacles {
@@ -275,10 +301,19 @@ impl Space {
                 return false;
             }
         }
-        let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE);
-        others
-            .into_iter()
-            .all(|c| crate::geometry::point_segment_distance(c, a, b) >= dmin)
+        // Squared distances, and a hair stricter than the checker's `2r (1 -
+        // tolerance)`, so that rounding never passes here what it rejects;
+        // discs outside the segment's box grown by `2r` are far enough.
+        let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
+        let (lo_x, hi_x) = (a.x.min(b.x) - dmin, a.x.max(b.x) + dmin);
+        let (lo_y, hi_y) = (a.y.min(b.y) - dmin, a.y.max(b.y) + dmin);
+        others.into_iter().all(|c| {
+            c.x <= lo_x
+                || c.x >= hi_x
+                || c.y <= lo_y
+                || c.y >= hi_y
+                || crate::geometry::point_segment_distance_sq(c, a, b) >= dmin * dmin
+        })
     }
 
     /// The anchor of position `p`: `p` itself when it lies strictly inside the

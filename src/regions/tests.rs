@@ -234,7 +234,7 @@ fn every_realised_path_is_exactly_clear() {
             if g.walk(o, n + o, &forbidden).is_none() {
                 continue;
             }
-            let path = realize(&g.space, o, n + o, &forbidden)
+            let path = realize(&g, o, n + o, &forbidden)
                 .unwrap_or_else(|e| panic!("walk exists but no path: {e}"));
             assert_eq!(path[0], inst.starts[o]);
             assert_eq!(*path.last().unwrap(), inst.goals[o]);
@@ -270,12 +270,12 @@ fn conservative_polygons_never_under_approximate() {
         g.walk(0, 3, &forbidden).is_none(),
         "a walk squeezes through a closed gap"
     );
-    assert!(realize(&g.space, 0, 3, &forbidden).is_err());
+    assert!(realize(&g, 0, 3, &forbidden).is_err());
     // Wider by 1% of r: a walk, and its exact path keeps 2r from both discs.
     let wide = crossing(1e-2);
     let g = RegionGraph::build(&wide, RegionSettings::default());
     assert!(g.walk(0, 3, &forbidden).is_some(), "the open gap is missed");
-    let path = realize(&g.space, 0, 3, &forbidden).unwrap();
+    let path = realize(&g, 0, 3, &forbidden).unwrap();
     let others = [wide.starts[1], wide.starts[2]];
     assert!(path_is_clear(&wide, &path, &others), "{path:?}");
 }

@@ -88,6 +88,6 @@ impl Planner for Fmrs {
             return Outcome::unsolved(Status::Exhausted).reason("dependency cycle");
         };
         let moves: Vec<_> = order.iter().map(|&o| (o, prob.to[o])).collect();
-        Outcome::realized(realize_moves(&graph.space, prob.from.clone(), &moves))
+        Outcome::realized(realize_moves(graph, prob.from.clone(), &moves))
     }
 }

@@ -24,6 +24,12 @@ const MAX_SEGMENTS: usize = 16_384;
 /// decomposition (16 for the default 64).
 const COARSE_FACTOR: usize = 4;
 
+/// Sides of the coarse outer decomposition the first outer check (and the
+/// in-plane lower bound) uses.
+pub(crate) fn coarse_segments(settings: &RegionSettings) -> usize {
+    (settings.segments.max(MIN_SIDES) / COARSE_FACTOR).max(MIN_SIDES)
+}
+
 /// What one monotone search concluded on one decomposition.
 pub(crate) enum Verdict {
     /// These moves (object, target) in this order.
@@ -73,8 +79,8 @@ impl Decision {
                 segments,
             } => {
                 let realized = match (&graph, ctx.graph(&Limits::default())) {
-                    (Some(g), _) => realize_moves(&g.space, start, &moves),
-                    (None, Some(g)) => realize_moves(&g.space, start, &moves),
+                    (Some(g), _) => realize_moves(g, start, &moves),
+                    (None, Some(g)) => realize_moves(g, start, &moves),
                     (None, None) => unreachable!("the search ran on the context's graph"),
                 };
                 let out = Outcome::realized(realized);
@@ -139,7 +145,7 @@ pub(crate) fn decide(
     // A coarse outer decomposition first: cheap to build, and enough for the
     // proofs of almost every instance (a passage must be within a few percent
     // of a disc's width for it to disagree).
-    let coarse = (levels[0] / COARSE_FACTOR).max(MIN_SIDES);
+    let coarse = coarse_segments(&ctx.settings);
     if coarse < levels[0] {
         let Some(outer) = ctx.graph_at(coarse, Bound::Outer, limits) else {
             return Decision::Stopped(Status::Timeout);

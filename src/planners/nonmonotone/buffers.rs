@@ -87,7 +87,7 @@ pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
     let (n, r) = (space.n, space.radius);
     let ways: Vec<Vec<Point>> = (0..n)
         .filter(|&i| space.centres[i] != space.centres[goal_id(n, i)])
-        .filter_map(|i| crate::regions::realize(space, i, goal_id(n, i), &Default::default()).ok())
+        .filter_map(|i| crate::regions::realize(graph, i, goal_id(n, i), &Default::default()).ok())
         .collect();
     // A spot whose polygon reaches a way blocks it.
     let keep = space.blocking_reach();

@@ -111,7 +111,7 @@ impl<'a> Problem<'a> {
     /// Turns decided moves from the start arrangement into an outcome with exact
     /// paths.
     pub fn finish(&self, moves: &[(usize, PositionId)]) -> Outcome {
-        Outcome::realized(realize_moves(&self.bg.graph.space, self.start(), moves))
+        Outcome::realized(realize_moves(&self.bg.graph, self.start(), moves))
     }
 
     /// The outcome a tree search stops with when a limit is reached: `timeout`

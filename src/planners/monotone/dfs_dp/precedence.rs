@@ -49,23 +49,32 @@ pub fn analyse(
     }
     let single: Vec<usize> = (0..n).filter(|&o| pending[o] == 1).collect();
     let target = |o: usize| sched.moves[next_move[o]].to;
-    let mut reach =
-        |i: usize, forbidden: &PosSet| dict.reachable(graph, at[i], target(i), forbidden);
+    let reach = |dict: &mut PathDictionary, i: usize, forbidden: &PosSet| {
+        dict.reachable(graph, at[i], target(i), forbidden)
+    };
     let mut before = vec![ObjSet::new(); n];
-    for &i in &single {
-        if !reach(i, &base) {
-            return None;
-        }
+    // Only a position on some walk of `i` can be on all of them: the others
+    // are not tested (one walk of each `i` avoiding `base` names the few that
+    // can).
+    let mut standing = rustc_hash::FxHashMap::default();
+    let mut bound_for = rustc_hash::FxHashMap::default();
+    for &j in &single {
+        standing.insert(at[j], j);
+        bound_for.insert(target(j), j);
     }
     for &i in &single {
-        for &j in &single {
-            if i == j {
-                continue;
-            }
-            if !reach(i, &base.with(at[j])) {
+        let walk = dict.walk_set(graph, at[i], target(i), &base)?;
+        for q in walk.iter() {
+            if let Some(&j) = standing.get(&q)
+                && j != i
+                && !reach(dict, i, &base.with(at[j]))
+            {
                 before[i].insert(j);
             }
-            if !reach(i, &base.with(target(j))) {
+            if let Some(&j) = bound_for.get(&q)
+                && j != i
+                && !reach(dict, i, &base.with(target(j)))
+            {
                 before[j].insert(i);
             }
         }
@@ -93,7 +102,7 @@ pub fn analyse(
                 forbidden.insert(at[j]);
             }
         }
-        if !reach(i, &forbidden) {
+        if !reach(dict, i, &forbidden) {
             return None;
         }
     }

@@ -44,7 +44,10 @@ const RUN_SHARE: u64 = 5;
 const MIN_RUN_NODES: u64 = 2_000;
 
 /// Mixed into the solve's seed for the choices of ruin and recreate.
-const RECREATE_STREAM: u64 = 0x5EED_0F_7E_C7EA7E;
+const RECREATE_STREAM: u64 = 0x5EED_0F7E_C7EA_7E00;
+/// Runs made before ruin and recreate starts: the greedy one and the one with
+/// the lookahead.
+const FIRST_RUNS: u32 = 2;
 /// Moves before and after a pivot's move whose objects are taken out with it.
 const RUIN_WINDOW: usize = 3;
 
@@ -316,7 +319,9 @@ impl<'c> Anytime<'c> {
                     &plan,
                     removed[k],
                     &removed[k + 1..],
-                    usize::MAX,
+                    // At most one move more than before for each: a plan that
+                    // needs more is not kept anyway.
+                    count[removed[k]] + 2,
                     &mut work,
                 ) {
                     Some(p) => plan = p,
@@ -357,7 +362,7 @@ impl<'c> Anytime<'c> {
 
     /// The plan `moves` of `world` with exact paths, or why there is none.
     fn realize(&self, world: &World, moves: &Moves) -> Result<Found, Failure> {
-        realize_moves(&world.graph.space, self.start.clone(), moves)
+        realize_moves(&world.graph, self.start.clone(), moves)
             .map(|actions| Found { actions })
             .map_err(Failure::NoExactPath)
     }
@@ -408,7 +413,7 @@ impl<'c> Anytime<'c> {
                 .count();
         let keep_improving = self.limits.keep_improving;
         let (mut exhaustive_tried, mut final_tried) = (false, false);
-        let mut stale = 0u32;
+        let (mut stale, mut fresh) = (0u32, false);
         let stop = loop {
             if let Some(stop) = self.limit_reached() {
                 break stop;
@@ -427,24 +432,14 @@ impl<'c> Anytime<'c> {
                         && let Ok(found) = self.realize(&world, &moves)
                     {
                         self.offer(found);
-                        stale = 0;
                     }
-                    let raw = moves.len();
                     let moves = self.improve(&mut world, moves);
-                    if std::env::var("LAZY_PROBE").is_ok() {
-                        eprintln!(
-                            "run {} raw {} improved {} nodes {} t {:.2}",
-                            self.runs,
-                            raw,
-                            moves.len(),
-                            self.nodes,
-                            self.started.elapsed().as_secs_f64()
-                        );
-                    }
                     match self.realize(&world, &moves) {
                         Ok(found) => {
-                            if self.offer(found) {
+                            let first = self.best_plan.is_none();
+                            if self.offer(found) || first {
                                 stale = 0;
+                                fresh = true;
                                 self.best_plan = Some((moves, world));
                             }
                         }
@@ -462,26 +457,19 @@ impl<'c> Anytime<'c> {
             if best <= bound {
                 break Stop::LowerBound;
             }
-            if stale >= self.cfg.patience {
-                if !keep_improving {
-                    break Stop::Patience;
-                }
-                // Asked to keep improving: once the runs stop paying, ruin and
-                // recreate on the best plan, the exhaustive search with all
-                // that is left (once, on small instances), then more runs.
+            // Ruin and recreate on each new best plan, once the greedy run and
+            // the one with the lookahead are made.
+            if fresh && self.runs >= FIRST_RUNS {
+                fresh = false;
                 self.recreate(bound);
                 if self.best_len().is_some_and(|b| b <= bound) {
                     break Stop::LowerBound;
                 }
-                let best = self.best_len().unwrap_or(best);
-                if !final_tried && moving <= self.cfg.final_exhaustive_objects {
-                    final_tried = true;
-                    if self.exhaustive(best, moving, u64::MAX) {
-                        break Stop::OptimalAmongCandidates;
-                    }
+                if let Some(stop) = self.limit_reached() {
+                    break stop;
                 }
-                stale = 0;
             }
+            let best = self.best_len().unwrap_or(best);
             // Once a plan exists, look for one with fewer extra actions among the
             // exhaustive search's candidates, on instances small enough for it:
             // its cost grows steeply with the objects and the extra actions.
@@ -494,19 +482,23 @@ impl<'c> Anytime<'c> {
                     break Stop::OptimalAmongCandidates;
                 }
             }
+            if stale >= self.cfg.patience {
+                if !keep_improving {
+                    break Stop::Patience;
+                }
+                // Asked to keep improving: once the runs stop paying, the
+                // exhaustive search gets all that is left (once, on small
+                // instances), then more runs.
+                if !final_tried && moving <= self.cfg.final_exhaustive_objects {
+                    final_tried = true;
+                    if self.exhaustive(best, moving, u64::MAX) {
+                        break Stop::OptimalAmongCandidates;
+                    }
+                }
+                stale = 0;
+            }
         };
         self.stop = Some(stop);
-        if matches!(stop, Stop::Patience | Stop::Runs) {
-            self.recreate(bound);
-            if self.best_len().is_some_and(|b| b <= bound) {
-                self.stop = Some(Stop::LowerBound);
-                return;
-            }
-            if let Some(limit) = self.limit_reached() {
-                self.stop = Some(limit);
-                return;
-            }
-        }
         // On small instances the exhaustive search runs again, with more nodes.
         if let Some(best) = self.best_len()
             && matches!(stop, Stop::Patience | Stop::Runs)
@@ -548,7 +540,7 @@ impl<'c> Anytime<'c> {
         self.optimal = match result {
             // Iterative deepening: the first plan found has the fewest extra actions.
             Deepening::Found { moves, .. } => {
-                match realize_moves(&bg.graph.space, prob.start(), &moves) {
+                match realize_moves(&bg.graph, prob.start(), &moves) {
                     Ok(actions) if actions.len() < best => {
                         self.offer(Found { actions });
                         true

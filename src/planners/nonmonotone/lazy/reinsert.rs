@@ -100,6 +100,10 @@ pub(super) fn plan_around(
     }
     cost[0][first] = 0;
     how[0][first] = WAITED;
+    // A state is worth keeping only if it can still end below `fewer_than`:
+    // away from the goal, one move more is needed.
+    let worth =
+        |c: u32, p: PositionId| (c as usize).saturating_add(usize::from(p != goal)) < fewer_than;
     for t in 0..=times {
         let part = graph.component_labels(&held[t]);
         let part_of = |p: PositionId| {
@@ -109,13 +113,13 @@ pub(super) fn plan_around(
         };
         // The cheapest position of each part, before any move at this time.
         let mut best: rustc_hash::FxHashMap<u32, (u32, PositionId)> = Default::default();
-        for p in 0..positions {
-            if cost[t][p] != UNREACHED
-                && let Some(c) = part_of(p)
+        for (p, &c) in cost[t].iter().enumerate() {
+            if c != UNREACHED
+                && let Some(part) = part_of(p)
             {
-                let e = best.entry(c).or_insert((cost[t][p], p));
-                if cost[t][p] < e.0 {
-                    *e = (cost[t][p], p);
+                let e = best.entry(part).or_insert((c, p));
+                if c < e.0 {
+                    *e = (c, p);
                 }
             }
         }
@@ -124,7 +128,7 @@ pub(super) fn plan_around(
             let Some((c, p)) = part_of(q).and_then(|c| best.get(&c).copied()) else {
                 continue;
             };
-            if c + 1 < cost[t][q] && free(t, q) {
+            if c + 1 < cost[t][q] && worth(c + 1, q) && free(t, q) {
                 cost[t][q] = c + 1;
                 how[t][q] = p as u32;
             }
@@ -135,7 +139,7 @@ pub(super) fn plan_around(
         // Standing through the others' move number `t`.
         let to = others[t].1;
         for p in 0..positions {
-            if cost[t][p] == UNREACHED || !free(t + 1, p) {
+            if cost[t][p] == UNREACHED || !worth(cost[t][p], p) || !free(t + 1, p) {
                 continue;
             }
             *work += 1;

@@ -28,6 +28,11 @@ use rand_chacha::ChaCha8Rng;
 /// [`Lazy::finish_nodes`]): enough to go straight down when the pruning's
 /// order is right; a deeper search per step costs more than the steps it saves.
 const FINISH_STATES_PER_OBJECT: u64 = 4;
+/// After a monotone finish fails, the next is tried once the objects away
+/// from their goals have dropped to this share: each attempt costs a DFS_DP
+/// with its precedence analysis, and one that fails seldom succeeds a step
+/// later.
+const FINISH_BACKOFF: f64 = 0.9;
 /// What an object with no way at all counts in a lookahead's judgement, in
 /// actions: more than any way usually costs.
 const UNREACHABLE_COST: f64 = 10.0;
@@ -132,6 +137,9 @@ pub(super) struct Run<'w> {
     /// Work done: arrangements made (moves applied, those taken back
     /// included) and states of the monotone-finish attempts.
     pub nodes: u64,
+    /// The next monotone finish is tried once at most this many objects are
+    /// away from their goals (see [`FINISH_BACKOFF`]).
+    finish_at: usize,
 }
 
 impl<'w> Run<'w> {
@@ -158,6 +166,7 @@ impl<'w> Run<'w> {
             lookahead: style.lookahead,
             limits,
             nodes: 0,
+            finish_at: usize::MAX,
         }
     }
 
@@ -338,9 +347,11 @@ impl<'w> Run<'w> {
 
     /// DFS_DP from here; `true` when it solved (its moves applied).
     fn finish_monotone(&mut self) -> Result<bool, Stuck> {
-        if self.surely_not_monotone() {
+        let pending = self.pending().len();
+        if pending > self.finish_at || self.surely_not_monotone() {
             return Ok(false);
         }
+        self.finish_at = (pending as f64 * FINISH_BACKOFF) as usize;
         let sched = Schedule::monotone(&self.at, &self.goals, &ObjSet::new());
         let states = self
             .cfg
@@ -450,7 +461,7 @@ impl<'w> Run<'w> {
             for &b in &blockers {
                 occupied.remove(self.at[b]);
             }
-            let Ok(path) = realize(&self.w.graph.space, self.at[o], goal, &occupied) else {
+            let Ok(path) = realize(&self.w.graph, self.at[o], goal, &occupied) else {
                 return false;
             };
             let mut left = blockers.clone();
@@ -527,15 +538,15 @@ mod tests {
         assert_eq!(run.nodes, 3);
     }
 
-    /// A dense table (7 objects at density 0.35) where the greedy order leads
+    /// A dense table (5 objects at density 0.35) where the greedy order leads
     /// into a step with no option: without steps taken back the run is stuck,
     /// with them it takes the previous step's next option and reaches the goals.
     #[test]
     fn a_run_takes_the_next_option_when_a_step_has_none() {
         let inst = crate::generate::generate(&crate::generate::GenerateSpec {
-            objects: 7,
+            objects: 5,
             density: 0.35,
-            seed: 0,
+            seed: 3,
             workspace_width: None,
         })
         .unwrap();
