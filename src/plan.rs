@@ -95,6 +95,8 @@ pub struct Stats {
     pub reason: Option<String>,
     /// The settings of the run: the planner's and those of the geometry it used.
     pub config: Option<Value>,
+    /// The version of `rearrange` that made the plan.
+    pub version: Option<String>,
     /// Planner-specific figures.
     pub extra: BTreeMap<String, Value>,
 }
@@ -119,6 +121,7 @@ impl Stats {
         put("final_plan_s", self.final_plan_s.map(Value::from));
         put("reason", self.reason.clone().map(Value::from));
         put("config", self.config.clone());
+        put("version", self.version.clone().map(Value::from));
         m
     }
 
@@ -144,6 +147,7 @@ impl Stats {
             final_plan_s: take(&mut m, "final_plan_s")?,
             reason: take(&mut m, "reason")?,
             config: m.remove("config"),
+            version: take(&mut m, "version")?,
             extra: m,
         })
     }

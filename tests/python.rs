@@ -9,6 +9,14 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Mutex;
+
+/// The tests share the virtual environment and the build folder: one at a time.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
 
 fn run(cmd: &mut Command) -> Result<(), String> {
     let out = cmd.output().map_err(|e| format!("{cmd:?}: {e}"))?;
@@ -45,6 +53,7 @@ fn venv(repo: &Path) -> Result<PathBuf, String> {
 
 #[test]
 fn the_python_package_passes_its_tests() {
+    let _turn = one_at_a_time();
     let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     let required = std::env::var_os("REARRANGE_REQUIRE_PYTHON").is_some();
     let env = match venv(&repo) {
@@ -82,4 +91,89 @@ fn the_python_package_passes_its_tests() {
     );
     assert!(out.status.success(), "pytest failed:\n{text}");
     eprintln!("{}", text.lines().last().unwrap_or_default());
+}
+
+/// The `PATH` of this process without the folders that hold `cargo`: what a
+/// user without Rust has.
+fn path_without_cargo() -> String {
+    std::env::var("PATH")
+        .unwrap_or_default()
+        .split(':')
+        .filter(|dir| !Path::new(dir).join("cargo").exists())
+        .collect::<Vec<_>>()
+        .join(":")
+}
+
+#[test]
+fn the_wheel_installs_and_solves_without_cargo() {
+    let _turn = one_at_a_time();
+    let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    let required = std::env::var_os("REARRANGE_REQUIRE_PYTHON").is_some();
+    let env = match venv(&repo) {
+        Ok(env) => env,
+        Err(e) if !required => {
+            eprintln!("no Python environment, the wheel test is skipped: {e}");
+            return;
+        }
+        Err(e) => panic!("{e}"),
+    };
+    let wheels = repo.join("target").join("wheels");
+    let _ = std::fs::remove_dir_all(&wheels);
+    let maturin = |args: &[&str]| {
+        run(Command::new(env.join("bin").join("maturin"))
+            .args(args)
+            .arg("--manifest-path")
+            .arg(repo.join("python").join("Cargo.toml"))
+            .arg("--out")
+            .arg(&wheels)
+            .env("CARGO_TARGET_DIR", repo.join("target").join("python-build")))
+        .unwrap_or_else(|e| panic!("{e}"))
+    };
+    maturin(&["build", "--release"]);
+    maturin(&["sdist"]);
+    let files: Vec<String> = std::fs::read_dir(&wheels)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    let wheel = files
+        .iter()
+        .find(|f| f.ends_with(".whl"))
+        .unwrap_or_else(|| panic!("no wheel among {files:?}"));
+    // One wheel for every CPython from 3.9 on, for the common Linux systems.
+    assert!(
+        wheel.contains("abi3") && wheel.contains("manylinux"),
+        "{wheel}"
+    );
+    assert!(
+        files.iter().any(|f| f.ends_with(".tar.gz")),
+        "no sdist among {files:?}"
+    );
+    // A fresh environment, and no cargo anywhere on the PATH.
+    let fresh = repo.join("target").join("wheel-venv");
+    let _ = std::fs::remove_dir_all(&fresh);
+    run(Command::new("python3").args(["-m", "venv"]).arg(&fresh)).unwrap_or_else(|e| panic!("{e}"));
+    let python = fresh.join("bin").join("python");
+    let path = format!("{}:{}", fresh.join("bin").display(), path_without_cargo());
+    run(Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "--disable-pip-version-check",
+        ])
+        .arg(wheels.join(wheel))
+        .env("PATH", &path))
+    .unwrap_or_else(|e| panic!("{e}"));
+    let script = "import shutil, rearrange\n\
+                  assert shutil.which('cargo') is None, shutil.which('cargo')\n\
+                  plan = rearrange.solve(rearrange.generate(8, 0.2, seed=1), time_limit=60)\n\
+                  assert plan.status == 'solved', plan.status\n\
+                  plan.check(rearrange.generate(8, 0.2, seed=1))\n\
+                  print('solved with', len(plan.actions), 'actions')";
+    run(Command::new(&python)
+        .args(["-c", script])
+        .current_dir(std::env::temp_dir())
+        .env("PATH", &path))
+    .unwrap_or_else(|e| panic!("{e}"));
 }

@@ -39,6 +39,7 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         stats.regions = ctx.built_graph().map(|g| g.len());
     }
     stats.config = Some(config_of(&ctx.run_config(planner)));
+    stats.version = Some(env!("CARGO_PKG_VERSION").to_string());
     let overhand = ctx.lower_bound().actions;
     stats.lower_bound = Some(overhand);
     // A plan that meets the overhand bound meets every bound: no outer

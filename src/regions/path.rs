@@ -269,14 +269,20 @@ fn path_along(
     verified(space, from, to, middle, others).ok()
 }
 
-/// The shortest path in the whole conservative free space left by `occupied`.
-fn realize_in(
+/// The shortest path in the whole conservative free space left by `occupied`
+/// (the last resort of [`realize`]; a planner that decides what to move out
+/// of a path's way takes this path, which hugs the other discs).
+pub(crate) fn realize_in(
     space: &Space,
     from: PositionId,
     to: PositionId,
     occupied: &PosSet,
     others: &[Point],
 ) -> Result<Vec<Point>, RealizeError> {
+    let (src, dst) = (space.centres[from], space.centres[to]);
+    if from == to || src == dst {
+        return Ok(vec![src, dst]);
+    }
     let (a_src, a_dst) = (space.anchors[from], space.anchors[to]);
     let clip: Vec<IntShape> = occupied
         .iter()

@@ -20,7 +20,7 @@ use crate::planners::bounds::dependency_graph;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
 use crate::planners::{Limits, held_by_others};
-use crate::regions::{RegionGraph, realize};
+use crate::regions::{RegionGraph, realize_in};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -274,7 +274,7 @@ impl<'w> Run<'w> {
         let mut stack: Vec<Frame> = Vec::new();
         loop {
             self.check_limits()?;
-            if self.pending().is_empty() || self.finish_monotone()? {
+            if self.pending().is_empty() || self.finish_monotone(false)? {
                 return Ok(());
             }
             if self.moves.len() <= cap {
@@ -291,6 +291,13 @@ impl<'w> Run<'w> {
                     return Err(Stuck::NoProgress);
                 };
                 if top.next >= top.options.len() {
+                    // Before the step is given up: a monotone finish from
+                    // where it started, tried whatever the backoff says.
+                    let mark = top.mark;
+                    self.undo_to(mark);
+                    if self.finish_monotone(true)? {
+                        return Ok(());
+                    }
                     stack.pop();
                     if stack.is_empty() {
                         return Err(Stuck::NoProgress);
@@ -345,10 +352,12 @@ impl<'w> Run<'w> {
             ))
     }
 
-    /// DFS_DP from here; `true` when it solved (its moves applied).
-    fn finish_monotone(&mut self) -> Result<bool, Stuck> {
+    /// DFS_DP from here; `true` when it solved (its moves applied). Unless
+    /// `forced`, tried only once the objects away from their goals have
+    /// dropped enough since the last attempt failed.
+    fn finish_monotone(&mut self, forced: bool) -> Result<bool, Stuck> {
         let pending = self.pending().len();
-        if pending > self.finish_at || self.surely_not_monotone() {
+        if (pending > self.finish_at && !forced) || self.surely_not_monotone() {
             return Ok(false);
         }
         self.finish_at = (pending as f64 * FINISH_BACKOFF) as usize;
@@ -461,7 +470,16 @@ impl<'w> Run<'w> {
             for &b in &blockers {
                 occupied.remove(self.at[b]);
             }
-            let Ok(path) = realize(&self.w.graph, self.at[o], goal, &occupied) else {
+            // The shortest path in the free space, which hugs the discs that
+            // stay: what lies in it must move (a straight path, or one round
+            // polygons, runs through more of the free space and leaves fewer
+            // spots clear of it).
+            let others: Vec<_> = occupied
+                .iter()
+                .map(|q| self.w.graph.space.centres[q])
+                .collect();
+            let Ok(path) = realize_in(&self.w.graph.space, self.at[o], goal, &occupied, &others)
+            else {
                 return false;
             };
             let mut left = blockers.clone();
