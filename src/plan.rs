@@ -91,8 +91,13 @@ pub struct Stats {
     /// orderings and the objects that must step aside that the discs' ways
     /// prove.
     pub plane_lower_bound: Option<usize>,
-    /// Why the planner stopped without a plan or a proof, when it says.
+    /// Why the planner stopped without a plan or a proof, when it says (for
+    /// `infeasible` and `not_monotone`, the proof in words).
     pub reason: Option<String>,
+    /// With `infeasible`: the objects that make the instance impossible (a
+    /// locked object away from its goal, a goal over a locked object, an
+    /// object whose goal its start cannot reach).
+    pub culprits: Option<Vec<usize>>,
     /// The settings of the run: the planner's and those of the geometry it used.
     pub config: Option<Value>,
     /// The version of `rearrange` that made the plan.
@@ -120,6 +125,7 @@ impl Stats {
         put("first_plan_s", self.first_plan_s.map(Value::from));
         put("final_plan_s", self.final_plan_s.map(Value::from));
         put("reason", self.reason.clone().map(Value::from));
+        put("culprits", self.culprits.clone().map(Value::from));
         put("config", self.config.clone());
         put("version", self.version.clone().map(Value::from));
         m
@@ -146,6 +152,7 @@ impl Stats {
             first_plan_s: take(&mut m, "first_plan_s")?,
             final_plan_s: take(&mut m, "final_plan_s")?,
             reason: take(&mut m, "reason")?,
+            culprits: take(&mut m, "culprits")?,
             config: m.remove("config"),
             version: take(&mut m, "version")?,
             extra: m,
@@ -513,7 +520,7 @@ pub fn check(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
     Ok(())
 }
 
-fn segment_fault(
+pub(crate) fn segment_fault(
     inst: &Instance,
     ring: &[Point],
     at: &[Point],

@@ -138,6 +138,7 @@ pub fn render(inst: &Instance, opts: &RenderOptions) -> String {
     doc = doc.add(goal_labels_layer(inst, &f));
     if let Some(plan) = opts.plan {
         doc = doc.add(badges_layer(inst, plan, &f, opts.bad_action));
+        doc = doc.add(culprits_layer(inst, plan, &f));
     }
     doc = doc.add(panel_layer(inst, opts.plan, opts.bad_action, w + 15.0));
     doc.to_string()
@@ -356,6 +357,33 @@ fn badges_layer(inst: &Instance, plan: &Plan, f: &Frame, bad: Option<usize>) -> 
     layer
 }
 
+/// Red rings round the starts of the objects that make the instance
+/// impossible (a plan's `culprits`), and round their goals, dashed.
+fn culprits_layer(inst: &Instance, plan: &Plan, f: &Frame) -> Group {
+    let mut g = Group::new().set("class", "culprits");
+    let r = f.len(inst.radius);
+    for &i in plan.stats.culprits.iter().flatten() {
+        if i >= inst.n() {
+            continue;
+        }
+        g = g.add(dashed_ring(
+            f.map(inst.starts[i]),
+            r + 3.0,
+            INVALID,
+            3.0,
+            "none",
+        ));
+        g = g.add(dashed_ring(
+            f.map(inst.goals[i]),
+            r + 3.0,
+            INVALID,
+            2.0,
+            "4,3",
+        ));
+    }
+    g
+}
+
 fn legend_height() -> f64 {
     6.0 * 20.0 + 20.0
 }
@@ -437,6 +465,7 @@ fn panel_layer(inst: &Instance, plan: Option<&Plan>, bad: Option<usize>, x0: f64
         y = row(y);
         g = g.add(text(x0, y, "red: the first invalid move", INVALID));
     }
+
     let Some(plan) = plan else {
         return g;
     };
@@ -448,6 +477,16 @@ fn panel_layer(inst: &Instance, plan: Option<&Plan>, bad: Option<usize>, x0: f64
         plan.actions.len()
     );
     g = g.add(text(x0, y0, &title, "#222").set("font-weight", "bold"));
+    if plan.stats.culprits.as_ref().is_some_and(|c| !c.is_empty()) {
+        // An unsolved plan lists no moves: the line below the title is free.
+        g = g.add(legend_ring(x0, y0 + 20.0, INVALID, 3.0, "none"));
+        g = g.add(text(
+            x0 + 24.0,
+            y0 + 20.0,
+            "red rings: what makes a plan impossible",
+            INVALID,
+        ));
+    }
     for (k, a) in plan.actions.iter().enumerate() {
         let (col, line) = (k / LIST_LINES, k % LIST_LINES);
         let x = x0 + col as f64 * (PANEL - 40.0);

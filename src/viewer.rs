@@ -15,12 +15,14 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
         let (x, y) = f.map(p);
         [round2(x), round2(y)]
     };
+    let culprits = plan.stats.culprits.clone().unwrap_or_default();
     let objects: Vec<_> = (0..inst.n())
         .map(|i| {
             json!({
                 "start": map(inst.starts[i]),
                 "goal": map(inst.goals[i]),
                 "colour": object_colour(i),
+                "culprit": culprits.contains(&i),
             })
         })
         .collect();
@@ -44,6 +46,7 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
         "objects": objects,
         "moves": moves,
         "status": plan.status.to_string(),
+        "reason": plan.stats.reason.clone().unwrap_or_default(),
         "planner": plan.planner,
     });
     let background = background_svg(inst, &f);
@@ -147,7 +150,8 @@ const nodes = DATA.objects.map((o, i) => {
   c.setAttribute("r", r);
   c.setAttribute("fill", o.colour);
   c.setAttribute("fill-opacity", "0.85");
-  c.setAttribute("stroke", "#222");
+  c.setAttribute("stroke", o.culprit ? "#d00000" : "#222");
+  if (o.culprit) c.setAttribute("stroke-width", Math.max(2, r * 0.25));
   const t = document.createElementNS(NS, "text");
   t.textContent = i;
   t.setAttribute("font-size", font);
@@ -199,7 +203,9 @@ let last = null;
 function describe() {
   const n = DATA.moves.length;
   if (DATA.status !== "solved") {
-    info.textContent = `${DATA.planner}: ${DATA.status}, no moves to show`;
+    const why = DATA.reason ? `: ${DATA.reason}` : "";
+    const marked = DATA.objects.some(o => o.culprit) ? " (red rings: the objects that make it impossible)" : "";
+    info.textContent = `${DATA.planner}: ${DATA.status}, no moves to show${why}${marked}`;
     return;
   }
   if (step >= n) { info.textContent = `done: ${n} moves (${DATA.planner})`; return; }

@@ -51,7 +51,7 @@ pub struct Context<'a> {
     buffered: RefCell<Vec<(BufferSettings, Rc<BufferedGraph>)>>,
     lower_bound: OnceCell<bounds::LowerBound>,
     plane_bound: OnceCell<bounds::LowerBound>,
-    infeasibility: OnceCell<Option<String>>,
+    infeasibility: OnceCell<Option<infeasibility::Infeasible>>,
 }
 
 impl<'a> Context<'a> {
@@ -184,13 +184,20 @@ impl<'a> Context<'a> {
         Some(g)
     }
 
-    /// Why no plan exists at all, when that is cheap to prove: an object whose
-    /// start and goal lie in parts of the free space that the workspace and
-    /// the obstacles alone keep apart. Computed once per context.
+    /// Why no plan exists at all, when that is cheap to prove: locked objects
+    /// (packed so tightly that they never leave their starts) away from their
+    /// goals or under another's goal, or an object whose start and goal lie in
+    /// parts of the free space that the workspace, the obstacles and the
+    /// locked objects keep apart. Computed once per context.
     pub fn infeasibility(&self) -> Option<String> {
+        self.infeasible().map(|p| p.reason.clone())
+    }
+
+    /// The proof behind [`Context::infeasibility`], with the objects it names.
+    pub(crate) fn infeasible(&self) -> Option<&infeasibility::Infeasible> {
         self.infeasibility
             .get_or_init(|| infeasibility::find(self.instance, &self.settings))
-            .clone()
+            .as_ref()
     }
 
     /// The settings `planner` runs with in this context.

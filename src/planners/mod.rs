@@ -29,7 +29,7 @@ mod solve;
 
 pub use context::Context;
 pub use limits::{Limits, StopGuard, stop_when};
-pub(crate) use moves::{held_by_others, realize_moves};
+pub(crate) use moves::{held_by_others, realize_moves, straight_plan};
 pub use progress::Progress;
 pub use solve::{monotone_decision, solve};
 

@@ -12,8 +12,12 @@ use std::time::Instant;
 /// this crate) is reported as `exhausted` with the checker's message as reason.
 pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     let t0 = Instant::now();
-    let mut out = match ctx.infeasibility() {
-        Some(reason) => Outcome::unsolved(Status::Infeasible).reason(reason),
+    let mut out = match ctx.infeasible() {
+        Some(proof) => {
+            let mut out = Outcome::unsolved(Status::Infeasible).reason(proof.reason.clone());
+            out.stats.culprits = Some(proof.culprits.clone());
+            out
+        }
         None => planner.solve(ctx, limits),
     };
     if out.status == Status::Solved {

@@ -12,7 +12,7 @@
 use crate::geometry::disc::{overshoot, undershoot};
 use crate::instance::PositionId;
 use crate::plan::Status;
-use crate::planners::{Context, Limits, Outcome, realize_moves};
+use crate::planners::{Context, Limits, Outcome, realize_moves, straight_plan};
 use crate::regions::MIN_SIDES;
 use crate::regions::{Bound, RegionGraph, RegionSettings};
 use std::rc::Rc;
@@ -92,6 +92,11 @@ impl Decision {
             }
             Decision::NotMonotone { segments } => {
                 Outcome::unsolved(Status::NotMonotone).stat("proof_segments", segments)
+            }
+            // The decomposition loses passages exactly one disc wide: straight
+            // moves, checked exactly, may still take every object home.
+            Decision::Undecided { .. } if let Some(actions) = straight_plan(ctx.instance) => {
+                Outcome::realized(Ok(actions)).stat("straight_moves", true)
             }
             Decision::Undecided { tolerance } => Outcome::unsolved(Status::Exhausted).reason(
                 format!(

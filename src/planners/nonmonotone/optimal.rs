@@ -20,7 +20,7 @@ use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::dfs_dp::precedence;
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
-use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
+use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings, straight_plan};
 use rustc_hash::FxHashMap;
 use serde::Serialize;
 
@@ -163,6 +163,11 @@ impl Planner for Optimal {
         let (result, nodes) = deepen(&mut prob, self.max_extra, limits);
         let out = match result {
             Deepening::Found { extra, moves } => prob.finish(&moves).stat("extra_actions", extra),
+            // A passage exactly one disc wide, which the decomposition loses:
+            // straight moves meet the lower bound, so they are optimal.
+            _ if let Some(actions) = straight_plan(ctx.instance) => {
+                Outcome::realized(Ok(actions)).stat("extra_actions", 0)
+            }
             Deepening::Stopped if limits.expired() => Outcome::unsolved(Status::Timeout),
             Deepening::Stopped => Outcome::unsolved(Status::Exhausted).reason("node budget"),
             Deepening::NoneWithin => Outcome::unsolved(Status::Exhausted).reason(format!(

@@ -29,7 +29,7 @@ use crate::plan::{Action, Status};
 use crate::planners::nonmonotone::buffers::BufferedGraph;
 use crate::planners::nonmonotone::optimal::{self, Deepening};
 use crate::planners::nonmonotone::{Problem, start_arrangement};
-use crate::planners::{Context, Limits, Outcome, realize_moves};
+use crate::planners::{Context, Limits, Outcome, realize_moves, straight_plan};
 use crate::regions::{RealizeError, RegionGraph};
 use rand::seq::{IndexedRandom, SliceRandom};
 use rand::{Rng, SeedableRng};
@@ -401,6 +401,17 @@ impl<'c> Anytime<'c> {
 
     /// The loop (see the module doc).
     pub fn search(&mut self) {
+        // Straight moves checked exactly: they find the passages exactly one
+        // disc wide that the decomposition loses, and when they take every
+        // object home the plan meets the lower bound.
+        if let Some(actions) = straight_plan(self.ctx.instance) {
+            let len = actions.len();
+            self.offer(Found { actions });
+            if len <= self.ctx.lower_bound().actions {
+                self.stop = Some(Stop::LowerBound);
+                return;
+            }
+        }
         // The in-plane bound costs an outer decomposition: it is computed once
         // the first plan is out.
         let mut bound = usize::MAX;
