@@ -84,8 +84,9 @@ impl<'a> Context<'a> {
             .get_or_init(|| bounds::lower_bound(self.instance))
     }
 
-    /// The instance's in-plane lower bound (see [`bounds::plane_bound`]; at
-    /// least [`Context::lower_bound`]), computed once on the outer
+    /// The instance's in-plane lower bound (see the [`bounds`] module; at
+    /// least [`Context::lower_bound`]): the orderings and the objects that must
+    /// step aside that the discs' ways prove, computed once on the outer
     /// decomposition of the instance's positions.
     pub fn plane_bound(&self) -> bounds::LowerBound {
         *self.plane_bound.get_or_init(|| {

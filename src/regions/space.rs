@@ -5,8 +5,7 @@
 use crate::geometry::disc::{circumscribed_polygon, inscribed_polygon, overshoot, undershoot};
 use crate::geometry::overlay::{self, Grid, IntRing, IntShape};
 use crate::geometry::{
-    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, point_ring_distance, ring_edges,
-    segment_ring_distance,
+    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, ring_edges, segment_ring_distance,
 };
 use crate::instance::{Instance, PositionId, Workspace};
 
@@ -291,7 +290,13 @@ impl Space {
         // In a convex room the points that keep `r` from the walls form a
         // convex set: two ends well inside it keep the segment inside. Ends
         // near the walls get the exact test of the whole segment.
-        let inside = |p: Point| point_ring_distance(p, outer) >= rmin * (1.0 + SQUARED_SAFETY);
+        // (Squared distances to the edges: this runs for every leg a detour
+        // tries.)
+        let keep2 = (rmin * (1.0 + SQUARED_SAFETY)).powi(2);
+        let inside = |p: Point| {
+            ring_edges(outer)
+                .all(|(e0, e1)| crate::geometry::point_segment_distance_sq(p, e0, e1) >= keep2)
+        };
         let fast = self.convex_room && inside(a) && inside(b);
         if !fast && segment_ring_distance(a, b, outer) < rmin {
             return false;

@@ -267,7 +267,7 @@ pub enum Command {
         /// Planner name (see below).
         #[arg(long, default_value = planners::default_name())]
         planner: String,
-        /// Time limit in seconds.
+        /// Time limit in seconds (one too large for the clock means none).
         #[arg(long, default_value_t = DEFAULT_TIME_LIMIT, value_parser = seconds,
               allow_negative_numbers = true)]
         time_limit: f64,

@@ -471,16 +471,20 @@ impl<'w> Run<'w> {
                 occupied.remove(self.at[b]);
             }
             // The shortest path in the free space, which hugs the discs that
-            // stay: what lies in it must move (a straight path, or one round
-            // polygons, runs through more of the free space and leaves fewer
-            // spots clear of it).
-            let others: Vec<_> = occupied
-                .iter()
-                .map(|q| self.w.graph.space.centres[q])
-                .collect();
-            let Ok(path) = realize_in(&self.w.graph.space, self.at[o], goal, &occupied, &others)
-            else {
-                return false;
+            // stay: what lies in it must move (a detour round polygons runs
+            // through more of the free space and leaves fewer spots clear of
+            // it). The straight segment when it keeps clear of them, which
+            // needs no overlay of the whole free space.
+            let space = &self.w.graph.space;
+            let others: Vec<_> = occupied.iter().map(|q| space.centres[q]).collect();
+            let (from, to) = (space.centres[self.at[o]], space.centres[goal]);
+            let path = if space.segment_clear(from, to, others.iter().copied()) {
+                vec![from, to]
+            } else {
+                match realize_in(space, self.at[o], goal, &occupied, &others) {
+                    Ok(path) => path,
+                    Err(_) => return false,
+                }
             };
             let mut left = blockers.clone();
             loop {
