@@ -476,7 +476,12 @@ impl RegionGraph {
     /// The connected parts of the regions that overlap no `forbidden`
     /// position: a label per region, `u32::MAX` for the regions left out.
     pub(crate) fn component_labels(&self, forbidden: &PosSet) -> Vec<u32> {
-        let allowed = |r: usize| !self.regions[r].interference.intersects(forbidden);
+        self.component_labels_where(|r| !self.regions[r].interference.intersects(forbidden))
+    }
+
+    /// The connected parts of the regions that `allowed` keeps (by region
+    /// index): a label per region, `u32::MAX` for the regions left out.
+    pub(crate) fn component_labels_where(&self, allowed: impl Fn(usize) -> bool) -> Vec<u32> {
         let mut label = vec![u32::MAX; self.regions.len()];
         let mut next = 0u32;
         let mut stack = Vec::new();

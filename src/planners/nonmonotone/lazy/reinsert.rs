@@ -104,8 +104,37 @@ pub(super) fn plan_around(
     // away from the goal, one move more is needed.
     let worth =
         |c: u32, p: PositionId| (c as usize).saturating_add(usize::from(p != goal)) < fewer_than;
+    // How many held positions cover each region, kept from one time to the
+    // next (one object moves between them): a region is free when none does,
+    // which gives the same parts as `component_labels(&held[t])` without a
+    // set intersection per region and time.
+    let mut covers: Vec<Vec<u32>> = vec![Vec::new(); positions];
+    for (r, region) in graph.regions.iter().enumerate() {
+        for q in region.interference.iter() {
+            covers[q].push(r as u32);
+        }
+    }
+    let mut covered = vec![0u32; graph.regions.len()];
+    for q in held[0].iter() {
+        for &r in &covers[q] {
+            covered[r as usize] += 1;
+        }
+    }
     for t in 0..=times {
-        let part = graph.component_labels(&held[t]);
+        if t > 0 {
+            for q in held[t - 1].iter().filter(|&q| !held[t].contains(q)) {
+                for &r in &covers[q] {
+                    covered[r as usize] -= 1;
+                }
+            }
+            for q in held[t].iter().filter(|&q| !held[t - 1].contains(q)) {
+                for &r in &covers[q] {
+                    covered[r as usize] += 1;
+                }
+            }
+        }
+        let part = graph.component_labels_where(|r| covered[r] == 0);
+        debug_assert_eq!(part, graph.component_labels(&held[t]));
         let part_of = |p: PositionId| {
             graph.position_region[p]
                 .map(|r| part[r as usize])
