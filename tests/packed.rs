@@ -230,3 +230,41 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn pictures_and_the_viewer_mark_the_objects_that_make_a_plan_impossible() {
+    let mut inst = tray(3, 3, 1.0, 0.0, &[]);
+    inst.goals.swap(0, 8);
+    let plan = solve(&inst, "lazy", &budget(1_000));
+    assert_eq!(plan.stats.culprits, Some(vec![0, 8]));
+    let svg = rearrange::render::render(
+        &inst,
+        &rearrange::render::RenderOptions {
+            plan: Some(&plan),
+            ..Default::default()
+        },
+    );
+    let group = svg
+        .split("<g class=\"culprits\">")
+        .nth(1)
+        .expect("a culprits layer")
+        .split("</g>")
+        .next()
+        .unwrap();
+    // A ring round each culprit's start and one round its goal.
+    assert_eq!(group.matches("<circle").count(), 4, "{group}");
+    assert!(svg.contains("what makes a plan impossible"));
+    let html = rearrange::viewer::viewer_html(&inst, &plan);
+    let data = html.split("const DATA = ").nth(1).unwrap();
+    let data: serde_json::Value = serde_json::from_str(data.split(";\n").next().unwrap()).unwrap();
+    let marked: Vec<usize> = data["objects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o["culprit"] == true)
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(marked, vec![0, 8]);
+    assert!(data["reason"].as_str().unwrap().contains("packed"));
+}
