@@ -47,7 +47,7 @@ pub struct Rrt {
 
 impl Rrt {
     /// The baseline with `local` and the default budget.
-    pub fn new(local: Local) -> Self {
+    pub(crate) fn new(local: Local) -> Self {
         Rrt {
             local,
             max_perturbations: BASELINE_PERTURBATIONS,
