@@ -47,14 +47,10 @@ fn tray(cols: usize, rows: usize, r: f64, widen: f64, empty: &[(usize, usize)]) 
     }
 }
 
-fn dist(a: Point, b: Point) -> f64 {
-    (a.x - b.x).hypot(a.y - b.y)
-}
-
 fn slot(inst: &Instance, p: Point) -> usize {
     inst.starts
         .iter()
-        .position(|&q| dist(q, p) < 1e-9 * inst.radius)
+        .position(|&q| common::distance(q, p) < 1e-9 * inst.radius)
         .expect("a disc there")
 }
 
@@ -82,7 +78,7 @@ fn replays(inst: &Instance, plan: &Plan) -> bool {
     }
     at.iter()
         .zip(&inst.goals)
-        .all(|(&p, &g)| dist(p, g) <= 1e-9 * inst.radius)
+        .all(|(&p, &g)| common::distance(p, g) <= 1e-9 * inst.radius)
 }
 
 #[test]

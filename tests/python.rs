@@ -38,42 +38,47 @@ fn venv(repo: &Path) -> Result<PathBuf, String> {
     if !python.exists() {
         run(Command::new("python3").args(["-m", "venv"]).arg(&dir))?;
     }
-    run(Command::new(&python).args([
+    run(pip_install(&python).args(["maturin>=1.7,<2", "numpy", "pytest"]))?;
+    Ok(dir)
+}
+
+/// The virtual environment, or `None` (the test says it skipped `what`) when
+/// there is none and `REARRANGE_REQUIRE_PYTHON` is not set.
+fn venv_or_skip(repo: &Path, what: &str) -> Option<PathBuf> {
+    let required = std::env::var_os("REARRANGE_REQUIRE_PYTHON").is_some();
+    match venv(repo) {
+        Ok(env) => Some(env),
+        Err(e) if !required => {
+            eprintln!("no Python environment, {what} skipped: {e}");
+            None
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// `python -m pip install --quiet`, the way every install here runs.
+fn pip_install(python: &Path) -> Command {
+    let mut cmd = Command::new(python);
+    cmd.args([
         "-m",
         "pip",
         "install",
         "--quiet",
         "--disable-pip-version-check",
-        "maturin>=1.7,<2",
-        "numpy",
-        "pytest",
-    ]))?;
-    Ok(dir)
+    ]);
+    cmd
 }
 
 #[test]
 fn the_python_package_passes_its_tests() {
     let _turn = one_at_a_time();
     let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let required = std::env::var_os("REARRANGE_REQUIRE_PYTHON").is_some();
-    let env = match venv(&repo) {
-        Ok(env) => env,
-        Err(e) if !required => {
-            eprintln!("no Python environment, the Python tests are skipped: {e}");
-            return;
-        }
-        Err(e) => panic!("{e}"),
+    let Some(env) = venv_or_skip(&repo, "the Python tests are") else {
+        return;
     };
     let python = env.join("bin").join("python");
     // The package as a user installs it: `pip install ./python`.
-    run(Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-        ])
+    run(pip_install(&python)
         .arg(repo.join("python"))
         .env("CARGO_TARGET_DIR", repo.join("target").join("python-build")))
     .unwrap_or_else(|e| panic!("{e}"));
@@ -108,14 +113,8 @@ fn path_without_cargo() -> String {
 fn the_wheel_installs_and_solves_without_cargo() {
     let _turn = one_at_a_time();
     let repo = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let required = std::env::var_os("REARRANGE_REQUIRE_PYTHON").is_some();
-    let env = match venv(&repo) {
-        Ok(env) => env,
-        Err(e) if !required => {
-            eprintln!("no Python environment, the wheel test is skipped: {e}");
-            return;
-        }
-        Err(e) => panic!("{e}"),
+    let Some(env) = venv_or_skip(&repo, "the wheel test is") else {
+        return;
     };
     let wheels = repo.join("target").join("wheels");
     let _ = std::fs::remove_dir_all(&wheels);
@@ -154,14 +153,7 @@ fn the_wheel_installs_and_solves_without_cargo() {
     run(Command::new("python3").args(["-m", "venv"]).arg(&fresh)).unwrap_or_else(|e| panic!("{e}"));
     let python = fresh.join("bin").join("python");
     let path = format!("{}:{}", fresh.join("bin").display(), path_without_cargo());
-    run(Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "--quiet",
-            "--disable-pip-version-check",
-        ])
+    run(pip_install(&python)
         .arg(wheels.join(wheel))
         .env("PATH", &path))
     .unwrap_or_else(|e| panic!("{e}"));

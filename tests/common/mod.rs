@@ -23,6 +23,11 @@ fn len(v: (f64, f64)) -> f64 {
     v.0.hypot(v.1)
 }
 
+/// Distance between two points.
+pub fn distance(a: Point, b: Point) -> f64 {
+    len(sub(a, b))
+}
+
 /// Distance from `p` to the segment `[a, b]`.
 pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let (ab, ap) = (sub(b, a), sub(p, a));

@@ -38,6 +38,8 @@ mod anytime;
 mod parking;
 mod reinsert;
 mod run;
+#[cfg(test)]
+mod scenes;
 mod shorten;
 mod ways;
 

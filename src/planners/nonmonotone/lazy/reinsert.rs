@@ -255,25 +255,7 @@ mod tests {
     /// pocket while object 0 passes: reinsertion keeps its two moves.
     #[test]
     fn a_needed_parking_stays() {
-        let ring = [
-            [0.0, 0.0],
-            [14.0, 0.0],
-            [14.0, 2.2],
-            [8.2, 2.2],
-            [8.2, 5.0],
-            [6.0, 5.0],
-            [6.0, 2.2],
-            [0.0, 2.2],
-        ];
-        let inst = Instance::from_json(
-            &serde_json::json!({
-                "radius": 1.0, "workspace": {"polygon": ring},
-                "starts": [[1.1, 1.1], [12.9, 1.1]], "goals": [[12.9, 1.1], [1.1, 1.1]],
-                "buffers": [[7.1, 3.9]]})
-            .to_string(),
-        )
-        .unwrap();
-        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let (_, g) = super::super::scenes::pocket_corridor();
         let mut dict = PathDictionary::default();
         let plan = vec![(1, 4), (0, 2), (1, 3)];
         let mut work = 0;
