@@ -87,6 +87,41 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     p.dist(a.plus(ab.scale(t)))
 }
 
+/// Whether points come closer than `reach` to the segment `[a, b]`: a box test
+/// (the segment's box grown by `reach`) before the squared distance, for
+/// scanning many discs against one segment.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct NearSegment {
+    a: Point,
+    b: Point,
+    lo: Point,
+    hi: Point,
+    reach2: f64,
+}
+
+impl NearSegment {
+    #[inline]
+    pub(crate) fn new(a: Point, b: Point, reach: f64) -> Self {
+        NearSegment {
+            a,
+            b,
+            lo: Point::new(a.x.min(b.x) - reach, a.y.min(b.y) - reach),
+            hi: Point::new(a.x.max(b.x) + reach, a.y.max(b.y) + reach),
+            reach2: reach * reach,
+        }
+    }
+
+    /// Whether `c` is closer than `reach` to the segment.
+    #[inline]
+    pub(crate) fn near(&self, c: Point) -> bool {
+        c.x > self.lo.x
+            && c.x < self.hi.x
+            && c.y > self.lo.y
+            && c.y < self.hi.y
+            && point_segment_distance_sq(c, self.a, self.b) < self.reach2
+    }
+}
+
 /// Squared distance from `p` to the segment `[a, b]` (no square root, for
 /// comparisons in hot loops).
 pub(crate) fn point_segment_distance_sq(p: Point, a: Point, b: Point) -> f64 {

@@ -95,17 +95,9 @@ const DETOUR_ROUNDS: usize = 12;
 fn detour(space: &Space, src: Point, dst: Point, others: &[Point]) -> Option<Vec<Point>> {
     let reach = 2.0 * space.radius * (1.0 + DETOUR_MARGIN);
     let in_way = |a: Point, b: Point| -> Vec<usize> {
-        let (lo_x, hi_x) = (a.x.min(b.x) - reach, a.x.max(b.x) + reach);
-        let (lo_y, hi_y) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
+        let segment = crate::geometry::NearSegment::new(a, b, reach);
         (0..others.len())
-            .filter(|&k| {
-                let c = others[k];
-                c.x > lo_x
-                    && c.x < hi_x
-                    && c.y > lo_y
-                    && c.y < hi_y
-                    && crate::geometry::point_segment_distance_sq(c, a, b) < reach * reach
-            })
+            .filter(|&k| segment.near(others[k]))
             .collect()
     };
     let mut set: Vec<usize> = in_way(src, dst);

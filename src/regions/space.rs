@@ -310,15 +310,8 @@ impl Space {
         // tolerance)`, so that rounding never passes here what it rejects;
         // discs outside the segment's box grown by `2r` are far enough.
         let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
-        let (lo_x, hi_x) = (a.x.min(b.x) - dmin, a.x.max(b.x) + dmin);
-        let (lo_y, hi_y) = (a.y.min(b.y) - dmin, a.y.max(b.y) + dmin);
-        others.into_iter().all(|c| {
-            c.x <= lo_x
-                || c.x >= hi_x
-                || c.y <= lo_y
-                || c.y >= hi_y
-                || crate::geometry::point_segment_distance_sq(c, a, b) >= dmin * dmin
-        })
+        let segment = crate::geometry::NearSegment::new(a, b, dmin);
+        !others.into_iter().any(|c| segment.near(c))
     }
 
     /// The anchor of position `p`: `p` itself when it lies strictly inside the
