@@ -95,15 +95,13 @@ impl Decision {
             }
             // The decomposition loses passages exactly one disc wide: straight
             // moves, checked exactly, may still take every object home.
-            Decision::Undecided { .. } if let Some(actions) = straight_plan(ctx.instance) => {
-                Outcome::realized(Ok(actions)).stat("straight_moves", true)
-            }
-            Decision::Undecided { tolerance } => Outcome::unsolved(Status::Exhausted).reason(
-                format!(
+            Decision::Undecided { tolerance } => match straight_plan(ctx.instance) {
+                Some(actions) => Outcome::realized(Ok(actions)).stat("straight_moves", true),
+                None => Outcome::unsolved(Status::Exhausted).reason(format!(
                     "undecided within {tolerance} of 2r: no monotone plan on the conservative \
                      decomposition, one on the outer (a passage of that width may or may not be open)"
-                ),
-            ),
+                )),
+            },
             Decision::Stopped(s) => Outcome::unsolved(s),
         }
     }

@@ -161,16 +161,22 @@ impl Planner for Optimal {
         };
         let mut prob = Problem::new(ctx, &bg);
         let (result, nodes) = deepen(&mut prob, self.max_extra, limits);
-        let out = match result {
-            Deepening::Found { extra, moves } => prob.finish(&moves).stat("extra_actions", extra),
-            // A passage exactly one disc wide, which the decomposition loses:
-            // straight moves meet the lower bound, so they are optimal.
-            _ if let Some(actions) = straight_plan(ctx.instance) => {
-                Outcome::realized(Ok(actions)).stat("extra_actions", 0)
+        // A passage exactly one disc wide, which the decomposition loses:
+        // straight moves meet the lower bound, so they are optimal.
+        let straight = match result {
+            Deepening::Found { .. } => None,
+            _ => straight_plan(ctx.instance),
+        };
+        let out = match (result, straight) {
+            (Deepening::Found { extra, moves }, _) => {
+                prob.finish(&moves).stat("extra_actions", extra)
             }
-            Deepening::Stopped if limits.expired() => Outcome::unsolved(Status::Timeout),
-            Deepening::Stopped => Outcome::unsolved(Status::Exhausted).reason("node budget"),
-            Deepening::NoneWithin => Outcome::unsolved(Status::Exhausted).reason(format!(
+            (_, Some(actions)) => Outcome::realized(Ok(actions)).stat("extra_actions", 0),
+            (Deepening::Stopped, None) if limits.expired() => Outcome::unsolved(Status::Timeout),
+            (Deepening::Stopped, None) => {
+                Outcome::unsolved(Status::Exhausted).reason("node budget")
+            }
+            (Deepening::NoneWithin, None) => Outcome::unsolved(Status::Exhausted).reason(format!(
                 "no plan with at most {} extra actions among the candidate spots",
                 self.max_extra
             )),
