@@ -13,12 +13,14 @@
 //! disc from the free space.
 
 use super::graph::RegionGraph;
+use super::space::End;
 use super::space::Space;
 use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::geometry::overlay::{self, IntPoint, IntShape};
 use crate::instance::PositionId;
 use i_triangle::int::triangulatable::IntTriangulatable;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// Why no exact path could be produced.
@@ -79,8 +81,10 @@ const DETOUR_SIDES: usize = 6;
 /// into the disc.
 const DETOUR_MARGIN: f64 = 1e-6;
 /// Most discs a detour goes round (rounds of growth included); past them the
-/// region graph decides.
-const DETOUR_DISCS: usize = 60;
+/// region graph decides. On the 500-object table of the README no detour
+/// needs more than 120 (60 sent 44 of its 500 moves to the region graph, with
+/// paths 9% longer in all and twice the corners, and took a third more time).
+const DETOUR_DISCS: usize = 120;
 /// Most rounds of growth of a detour's set of discs.
 const DETOUR_ROUNDS: usize = 12;
 
@@ -132,16 +136,22 @@ fn shortest_round(
     discs: &[Point],
     reach: f64,
 ) -> Option<Vec<Point>> {
-    let clear = |a: Point, b: Point| space.segment_clear(a, b, discs.iter().copied());
-    let mut nodes = vec![src, dst];
+    // Each corner's place among the walls is found once: legs between the
+    // same corners are tried many times.
+    let clear = |a: End, b: End| space.leg_clear(a, b, discs.iter().copied());
+    let mut nodes = vec![space.end(src), space.end(dst)];
     nodes.extend(
         discs
             .iter()
             .flat_map(|&c| crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES))
+            .map(|v| space.end(v))
             .filter(|&v| clear(v, v)),
     );
     // Where a disc stands near a wall, the way between them hugs the wall: a
-    // corner `r` from the wall, level with the disc.
+    // corner `r` from the wall, level with the disc, and where the disc's
+    // polygon crosses the line `r` from the wall, the crossing (the corner
+    // beyond the line is out of reach; the crossing, on the polygon's side,
+    // keeps the leg to it outside the disc).
     let r = space.radius * (1.0 + DETOUR_MARGIN);
     for wall in &space.walls {
         for (a, b) in crate::geometry::ring_edges(wall) {
@@ -165,45 +175,71 @@ fn shortest_round(
                 nodes.extend(
                     [foot.plus(normal.scale(r)), foot.minus(normal.scale(r))]
                         .into_iter()
+                        .map(|v| space.end(v))
+                        .filter(|&v| clear(v, v)),
+                );
+                let side = if c.minus(a).dot(normal) >= 0.0 {
+                    1.0
+                } else {
+                    -1.0
+                };
+                let beyond = |p: Point| side * p.minus(a).dot(normal) - r;
+                let corners = crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES);
+                let crossings: Vec<Point> = crate::geometry::ring_edges(&corners)
+                    .filter_map(|(p, q)| {
+                        let (dp, dq) = (beyond(p), beyond(q));
+                        ((dp < 0.0) != (dq < 0.0)).then(|| p.plus(q.minus(p).scale(dp / (dp - dq))))
+                    })
+                    .collect();
+                nodes.extend(
+                    crossings
+                        .into_iter()
+                        .map(|v| space.end(v))
                         .filter(|&v| clear(v, v)),
                 );
             }
         }
     }
-    // Lazy A*: a leg is checked only when the corner it reaches is taken off
-    // the heap, since most candidate legs are never needed.
+    // A* over the corners, a leg checked only when it would shorten the way
+    // to the corner it reaches (most legs never would). The heap holds a
+    // corner's estimated total length (never negative, so its bits order as
+    // the number does) and the corner: the smallest first. (Checking legs
+    // only as they leave the heap instead pushes every leg of every corner
+    // taken: the same paths, with 8% more instructions in all on the
+    // 30-object bench table.)
     let m = nodes.len();
-    let h: Vec<f64> = nodes.iter().map(|v| v.dist(dst)).collect();
+    let at = |v: usize| nodes[v].point();
+    // Lengths as plain square roots: no overflow can happen at a table's
+    // scale, and `hypot` costs several times more in this loop.
+    let length = |p: Point, q: Point| {
+        let d = p.minus(q);
+        (d.x * d.x + d.y * d.y).sqrt()
+    };
+    let h: Vec<f64> = (0..m).map(|v| length(at(v), dst)).collect();
+    let mut g = vec![f64::INFINITY; m];
     let mut parent = vec![usize::MAX; m];
     let mut done = vec![false; m];
-    let mut heap: BinaryHeap<Candidate> = BinaryHeap::new();
-    heap.push(Candidate {
-        f: -h[0],
-        g: 0.0,
-        to: 0,
-        from: usize::MAX,
-    });
-    while let Some(Candidate {
-        g, to: v, from: u, ..
-    }) = heap.pop()
-    {
-        if done[v] || (u != usize::MAX && !clear(nodes[u], nodes[v])) {
+    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
+    g[0] = 0.0;
+    heap.push(Reverse((h[0].to_bits(), 0)));
+    while let Some(Reverse((_, v))) = heap.pop() {
+        let v = v as usize;
+        if done[v] {
             continue;
         }
         done[v] = true;
-        parent[v] = u;
         if v == 1 {
             break;
         }
         for w in 1..m {
-            if !done[w] {
-                let gw = g + nodes[v].dist(nodes[w]);
-                heap.push(Candidate {
-                    f: -(gw + h[w]),
-                    g: gw,
-                    to: w,
-                    from: v,
-                });
+            if done[w] {
+                continue;
+            }
+            let gw = g[v] + length(at(v), at(w));
+            if gw < g[w] && clear(nodes[v], nodes[w]) {
+                g[w] = gw;
+                parent[w] = v;
+                heap.push(Reverse(((gw + h[w]).to_bits(), w as u32)));
             }
         }
     }
@@ -214,7 +250,7 @@ fn shortest_round(
     let mut v = 1;
     while v != 0 {
         v = parent[v];
-        path.push(nodes[v]);
+        path.push(at(v));
     }
     path.reverse();
     Some(path)
@@ -353,14 +389,17 @@ fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<
     };
     let ta = (0..m).find(|&t| contains(t, ia))?;
     let tb = (0..m).find(|&t| contains(t, ib))?;
-    let centroid = |t: usize| {
-        let (x, y, z) = (
-            space.grid.to_point(corner(t, 0)),
-            space.grid.to_point(corner(t, 1)),
-            space.grid.to_point(corner(t, 2)),
-        );
-        x.plus(y).plus(z).scale(1.0 / 3.0)
-    };
+    let centroids: Vec<Point> = (0..m)
+        .map(|t| {
+            let (x, y, z) = (
+                space.grid.to_point(corner(t, 0)),
+                space.grid.to_point(corner(t, 1)),
+                space.grid.to_point(corner(t, 2)),
+            );
+            x.plus(y).plus(z).scale(1.0 / 3.0)
+        })
+        .collect();
+    let centroid = |t: usize| centroids[t];
     // A* over triangles, edge cost = distance between centroids.
     let goal_c = b;
     let mut g = vec![f64::INFINITY; m];
@@ -418,34 +457,6 @@ fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<
     }
     portals.push((b, b));
     Some(funnel(&portals))
-}
-
-/// A leg of a detour waiting on the heap: its end's estimated total length
-/// (negated, for the max-heap), its length so far, where it goes and from.
-struct Candidate {
-    f: f64,
-    g: f64,
-    to: usize,
-    from: usize,
-}
-impl PartialEq for Candidate {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == std::cmp::Ordering::Equal
-    }
-}
-impl Eq for Candidate {}
-impl PartialOrd for Candidate {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Candidate {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.f
-            .total_cmp(&o.f)
-            .then(o.to.cmp(&self.to))
-            .then(o.from.cmp(&self.from))
-    }
 }
 
 struct HeapItem(f64, usize);
@@ -516,6 +527,32 @@ fn funnel(portals: &[(Point, Point)]) -> Vec<Point> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A disc at rest leaves a band narrower than its detour polygon's
+    /// corner between itself and the top wall: the detour finds the band
+    /// through the corners where the polygon crosses the line `r` from the
+    /// wall, with no region graph.
+    #[test]
+    fn a_detour_passes_between_a_disc_and_a_wall() {
+        let inst = crate::instance::Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 10, "height": 5},
+            "starts": [[2.6, 2.6], [5, 1.8]], "goals": [[7.4, 2.6], [5, 1.8]]}"#,
+        )
+        .unwrap();
+        let graph = RegionGraph::build(&inst, Default::default());
+        let space = &graph.space;
+        let blocker = [inst.starts[1]];
+        let path = detour(space, inst.starts[0], inst.goals[0], &blocker).expect("a detour");
+        assert!(
+            path.windows(2)
+                .all(|w| space.segment_clear(w[0], w[1], [inst.starts[1]])),
+            "{path:?}"
+        );
+        assert!(
+            path.iter().any(|p| p.y >= 3.8),
+            "not above the disc: {path:?}"
+        );
+    }
 
     #[test]
     fn funnel_goes_around_a_corner() {

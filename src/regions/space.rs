@@ -69,6 +69,26 @@ pub(crate) const MIN_SIDES: usize = 8;
 /// checker's, by far less than this.
 const SQUARED_SAFETY: f64 = 1e-12;
 
+/// One end of a segment and where it lies among the walls: the part of
+/// [`Space::segment_clear`]'s test that does not depend on the other end.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct End {
+    p: Point,
+    /// Inside the workspace's outer ring.
+    in_room: bool,
+    /// At least `r` from every edge of the outer ring.
+    deep: bool,
+    /// Inside an obstacle.
+    in_obstacle: bool,
+}
+
+impl End {
+    /// The point itself.
+    pub(crate) fn point(&self) -> Point {
+        self.p
+    }
+}
+
 /// Grid steps of rounding between a disc polygon as built and as it lies on
 /// the grid, allowed for when a point must stay clear of a polygon.
 const ROUNDING_STEPS: f64 = 4.0;
@@ -281,36 +301,57 @@ impl Space {
         b: Point,
         others: impl IntoIterator<Item = Point>,
     ) -> bool {
-        let r = self.radius;
-        let rmin = r * (1.0 - CONTACT_TOLERANCE);
+        self.leg_clear(self.end(a), self.end(b), others)
+    }
+
+    /// What [`Space::segment_clear`] needs to know of one end of a segment
+    /// and its walls, found once for a search that tries many segments
+    /// between the same points.
+    pub(crate) fn end(&self, p: Point) -> End {
         let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
-        if !point_in_ring(a, outer) || !point_in_ring(b, outer) {
+        // Squared distances to the edges: this runs for every corner a
+        // detour tries.
+        let keep2 = (self.radius * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY)).powi(2);
+        End {
+            p,
+            in_room: point_in_ring(p, outer),
+            deep: ring_edges(outer)
+                .all(|(e0, e1)| crate::geometry::point_segment_distance_sq(p, e0, e1) >= keep2),
+            in_obstacle: obstacles.iter().any(|o| point_in_ring(p, o)),
+        }
+    }
+
+    /// [`Space::segment_clear`] from `a` to `b`, their walls' part found by
+    /// [`Space::end`].
+    pub(crate) fn leg_clear(
+        &self,
+        a: End,
+        b: End,
+        others: impl IntoIterator<Item = Point>,
+    ) -> bool {
+        let rmin = self.radius * (1.0 - CONTACT_TOLERANCE);
+        let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
+        if !a.in_room || !b.in_room || a.in_obstacle {
             return false;
         }
         // In a convex room the points that keep `r` from the walls form a
         // convex set: two ends well inside it keep the segment inside. Ends
         // near the walls get the exact test of the whole segment.
-        // (Squared distances to the edges: this runs for every leg a detour
-        // tries.)
-        let keep2 = (rmin * (1.0 + SQUARED_SAFETY)).powi(2);
-        let inside = |p: Point| {
-            ring_edges(outer)
-                .all(|(e0, e1)| crate::geometry::point_segment_distance_sq(p, e0, e1) >= keep2)
-        };
-        let fast = self.convex_room && inside(a) && inside(b);
-        if !fast && segment_ring_distance(a, b, outer) < rmin {
+        let fast = self.convex_room && a.deep && b.deep;
+        if !fast && segment_ring_distance(a.p, b.p, outer) < rmin {
             return false;
         }
-        for o in obstacles {
-            if point_in_ring(a, o) || segment_ring_distance(a, b, o) < rmin {
-                return false;
-            }
+        if obstacles
+            .iter()
+            .any(|o| segment_ring_distance(a.p, b.p, o) < rmin)
+        {
+            return false;
         }
         // Squared distances, and a hair stricter than the checker's `2r (1 -
         // tolerance)`, so that rounding never passes here what it rejects;
         // discs outside the segment's box grown by `2r` are far enough.
-        let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
-        let segment = crate::geometry::NearSegment::new(a, b, dmin);
+        let dmin = 2.0 * self.radius * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
+        let segment = crate::geometry::NearSegment::new(a.p, b.p, dmin);
         !others.into_iter().any(|c| segment.near(c))
     }
 
