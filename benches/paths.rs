@@ -8,10 +8,6 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::regions::{RegionGraph, RegionSettings};
 use std::hint::black_box;
 
-/// Moves of objects from their starts to their goals, taken in passes over
-/// the objects while any can be made with the others where they stand (a
-/// monotone plan, or as much of one as the overlaps allow): (object, occupied
-/// positions) for each.
 /// For each object, its move from its start to its goal with every other
 /// object at its start except those whose disc covers that goal (a table in
 /// the middle of a plan), when a path exists: (object, occupied positions).
