@@ -171,6 +171,39 @@ fn two_objects_that_must_pass_each_other_in_a_corridor_need_three_actions() {
     }
 }
 
+/// Object 0 must pass a gate of two discs (objects 1 and 2) in a room 8 high:
+/// either disc alone leaves it a way, both together close it, and neither
+/// can go home first (their goals overlap 0's start). No ordering is proved
+/// with one disc at a time, so the other terms allow a plan of 3 actions; but
+/// no order of single moves works, which DFS_DP proves on the outer
+/// decomposition: 4 actions, the optimum (one disc steps aside).
+#[test]
+fn a_gate_that_only_two_discs_close_together_costs_one_action_more() {
+    let text = serde_json::json!({
+        "radius": 1.0, "workspace": {"width": 12.0, "height": 8.0},
+        "starts": [[2.0, 4.0], [6.0, 5.5], [6.0, 2.5]],
+        "goals": [[10.0, 4.0], [2.0, 5.9], [2.0, 2.1]]});
+    let inst = Instance::from_json(&text.to_string()).unwrap();
+    assert_eq!(lower_bound(&inst).actions, 3);
+    let bound = Context::new(&inst, 0).plane_bound();
+    assert!(bound.not_monotone, "{bound:?}");
+    assert_eq!(bound.actions, 4);
+    assert_eq!(
+        run(&inst, "dfs-dp", budget(10_000)).status,
+        Status::NotMonotone
+    );
+    for planner in ["lazy", "optimal"] {
+        let plan = run(&inst, planner, budget(200_000));
+        assert_eq!(
+            (plan.status, plan.actions.len()),
+            (Status::Solved, 4),
+            "{planner}: {:?}",
+            plan.stats
+        );
+        assert_eq!(plan.stats.plane_lower_bound, Some(4));
+    }
+}
+
 #[test]
 fn plans_respect_the_lower_bound_and_the_optimum() {
     let mut compared = 0;

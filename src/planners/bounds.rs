@@ -24,6 +24,12 @@
 //!   enough, the others still cutting some object's way (all of them present)
 //!   send one more away and back.
 //!
+//! - when those terms leave room for a plan that moves every object once
+//!   (the bound equals the objects away from their goals), DFS_DP, complete
+//!   for such plans, proves on the outer decomposition that there is none:
+//!   some object moves twice, one action more (within a node budget; without
+//!   a proof, no term).
+//!
 //! The feedback vertex set is computed exactly per strongly connected part by
 //! iterative deepening within a node budget; past the budget the bound keeps
 //! the size proved impossible plus one, which is still a valid (weaker) bound.
@@ -57,6 +63,10 @@ pub struct LowerBound {
     pub orderings: usize,
     /// Whether the feedback vertex set is the exact minimum (otherwise a bound).
     pub exact: bool,
+    /// Proved that no plan moves each object at most once (DFS_DP, on the
+    /// outer decomposition), where the other terms allow one: one action
+    /// more. `false` for the overhand bound.
+    pub not_monotone: bool,
 }
 
 /// The overhand lower bound of `inst`.
@@ -81,6 +91,7 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
         blockers: 0,
         orderings: 0,
         exact,
+        not_monotone: false,
     }
 }
 
@@ -162,6 +173,7 @@ pub(crate) fn plane_bound(
         blockers: stepping_aside,
         orderings,
         exact,
+        not_monotone: false,
     }
 }
 

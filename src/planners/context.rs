@@ -27,6 +27,12 @@ pub(crate) struct RunConfig {
     pub(crate) buffers: Option<BufferSettings>,
 }
 
+/// Search nodes DFS_DP may use (per decomposition) to prove the in-plane
+/// bound's monotone term: non-monotone tables of a few dozen objects are
+/// proved in a few hundred nodes, and a proof that needs far more than this
+/// costs more than one action of bound is worth.
+const MONOTONE_BOUND_NODES: u64 = 20_000;
+
 /// Refinement levels of the outer decomposition the in-plane bound may use.
 const BOUND_LEVELS: usize = 2;
 
@@ -117,7 +123,18 @@ impl<'a> Context<'a> {
                     .take(BOUND_LEVELS)
                     .any(|&k| !at(k, Bound::Outer).connected(s, t, forbidden))
             };
-            bounds::plane_bound(self.instance, &coarse, cut)
+            let mut bound = bounds::plane_bound(self.instance, &coarse, cut);
+            if bound.actions == bound.moving
+                && bound.moving > 0
+                && super::monotone::dfs_dp::proves_not_monotone(
+                    self,
+                    &none.capped(MONOTONE_BOUND_NODES),
+                )
+            {
+                bound.actions += 1;
+                bound.not_monotone = true;
+            }
+            bound
         })
     }
 

@@ -214,7 +214,7 @@ impl Search<'_, '_> {
         if node == 0 && self.cfg.exact_extra > 0 {
             let bounded = self.limits.capped(self.cfg.exact_nodes);
             if let (Deepening::Found { moves, .. }, _) =
-                super::optimal::deepen(&mut self.prob, self.cfg.exact_extra, &bounded)
+                super::optimal::deepen(&mut self.prob, 0, self.cfg.exact_extra, &bounded)
             {
                 return Step::Found(moves);
             }

@@ -160,7 +160,10 @@ impl Planner for Optimal {
             return Outcome::unsolved(Status::Timeout);
         };
         let mut prob = Problem::new(ctx, &bg);
-        let (result, nodes) = deepen(&mut prob, self.max_extra, limits);
+        // No plan has fewer extra actions than the in-plane bound proves.
+        let bound = ctx.plane_bound();
+        let from = (bound.actions - bound.moving) as u32;
+        let (result, nodes) = deepen(&mut prob, from, self.max_extra, limits);
         // A passage exactly one disc wide, which the decomposition loses:
         // straight moves meet the lower bound, so they are optimal.
         let straight = match result {
@@ -206,10 +209,17 @@ pub(crate) enum Deepening {
     Stopped,
 }
 
-/// Iterative deepening from the start arrangement up to `max_extra` extra
-/// actions, within `limits` (its node budget included); how it ended, and the
-/// nodes expanded.
-pub(crate) fn deepen(prob: &mut Problem, max_extra: u32, limits: &Limits) -> (Deepening, u64) {
+/// Iterative deepening from the start arrangement, from `from_extra` up to
+/// `max_extra` extra actions, within `limits` (its node budget included); how
+/// it ended, and the nodes expanded. `from_extra` must be proved: no plan has
+/// fewer extra actions (a lower bound's, for instance), so that the levels
+/// below it, which would fail, are not searched.
+pub(crate) fn deepen(
+    prob: &mut Problem,
+    from_extra: u32,
+    max_extra: u32,
+    limits: &Limits,
+) -> (Deepening, u64) {
     let mut s = Search {
         prob,
         limits,
@@ -217,7 +227,7 @@ pub(crate) fn deepen(prob: &mut Problem, max_extra: u32, limits: &Limits) -> (De
         path: Vec::new(),
         nodes: 0,
     };
-    for extra in 0..=max_extra {
+    for extra in from_extra..=max_extra {
         let mut at = s.prob.start();
         match s.run(&mut at, extra) {
             Step::Found => {

@@ -179,31 +179,58 @@ pub(crate) fn solve_problem(
     (sched, res)
 }
 
+/// What one DFS_DP search on `graph` concluded, with its counts: nodes,
+/// pruned nodes, graph searches and dictionary hits.
+fn verdict(
+    graph: &RegionGraph,
+    prob: &MonotoneProblem,
+    limits: &Limits,
+    cfg: &DfsDp,
+) -> (Verdict, [u64; 4]) {
+    let mut dict = PathDictionary::recording();
+    let (sched, res) = solve_problem(graph, prob, &mut dict, limits, cfg);
+    let counts = [res.tree.len() as u64, res.pruned, dict.searches, dict.hits];
+    let verdict = match res.status {
+        Status::Solved => Verdict::Solved(
+            res.order
+                .iter()
+                .map(|&k| (sched.moves[k].object, sched.moves[k].to))
+                .collect(),
+        ),
+        Status::NotMonotone => Verdict::NotMonotone(Some(dict.failures())),
+        other => Verdict::Stopped(other),
+    };
+    (verdict, counts)
+}
+
+/// Whether DFS_DP proves, within `limits`, that `ctx`'s instance has no
+/// monotone plan (on the outer decomposition, as `not_monotone` is proved):
+/// then every plan moves some object twice. `false` when a monotone plan
+/// exists or nothing was proved.
+pub(crate) fn proves_not_monotone(ctx: &Context, limits: &Limits) -> bool {
+    let (cfg, prob) = (DfsDp::default(), MonotoneProblem::new(ctx.instance));
+    let mut search = |graph: &RegionGraph, limits: &Limits| verdict(graph, &prob, limits, &cfg).0;
+    matches!(
+        decide(ctx, limits, &mut search),
+        super::proof::Decision::NotMonotone { .. }
+    )
+}
+
 impl Planner for DfsDp {
     planner_settings!(name: "dfs-dp", specs: Specs::COMPLETE_MONOTONE);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
         let prob = MonotoneProblem::new(ctx.instance);
-        let (mut nodes, mut pruned, mut searches, mut hits) = (0u64, 0u64, 0u64, 0u64);
+        let mut total = [0u64; 4];
         let mut search = |graph: &RegionGraph, limits: &Limits| {
-            let mut dict = PathDictionary::recording();
-            let (sched, res) = solve_problem(graph, &prob, &mut dict, limits, self);
-            nodes += res.tree.len() as u64;
-            pruned += res.pruned;
-            searches += dict.searches;
-            hits += dict.hits;
-            match res.status {
-                Status::Solved => Verdict::Solved(
-                    res.order
-                        .iter()
-                        .map(|&k| (sched.moves[k].object, sched.moves[k].to))
-                        .collect(),
-                ),
-                Status::NotMonotone => Verdict::NotMonotone(Some(dict.failures())),
-                other => Verdict::Stopped(other),
+            let (verdict, counts) = verdict(graph, &prob, limits, self);
+            for (t, c) in total.iter_mut().zip(counts) {
+                *t += c;
             }
+            verdict
         };
         let decision = decide(ctx, limits, &mut search);
+        let [nodes, pruned, searches, hits] = total;
         decision
             .outcome(ctx, prob.from.clone())
             .nodes(nodes)

@@ -485,6 +485,7 @@ impl<'c> Anytime<'c> {
             // exhaustive search's candidates, on instances small enough for it:
             // its cost grows steeply with the objects and the extra actions.
             if !exhaustive_tried
+                && self.runs >= FIRST_RUNS
                 && self.cfg.exhaustive_nodes > 0
                 && moving <= self.cfg.exhaustive_objects
             {
@@ -545,7 +546,10 @@ impl<'c> Anytime<'c> {
         let cap = extra.saturating_sub(1).min(self.cfg.exhaustive_extra);
         self.buffered = Some(bg.clone());
         let mut prob = Problem::new(self.ctx, &bg);
-        let (result, used) = optimal::deepen(&mut prob, cap, &limits);
+        // Plans with fewer extra actions than the in-plane bound's do not exist.
+        let bound = self.ctx.plane_bound();
+        let from = ((bound.actions - bound.moving) as u32).min(cap + 1);
+        let (result, used) = optimal::deepen(&mut prob, from, cap, &limits);
         self.nodes += used;
         self.ctx.progress.set_nodes(self.nodes);
         self.optimal = match result {
