@@ -131,6 +131,10 @@ pub(super) struct Anytime<'c> {
     stop: Option<Stop>,
     /// The graph of the exhaustive search, once it ran.
     buffered: Option<Rc<BufferedGraph>>,
+    /// The best plan's actions when an exhaustive search last spent its node
+    /// budget without an answer: the same search again, from scratch with a
+    /// budget not much larger, is not worth its time.
+    spent_at: Option<usize>,
 }
 
 impl<'c> Anytime<'c> {
@@ -158,6 +162,7 @@ impl<'c> Anytime<'c> {
             optimal: false,
             stop: None,
             buffered: None,
+            spent_at: None,
         })
     }
 
@@ -514,6 +519,7 @@ impl<'c> Anytime<'c> {
         // On small instances the exhaustive search runs again, with more nodes.
         if let Some(best) = self.best_len()
             && matches!(stop, Stop::Patience | Stop::Runs)
+            && self.spent_at != Some(best)
             && self.cfg.final_exhaustive_nodes > 0
             && moving <= self.cfg.final_exhaustive_objects
         {
@@ -566,7 +572,12 @@ impl<'c> Anytime<'c> {
             // No plan with at most `cap` extra actions: the best is optimal
             // when that was one fewer than its own.
             Deepening::NoneWithin => cap + 1 == extra,
-            Deepening::Stopped => false,
+            Deepening::Stopped => {
+                if !self.limits.expired() {
+                    self.spent_at = Some(best);
+                }
+                false
+            }
         };
         self.optimal
     }
