@@ -10,13 +10,15 @@
 //! tries goal moves first, then parking moves, and remembers for each
 //! arrangement the largest budget with which it was proved to fail. With no
 //! budget left the remaining problem is monotone and the precedence analysis of
-//! DFS_DP cuts dead arrangements. The first plan found is optimal among the
+//! DFS_DP cuts dead arrangements; with some left, an arrangement whose objects
+//! away from home form more disjoint cycles of "`i`'s goal is under `j`" than
+//! the budget is cut (each cycle sends one of its objects elsewhere first). The first plan found is optimal among the
 //! candidates; `exhausted` once the budget passes `max_extra`.
 
 use super::Problem;
 use super::buffers::BufferSettings;
-use crate::bitset::ObjSet;
-use crate::instance::PositionId;
+use crate::bitset::{ObjSet, PosSet};
+use crate::instance::{PositionId, discs_collide};
 use crate::plan::Status;
 use crate::planners::monotone::dfs_dp::precedence;
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
@@ -70,6 +72,86 @@ struct Search<'p, 'a> {
     failed: FxHashMap<Box<[u32]>, u32>,
     path: Vec<(usize, PositionId)>,
     nodes: u64,
+    /// For each object, the positions whose disc overlaps its goal: while
+    /// another object stands on one, it cannot go home.
+    blocks: Vec<PosSet>,
+}
+
+/// The positions of `prob`'s graph whose disc overlaps each object's goal
+/// (the goal itself left out).
+fn goal_blockers(prob: &Problem) -> Vec<PosSet> {
+    let space = &prob.bg.graph.space;
+    prob.goals
+        .iter()
+        .map(|&g| {
+            (0..space.centres.len())
+                .filter(|&q| {
+                    q != g && discs_collide(space.centres[g], space.centres[q], space.radius)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// A lower bound on the extra actions any plan needs from `at`: the number of
+/// vertex-disjoint cycles (found greedily, pairs first) among the `pending`
+/// objects, where `i` waits for `j` while `j` stands on a position that
+/// overlaps `i`'s goal. On such a cycle no object can go home first, so one
+/// of them moves elsewhere before: an extra action per cycle, and disjoint
+/// cycles need different objects.
+fn disjoint_cycles(blocks: &[PosSet], at: &[PositionId], pending: &[usize]) -> u32 {
+    let waits = |i: usize, j: usize| i != j && blocks[i].contains(at[j]);
+    let mut alive: Vec<usize> = pending.to_vec();
+    let mut count = 0;
+    // Pairs first: they use the fewest objects.
+    let mut k = 0;
+    while k < alive.len() {
+        let i = alive[k];
+        if let Some(m) = (k + 1..alive.len()).find(|&m| waits(i, alive[m]) && waits(alive[m], i)) {
+            alive.remove(m);
+            alive.remove(k);
+            count += 1;
+        } else {
+            k += 1;
+        }
+    }
+    // Then any cycle, by depth-first search over what is left.
+    while let Some(cycle) = find_cycle(&alive, &waits) {
+        alive.retain(|v| !cycle.contains(v));
+        count += 1;
+    }
+    count
+}
+
+/// A cycle of `waits` among `alive`, if there is one.
+fn find_cycle(alive: &[usize], waits: &impl Fn(usize, usize) -> bool) -> Option<Vec<usize>> {
+    // 0: unseen, 1: on the current path, 2: done.
+    let mut state = vec![0u8; alive.len()];
+    let mut path: Vec<(usize, usize)> = Vec::new();
+    for root in 0..alive.len() {
+        if state[root] != 0 {
+            continue;
+        }
+        state[root] = 1;
+        path.push((root, 0));
+        while let Some(&mut (v, ref mut next)) = path.last_mut() {
+            if let Some(w) =
+                (*next..alive.len()).find(|&w| waits(alive[v], alive[w]) && state[w] != 2)
+            {
+                *next = w + 1;
+                if state[w] == 1 {
+                    let from = path.iter().position(|&(u, _)| u == w).expect("on the path");
+                    return Some(path[from..].iter().map(|&(u, _)| alive[u]).collect());
+                }
+                state[w] = 1;
+                path.push((w, 0));
+            } else {
+                state[v] = 2;
+                path.pop();
+            }
+        }
+    }
+    None
 }
 
 impl Search<'_, '_> {
@@ -91,6 +173,10 @@ impl Search<'_, '_> {
         let pending = self.prob.pending(at);
         if pending.is_empty() {
             return Step::Found;
+        }
+        if budget > 0 && disjoint_cycles(&self.blocks, at, &pending) > budget {
+            self.failed.insert(key, budget);
+            return Step::Failed;
         }
         if budget == 0 {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
@@ -220,12 +306,14 @@ pub(crate) fn deepen(
     max_extra: u32,
     limits: &Limits,
 ) -> (Deepening, u64) {
+    let blocks = goal_blockers(prob);
     let mut s = Search {
         prob,
         limits,
         failed: FxHashMap::default(),
         path: Vec::new(),
         nodes: 0,
+        blocks,
     };
     for extra in from_extra..=max_extra {
         let mut at = s.prob.start();
@@ -239,4 +327,45 @@ pub(crate) fn deepen(
         }
     }
     (Deepening::NoneWithin, s.nodes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Objects 0..n on positions 0..n (`at[o] = o`), `i` waiting for `j`
+    /// for each pair given.
+    fn waiting(n: usize, pairs: &[(usize, usize)]) -> Vec<PosSet> {
+        (0..n)
+            .map(|i| {
+                pairs
+                    .iter()
+                    .filter(|&&(a, _)| a == i)
+                    .map(|&(_, b)| b)
+                    .collect()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn disjoint_cycles_count_what_must_step_aside() {
+        let at: Vec<PositionId> = (0..6).collect();
+        let all: Vec<usize> = (0..6).collect();
+        let count = |pairs: &[(usize, usize)], pending: &[usize]| {
+            disjoint_cycles(&waiting(6, pairs), &at, pending)
+        };
+        // Two swaps: two objects step aside.
+        assert_eq!(count(&[(0, 1), (1, 0), (2, 3), (3, 2)], &all), 2);
+        // A 3-cycle and a chain: one.
+        assert_eq!(count(&[(0, 1), (1, 2), (2, 0), (3, 4), (4, 5)], &all), 1);
+        // A chain alone: none, whatever order it is found in.
+        assert_eq!(count(&[(5, 4), (4, 3), (3, 2), (2, 1), (1, 0)], &all), 0);
+        // Two 3-cycles sharing an object: one object breaks both.
+        assert_eq!(
+            count(&[(0, 1), (1, 2), (2, 0), (2, 3), (3, 4), (4, 2)], &all),
+            1
+        );
+        // An object at its goal (not pending) waits for nobody.
+        assert_eq!(count(&[(0, 1), (1, 0)], &[1, 2, 3]), 0);
+    }
 }
