@@ -36,16 +36,32 @@ pub(crate) fn inscribed_polygon(centre: Point, radius: f64, k: usize) -> Vec<Poi
 /// The regular `k`-gon with its vertices at `vertex_radius` from `centre`, at
 /// the odd multiples of `pi / k` (the orientation both polygons above share).
 fn regular_polygon(centre: Point, vertex_radius: f64, k: usize) -> Vec<Point> {
-    let half = std::f64::consts::PI / k as f64;
-    (0..k)
-        .map(|j| {
-            let a = (2 * j + 1) as f64 * half;
-            Point::new(
-                centre.x + vertex_radius * a.cos(),
-                centre.y + vertex_radius * a.sin(),
-            )
-        })
-        .collect()
+    UNIT_CORNERS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        if cache.0 != k {
+            let half = std::f64::consts::PI / k as f64;
+            let corners = (0..k)
+                .map(|j| {
+                    let a = (2 * j + 1) as f64 * half;
+                    (a.cos(), a.sin())
+                })
+                .collect();
+            *cache = (k, corners);
+        }
+        cache
+            .1
+            .iter()
+            .map(|&(c, s)| Point::new(centre.x + vertex_radius * c, centre.y + vertex_radius * s))
+            .collect()
+    })
+}
+
+thread_local! {
+    /// The cosines and sines of the corners of the last `k`-gon drawn (every
+    /// disc of a decomposition has the same `k`): the same numbers as
+    /// computing them for each disc, without the trigonometry.
+    static UNIT_CORNERS: std::cell::RefCell<(usize, Vec<(f64, f64)>)> =
+        const { std::cell::RefCell::new((0, Vec::new())) };
 }
 
 /// How far the inscribed `k`-gon falls short of the circle at its edges'
