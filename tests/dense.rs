@@ -25,6 +25,24 @@ fn run(inst: &Instance, planner: &str, limits: Limits) -> Plan {
     plan
 }
 
+/// The plans of `lazy` and `optimal` on `inst`, each asserted solved in
+/// exactly `actions` actions (the optimum of a scene where it is known).
+fn lazy_and_optimal_solve_in(inst: &Instance, actions: usize) -> Vec<Plan> {
+    ["lazy", "optimal"]
+        .into_iter()
+        .map(|planner| {
+            let plan = run(inst, planner, budget(200_000));
+            assert_eq!(
+                (plan.status, plan.actions.len()),
+                (Status::Solved, actions),
+                "{planner}: {:?}",
+                plan.stats
+            );
+            plan
+        })
+        .collect()
+}
+
 /// Two objects swap the ends of a corridor 2.2 r wide and 12 r long; the only
 /// room to let one pass is a side pocket 2.2 r wide and 2.5 r deep starting at
 /// `x`, above the corridor or below it. No instance buffer: the spot must come
@@ -123,14 +141,7 @@ fn an_object_at_its_goal_steps_aside_for_one_that_must_pass() {
         run(&inst, "dfs-dp", budget(10_000)).status,
         Status::NotMonotone
     );
-    for planner in ["lazy", "optimal"] {
-        let plan = run(&inst, planner, budget(200_000));
-        assert_eq!(
-            (plan.status, plan.actions.len()),
-            (Status::Solved, 3),
-            "{planner}: {:?}",
-            plan.stats
-        );
+    for plan in lazy_and_optimal_solve_in(&inst, 3) {
         // The one that stepped aside came back.
         let movers: Vec<usize> = plan.actions.iter().map(|a| a.object).collect();
         assert_eq!(movers.iter().filter(|&&o| o == 2).count(), 1, "{movers:?}");
@@ -160,13 +171,7 @@ fn two_objects_that_must_pass_each_other_in_a_corridor_need_three_actions() {
     let inst = Instance::from_json(&text.to_string()).unwrap();
     assert_eq!(lower_bound(&inst).actions, 2);
     assert_eq!(plane_bound(&inst), 3);
-    for planner in ["lazy", "optimal"] {
-        let plan = run(&inst, planner, budget(200_000));
-        assert_eq!(
-            (plan.status, plan.actions.len()),
-            (Status::Solved, 3),
-            "{planner}"
-        );
+    for plan in lazy_and_optimal_solve_in(&inst, 3) {
         assert_eq!(plan.stats.plane_lower_bound, Some(3));
     }
 }
@@ -192,14 +197,7 @@ fn a_gate_that_only_two_discs_close_together_costs_one_action_more() {
         run(&inst, "dfs-dp", budget(10_000)).status,
         Status::NotMonotone
     );
-    for planner in ["lazy", "optimal"] {
-        let plan = run(&inst, planner, budget(200_000));
-        assert_eq!(
-            (plan.status, plan.actions.len()),
-            (Status::Solved, 4),
-            "{planner}: {:?}",
-            plan.stats
-        );
+    for plan in lazy_and_optimal_solve_in(&inst, 4) {
         assert_eq!(plan.stats.plane_lower_bound, Some(4));
     }
 }

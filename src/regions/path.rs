@@ -139,12 +139,16 @@ fn shortest_round(
     // Each corner's place among the walls is found once: legs between the
     // same corners are tried many times.
     let clear = |a: End, b: End| space.leg_clear(a, b, discs.iter().copied());
+    let polygons: Vec<Vec<Point>> = discs
+        .iter()
+        .map(|&c| crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES))
+        .collect();
     let mut nodes = vec![space.end(src), space.end(dst)];
     nodes.extend(
-        discs
+        polygons
             .iter()
-            .flat_map(|&c| crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES))
-            .map(|v| space.end(v))
+            .flatten()
+            .map(|&v| space.end(v))
             .filter(|&v| clear(v, v)),
     );
     // Where a disc stands near a wall, the way between them hugs the wall: a
@@ -164,7 +168,7 @@ fn shortest_round(
                 along.scale(1.0 / len),
                 Point::new(-along.y / len, along.x / len),
             );
-            for &c in discs {
+            for (&c, corners) in discs.iter().zip(&polygons) {
                 let t = c.minus(a).dot(u);
                 if !(0.0..=len).contains(&t)
                     || crate::geometry::point_segment_distance(c, a, b) > reach + 2.0 * r
@@ -184,16 +188,13 @@ fn shortest_round(
                     -1.0
                 };
                 let beyond = |p: Point| side * p.minus(a).dot(normal) - r;
-                let corners = crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES);
-                let crossings: Vec<Point> = crate::geometry::ring_edges(&corners)
-                    .filter_map(|(p, q)| {
-                        let (dp, dq) = (beyond(p), beyond(q));
-                        ((dp < 0.0) != (dq < 0.0)).then(|| p.plus(q.minus(p).scale(dp / (dp - dq))))
-                    })
-                    .collect();
                 nodes.extend(
-                    crossings
-                        .into_iter()
+                    crate::geometry::ring_edges(corners)
+                        .filter_map(|(p, q)| {
+                            let (dp, dq) = (beyond(p), beyond(q));
+                            ((dp < 0.0) != (dq < 0.0))
+                                .then(|| p.plus(q.minus(p).scale(dp / (dp - dq))))
+                        })
                         .map(|v| space.end(v))
                         .filter(|&v| clear(v, v)),
                 );

@@ -12,8 +12,9 @@
 //! budget left the remaining problem is monotone and the precedence analysis of
 //! DFS_DP cuts dead arrangements; with some left, an arrangement whose objects
 //! away from home form more disjoint cycles of "`i`'s goal is under `j`" than
-//! the budget is cut (each cycle sends one of its objects elsewhere first). The first plan found is optimal among the
-//! candidates; `exhausted` once the budget passes `max_extra`.
+//! the budget is cut (each cycle sends one of its objects elsewhere first).
+//! The first plan found is optimal among the candidates; `exhausted` once the
+//! budget passes `max_extra`.
 
 use super::Problem;
 use super::buffers::BufferSettings;
