@@ -8,11 +8,24 @@
 //! goal costs two (it must come back). The search deepens `k = 0, 1, 2, ...`
 //! (iterative deepening A* with that admissible bound): within a budget it
 //! tries goal moves first, then parking moves, and remembers for each
-//! arrangement the largest budget with which it was proved to fail. With no
-//! budget left the remaining problem is monotone and the precedence analysis of
-//! DFS_DP cuts dead arrangements; with some left, an arrangement whose objects
-//! away from home form more disjoint cycles of "`i`'s goal is under `j`" than
-//! the budget is cut (each cycle sends one of its objects elsewhere first).
+//! arrangement the largest budget with which it was proved to fail. Cuts, each
+//! a proof on the search's own graph (so the optimum over its moves stays):
+//!
+//! - *the in-plane bound, per arrangement*: the disjoint cycles of waiting
+//!   among the objects away from home (`i` waits for `j` when `j` stands on a
+//!   position that overlaps `i`'s goal or that every walk of `i` home crosses,
+//!   or when every walk of `j` home crosses `i`'s goal), plus two for each
+//!   object at its goal that every walk home of another crosses; above the
+//!   budget, the arrangement is cut. When it equals the budget, only the
+//!   objects of those cycles may move elsewhere than home, and only those
+//!   objects at their goals may leave;
+//! - *no budget left*: the rest is monotone; the precedence analysis of DFS_DP
+//!   cuts dead arrangements and leaves only the moves others wait for;
+//! - *one extra action left*: the objects at their goals stay, and the
+//!   necessary orderings among the others say which single object could make
+//!   the stop elsewhere (on every cycle of them, ordered with every stuck
+//!   object; `precedence::one_detour`): no other moves elsewhere.
+//!
 //! The first plan found is optimal among the candidates; `exhausted` once the
 //! budget passes `max_extra`.
 
@@ -21,7 +34,7 @@ use super::buffers::BufferSettings;
 use crate::bitset::{ObjSet, PosSet};
 use crate::instance::{PositionId, discs_collide};
 use crate::plan::Status;
-use crate::planners::monotone::dfs_dp::precedence;
+use crate::planners::monotone::dfs_dp::precedence::{self, Detour};
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings, straight_plan};
 use rustc_hash::FxHashMap;
@@ -66,6 +79,37 @@ enum Step {
     Stopped,
 }
 
+/// What [`Search::extra_needed`] proves about an arrangement.
+struct Needed {
+    /// At least this many extra actions.
+    extra: u32,
+    /// The objects of the disjoint cycles counted: each cycle's extra action
+    /// is one of its objects'.
+    cycle_members: ObjSet,
+    /// Objects at their goals that must leave and come back.
+    stepping_aside: ObjSet,
+}
+
+impl Needed {
+    /// Nothing proved.
+    fn none() -> Needed {
+        Needed {
+            extra: 0,
+            cycle_members: ObjSet::new(),
+            stepping_aside: ObjSet::new(),
+        }
+    }
+
+    /// An arrangement from which some object can never get home.
+    fn unreachable() -> Needed {
+        Needed {
+            extra: u32::MAX,
+            cycle_members: ObjSet::new(),
+            stepping_aside: ObjSet::new(),
+        }
+    }
+}
+
 struct Search<'p, 'a> {
     prob: &'p mut Problem<'a>,
     limits: &'p Limits,
@@ -76,6 +120,14 @@ struct Search<'p, 'a> {
     /// For each object, the positions whose disc overlaps its goal: while
     /// another object stands on one, it cannot go home.
     blocks: Vec<PosSet>,
+    /// For an object standing on a position, the positions every walk of the
+    /// graph from there to its goal crosses (`None`: no walk at all), computed
+    /// when first needed.
+    crossed: FxHashMap<(u32, u32), Option<PosSet>>,
+    /// Whether the bounds and rules that cut the search apply (the plain
+    /// deepening, with only the precedence analysis of DFS_DP at no budget,
+    /// is what the tests compare the cut search with).
+    pruned: bool,
 }
 
 /// The positions of `prob`'s graph whose disc overlaps each object's goal
@@ -94,24 +146,23 @@ fn goal_blockers(prob: &Problem) -> Vec<PosSet> {
         .collect()
 }
 
-/// A lower bound on the extra actions any plan needs from `at`: the number of
-/// vertex-disjoint cycles (found greedily, pairs first) among the `pending`
-/// objects, where `i` waits for `j` while `j` stands on a position that
-/// overlaps `i`'s goal. On such a cycle no object can go home first, so one
-/// of them moves elsewhere before: an extra action per cycle, and disjoint
-/// cycles need different objects.
-fn disjoint_cycles(blocks: &[PosSet], at: &[PositionId], pending: &[usize]) -> u32 {
-    let waits = |i: usize, j: usize| i != j && blocks[i].contains(at[j]);
+/// The number of vertex-disjoint cycles (found greedily, pairs first) among
+/// the `pending` objects, where `waits(i, j)` says that `i` cannot go home
+/// as its first move while `j` has not moved (or that `j`'s first move then
+/// cannot be home). On such a cycle the first object to move, or the one it
+/// waits for, moves elsewhere: an extra action per cycle, and disjoint cycles
+/// need different objects.
+fn disjoint_cycles(pending: &[usize], waits: impl Fn(usize, usize) -> bool) -> Vec<Vec<usize>> {
     let mut alive: Vec<usize> = pending.to_vec();
-    let mut count = 0;
+    let mut cycles = Vec::new();
     // Pairs first: they use the fewest objects.
     let mut k = 0;
     while k < alive.len() {
         let i = alive[k];
         if let Some(m) = (k + 1..alive.len()).find(|&m| waits(i, alive[m]) && waits(alive[m], i)) {
+            cycles.push(vec![i, alive[m]]);
             alive.remove(m);
             alive.remove(k);
-            count += 1;
         } else {
             k += 1;
         }
@@ -119,9 +170,9 @@ fn disjoint_cycles(blocks: &[PosSet], at: &[PositionId], pending: &[usize]) -> u
     // Then any cycle, by depth-first search over what is left.
     while let Some(cycle) = find_cycle(&alive, &waits) {
         alive.retain(|v| !cycle.contains(v));
-        count += 1;
+        cycles.push(cycle);
     }
-    count
+    cycles
 }
 
 /// A cycle of `waits` among `alive`, if there is one.
@@ -175,28 +226,69 @@ impl Search<'_, '_> {
         if pending.is_empty() {
             return Step::Found;
         }
-        if budget > 0 && disjoint_cycles(&self.blocks, at, &pending) > budget {
+        let needed = if self.pruned {
+            self.extra_needed(at, &pending)
+        } else {
+            Needed::none()
+        };
+        if needed.extra > budget {
             self.failed.insert(key, budget);
             return Step::Failed;
         }
-        if budget == 0 {
+        // Goal moves (free), then parking moves (one extra each), then taking an
+        // object off its goal (two extra). With no budget left, only the moves
+        // the precedence analysis leaves first: every other pending object
+        // must wait for one of them.
+        let homeward = if budget == 0 {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
-            if precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict).is_none() {
-                self.failed.insert(key, budget);
-                return Step::Failed;
+            match precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
+                None => {
+                    self.failed.insert(key, budget);
+                    return Step::Failed;
+                }
+                Some(_) if !self.pruned => pending.clone(),
+                Some(first) => first.iter().map(|&k| sched.moves[k].object).collect(),
             }
-        }
-        // Goal moves (free), then parking moves (one extra each), then taking an
-        // object off its goal (two extra).
-        for &o in &pending {
+        } else {
+            pending.clone()
+        };
+        for &o in &homeward {
             let g = self.prob.goals[o];
             if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, g, budget) {
                 return s;
             }
         }
+        // When the bound is tight, every extra action of a plan is the one of a
+        // cycle (by one of its objects) or an object at its goal stepping
+        // aside: no other object may move elsewhere than home.
+        let tight = self.pruned && needed.extra == budget;
+        let mut may_park: Option<ObjSet> = tight.then(|| needed.cycle_members.clone());
+        if budget == 1 && self.pruned {
+            // One extra action left, so the objects at their goals stay: the
+            // necessary orderings of the monotone rest, with them fixed, must
+            // be acyclic once the object moved elsewhere is taken out.
+            let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
+            let graph = &self.prob.bg.graph;
+            match precedence::one_detour(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
+                Detour::Dead => {
+                    self.failed.insert(key, budget);
+                    return Step::Failed;
+                }
+                Detour::Any => {}
+                Detour::Only(rescuers) => {
+                    may_park = Some(match may_park {
+                        Some(m) => m.iter().filter(|&o| rescuers.contains(o)).collect(),
+                        None => rescuers,
+                    });
+                }
+            }
+        }
         if budget >= 1 {
             for &o in &pending {
+                if may_park.as_ref().is_some_and(|m| !m.contains(o)) {
+                    continue;
+                }
                 for p in self.prob.bg.all_candidates(at, &self.prob.goals, o) {
                     if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, p, budget - 1) {
                         return s;
@@ -206,6 +298,9 @@ impl Search<'_, '_> {
         }
         if budget >= 2 {
             for o in self.prob.at_goal(at) {
+                if tight && !needed.stepping_aside.contains(o) {
+                    continue;
+                }
                 for p in self.prob.bg.all_candidates(at, &self.prob.goals, o) {
                     if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, p, budget - 2) {
                         return s;
@@ -215,6 +310,64 @@ impl Search<'_, '_> {
         }
         self.failed.insert(key, budget);
         Step::Failed
+    }
+
+    /// A lower bound on the extra actions any plan (of the search's moves)
+    /// needs from `at`, with the same arguments as the in-plane lower bound,
+    /// on the search's own graph: the disjoint cycles of waiting among the
+    /// `pending` objects (`i` waits for `j` when `j` stands on a position that
+    /// overlaps `i`'s goal or that every walk of `i` home crosses, or when
+    /// every walk of `j` home crosses `i`'s goal), and two for each object at
+    /// its goal that every walk home of a pending object crosses (it leaves
+    /// and comes back). `u32::MAX` when a pending object has no walk home.
+    fn extra_needed(&mut self, at: &[PositionId], pending: &[usize]) -> Needed {
+        let mut crossed: Vec<&PosSet> = Vec::with_capacity(pending.len());
+        for &i in pending {
+            self.crossed_sets(at[i], i);
+        }
+        for &i in pending {
+            match &self.crossed[&(at[i] as u32, i as u32)] {
+                Some(set) => crossed.push(set),
+                None => return Needed::unreachable(),
+            }
+        }
+        let goals = &self.prob.goals;
+        let blocks = &self.blocks;
+        let index = |o: usize| pending.iter().position(|&p| p == o).expect("pending");
+        let waits = |i: usize, j: usize| {
+            i != j
+                && (blocks[i].contains(at[j])
+                    || crossed[index(i)].contains(at[j])
+                    || crossed[index(j)].contains(goals[i]))
+        };
+        let cycles = disjoint_cycles(pending, waits);
+        let stepping_aside: ObjSet = (0..at.len())
+            .filter(|&j| at[j] == goals[j] && crossed.iter().any(|c| c.contains(at[j])))
+            .collect();
+        Needed {
+            extra: (cycles.len() + 2 * stepping_aside.len()) as u32,
+            cycle_members: cycles.into_iter().flatten().collect(),
+            stepping_aside,
+        }
+    }
+
+    /// Fills `crossed` for object `i` standing on `p`: the positions (other
+    /// than `p` and the goal) that no walk of the graph from `p` to `i`'s goal
+    /// avoids. Only the positions of one walk can be on all of them.
+    fn crossed_sets(&mut self, p: PositionId, i: usize) {
+        let key = (p as u32, i as u32);
+        if self.crossed.contains_key(&key) {
+            return;
+        }
+        let graph = &self.prob.bg.graph;
+        let g = self.prob.goals[i];
+        let dict = &mut self.prob.dict;
+        let set = dict.walk_set(graph, p, g, &PosSet::new()).map(|walk| {
+            walk.iter()
+                .filter(|&q| q != p && q != g && !dict.reachable(graph, p, g, &PosSet::single(q)))
+                .collect()
+        });
+        self.crossed.insert(key, set);
     }
 
     fn try_move(
@@ -307,6 +460,17 @@ pub(crate) fn deepen(
     max_extra: u32,
     limits: &Limits,
 ) -> (Deepening, u64) {
+    deepen_with(prob, from_extra, max_extra, limits, true)
+}
+
+/// [`deepen`], with the cuts or without them.
+fn deepen_with(
+    prob: &mut Problem,
+    from_extra: u32,
+    max_extra: u32,
+    limits: &Limits,
+    pruned: bool,
+) -> (Deepening, u64) {
     let blocks = goal_blockers(prob);
     let mut s = Search {
         prob,
@@ -315,6 +479,8 @@ pub(crate) fn deepen(
         path: Vec::new(),
         nodes: 0,
         blocks,
+        crossed: FxHashMap::default(),
+        pruned,
     };
     for extra in from_extra..=max_extra {
         let mut at = s.prob.start();
@@ -333,6 +499,43 @@ pub(crate) fn deepen(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::generate::{GenerateSpec, Kind, generate_kind};
+    use crate::planners::moves::realize_moves;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(16))]
+
+        /// The cuts never change the fewest extra actions, and the plan the
+        /// cut search finds is one: on small dense tables that no monotone
+        /// plan solves, against the plain deepening.
+        #[test]
+        fn the_cuts_keep_the_optimum(
+            (n, seed, density) in (3usize..8, 0u64..1_000_000, 0.3f64..0.45)
+        ) {
+            let spec = GenerateSpec { objects: n, density, seed, workspace_width: None };
+            let Ok((inst, _)) = generate_kind(&spec, Kind::NonMonotone) else {
+                return Ok(());
+            };
+            let ctx = Context::new(&inst, 0);
+            let limits = Limits { max_nodes: Some(100_000), ..Limits::with_time(None) };
+            let bg = ctx.buffered(Optimal::default().buffers, &limits).unwrap();
+            let mut cut = Problem::new(&ctx, &bg);
+            let (with_cuts, _) = deepen_with(&mut cut, 0, 3, &limits, true);
+            let mut plain = Problem::new(&ctx, &bg);
+            let (without, _) = deepen_with(&mut plain, 0, 3, &limits, false);
+            match (&with_cuts, &without) {
+                (Deepening::Stopped, _) | (_, Deepening::Stopped) => {}
+                (Deepening::Found { extra: a, moves }, Deepening::Found { extra: b, .. }) => {
+                    prop_assert_eq!(a, b);
+                    let moving = cut.pending(&cut.start()).len();
+                    prop_assert_eq!(moves.len(), moving + *a as usize);
+                    prop_assert!(realize_moves(&bg.graph, cut.start(), moves).is_ok());
+                }
+                (a, b) => prop_assert_eq!(a, b),
+            }
+        }
+    }
 
     /// Objects 0..n on positions 0..n (`at[o] = o`), `i` waiting for `j`
     /// for each pair given.
@@ -353,7 +556,8 @@ mod tests {
         let at: Vec<PositionId> = (0..6).collect();
         let all: Vec<usize> = (0..6).collect();
         let count = |pairs: &[(usize, usize)], pending: &[usize]| {
-            disjoint_cycles(&waiting(6, pairs), &at, pending)
+            let blocks = waiting(6, pairs);
+            disjoint_cycles(pending, |i, j| i != j && blocks[i].contains(at[j])).len()
         };
         // Two swaps: two objects step aside.
         assert_eq!(count(&[(0, 1), (1, 0), (2, 3), (3, 2)], &all), 2);

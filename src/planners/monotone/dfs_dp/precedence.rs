@@ -9,11 +9,181 @@
 //! `base` and `j`'s target. These orders hold in every completion: a cycle among
 //! them, or an object that cannot move even with its predecessors gone and its
 //! successors not yet placed, proves the state dead.
+//!
+//! The same facts say which object could rescue a dead state with one stop
+//! elsewhere on its way home ([`one_detour`]): the orderings among the other
+//! objects do not depend on that object, so it must lie on every cycle, and
+//! be an object that is stuck or one ordered with it.
 
 use super::schedule::{MoveSet, Schedule};
 use crate::bitset::{ObjSet, PosSet};
+use crate::instance::PositionId;
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::RegionGraph;
+
+/// Which object could give a dead state a completion by one stop elsewhere:
+/// see [`one_detour`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Detour {
+    /// None: no single stop of one object gives the state a completion.
+    Dead,
+    /// Nothing is proved: any object may be the one (or none is needed).
+    Any,
+    /// Only one of these objects.
+    Only(ObjSet),
+}
+
+/// A state's necessary orderings and what they were derived from.
+struct Orderings {
+    /// Where each object stands.
+    at: Vec<PositionId>,
+    /// Positions surely occupied from now on.
+    base: PosSet,
+    /// Pending moves per object.
+    pending: Vec<u32>,
+    /// Each object's next pending move (`usize::MAX`: none).
+    next_move: Vec<usize>,
+    /// Objects with exactly one pending move.
+    single: Vec<usize>,
+    /// `before[i]`: the objects whose moves must come before `i`'s.
+    before: Vec<ObjSet>,
+}
+
+impl Orderings {
+    /// The orderings of state `done` of `sched`; `None` when some object with
+    /// one move left has no walk at all avoiding `base` (proved dead).
+    fn of(
+        graph: &RegionGraph,
+        sched: &Schedule,
+        done: &MoveSet,
+        dict: &mut PathDictionary,
+    ) -> Option<Orderings> {
+        let n = sched.n;
+        let mut pending = vec![0u32; n];
+        let mut next_move = vec![usize::MAX; n];
+        for (k, m) in sched.moves.iter().enumerate() {
+            if !done.contains(k) {
+                pending[m.object] += 1;
+                if next_move[m.object] == usize::MAX {
+                    next_move[m.object] = k;
+                }
+            }
+        }
+        let at = sched.arrangement(done);
+        let mut base = sched.fixed.clone();
+        for o in 0..n {
+            if pending[o] == 0 {
+                base.insert(at[o]);
+            }
+        }
+        let single: Vec<usize> = (0..n).filter(|&o| pending[o] == 1).collect();
+        let target = |o: usize| sched.moves[next_move[o]].to;
+        let mut before = vec![ObjSet::new(); n];
+        // Only a position on some walk of `i` can be on all of them: the others
+        // are not tested (one walk of each `i` avoiding `base` names the few that
+        // can).
+        let mut standing = rustc_hash::FxHashMap::default();
+        let mut bound_for = rustc_hash::FxHashMap::default();
+        for &j in &single {
+            standing.insert(at[j], j);
+            bound_for.insert(target(j), j);
+        }
+        for &i in &single {
+            let (from, to) = (at[i], target(i));
+            let walk = dict.walk_set(graph, from, to, &base)?;
+            for q in walk.iter() {
+                if let Some(&j) = standing.get(&q)
+                    && j != i
+                    && !dict.reachable(graph, from, to, &base.with(at[j]))
+                {
+                    before[i].insert(j);
+                }
+                if let Some(&j) = bound_for.get(&q)
+                    && j != i
+                    && !dict.reachable(graph, from, to, &base.with(target(j)))
+                {
+                    before[j].insert(i);
+                }
+            }
+        }
+        Some(Orderings {
+            at,
+            base,
+            pending,
+            next_move,
+            single,
+            before,
+        })
+    }
+
+    /// Closes `before` under transitivity (Warshall on bit sets).
+    fn close(&mut self) {
+        for &k in &self.single {
+            let bk = self.before[k].clone();
+            for &i in &self.single {
+                if self.before[i].contains(k) {
+                    self.before[i].union_with(&bk);
+                }
+            }
+        }
+    }
+
+    /// Whether the (closed) orderings put some object before itself.
+    fn cyclic(&self) -> bool {
+        self.single.iter().any(|&i| self.before[i].contains(i))
+    }
+
+    /// Whether `i` cannot move even when its (closed) predecessors sit on
+    /// their targets and its successors where they stand now.
+    fn stuck(
+        &self,
+        graph: &RegionGraph,
+        sched: &Schedule,
+        dict: &mut PathDictionary,
+        i: usize,
+    ) -> bool {
+        let target = |o: usize| sched.moves[self.next_move[o]].to;
+        let mut forbidden = self.base.clone();
+        for &j in &self.single {
+            if self.before[i].contains(j) {
+                forbidden.insert(target(j));
+            } else if self.before[j].contains(i) {
+                forbidden.insert(self.at[j]);
+            }
+        }
+        !dict.reachable(graph, self.at[i], target(i), &forbidden)
+    }
+
+    /// Whether the (not closed) orderings among the single objects other than
+    /// `skip` have no cycle.
+    fn acyclic_without(&self, skip: usize) -> bool {
+        // Kahn's algorithm on the objects left.
+        let alive: Vec<usize> = self.single.iter().copied().filter(|&o| o != skip).collect();
+        let mut preds: Vec<usize> = alive
+            .iter()
+            .map(|&i| {
+                alive
+                    .iter()
+                    .filter(|&&j| self.before[i].contains(j))
+                    .count()
+            })
+            .collect();
+        let mut ready: Vec<usize> = (0..alive.len()).filter(|&k| preds[k] == 0).collect();
+        let mut placed = 0;
+        while let Some(k) = ready.pop() {
+            placed += 1;
+            for (m, &i) in alive.iter().enumerate() {
+                if preds[m] > 0 && self.before[i].contains(alive[k]) {
+                    preds[m] -= 1;
+                    if preds[m] == 0 {
+                        ready.push(m);
+                    }
+                }
+            }
+        }
+        placed == alive.len()
+    }
+}
 
 /// `None` when the state `done` of `sched` has no completion (proved); otherwise
 /// the moves worth trying next, those that others wait for first: single moves
@@ -29,91 +199,73 @@ pub fn analyse(
     done: &MoveSet,
     dict: &mut PathDictionary,
 ) -> Option<Vec<usize>> {
-    let n = sched.n;
-    let mut pending = vec![0u32; n];
-    let mut next_move = vec![usize::MAX; n];
-    for (k, m) in sched.moves.iter().enumerate() {
-        if !done.contains(k) {
-            pending[m.object] += 1;
-            if next_move[m.object] == usize::MAX {
-                next_move[m.object] = k;
-            }
-        }
-    }
-    let at = sched.arrangement(done);
-    let mut base = sched.fixed.clone();
-    for o in 0..n {
-        if pending[o] == 0 {
-            base.insert(at[o]);
-        }
-    }
-    let single: Vec<usize> = (0..n).filter(|&o| pending[o] == 1).collect();
-    let target = |o: usize| sched.moves[next_move[o]].to;
-    let reach = |dict: &mut PathDictionary, i: usize, forbidden: &PosSet| {
-        dict.reachable(graph, at[i], target(i), forbidden)
-    };
-    let mut before = vec![ObjSet::new(); n];
-    // Only a position on some walk of `i` can be on all of them: the others
-    // are not tested (one walk of each `i` avoiding `base` names the few that
-    // can).
-    let mut standing = rustc_hash::FxHashMap::default();
-    let mut bound_for = rustc_hash::FxHashMap::default();
-    for &j in &single {
-        standing.insert(at[j], j);
-        bound_for.insert(target(j), j);
-    }
-    for &i in &single {
-        let walk = dict.walk_set(graph, at[i], target(i), &base)?;
-        for q in walk.iter() {
-            if let Some(&j) = standing.get(&q)
-                && j != i
-                && !reach(dict, i, &base.with(at[j]))
-            {
-                before[i].insert(j);
-            }
-            if let Some(&j) = bound_for.get(&q)
-                && j != i
-                && !reach(dict, i, &base.with(target(j)))
-            {
-                before[j].insert(i);
-            }
-        }
-    }
-    // Transitive closure (Warshall on bit sets) and cycle check.
-    for &k in &single {
-        let bk = before[k].clone();
-        for &i in &single {
-            if before[i].contains(k) {
-                before[i].union_with(&bk);
-            }
-        }
-    }
-    if single.iter().any(|&i| before[i].contains(i)) {
+    let mut ord = Orderings::of(graph, sched, done, dict)?;
+    ord.close();
+    if ord.cyclic() {
         return None;
     }
-    // Strong test: when i moves, its predecessors sit on their targets and its
-    // successors where they are now.
-    for &i in &single {
-        let mut forbidden = base.clone();
-        for &j in &single {
-            if before[i].contains(j) {
-                forbidden.insert(target(j));
-            } else if before[j].contains(i) {
-                forbidden.insert(at[j]);
-            }
-        }
-        if !reach(dict, i, &forbidden) {
-            return None;
-        }
+    if ord.single.iter().any(|&i| ord.stuck(graph, sched, dict, i)) {
+        return None;
     }
     // Objects that others wait for first: they open the most of the search.
+    let (single, before) = (&ord.single, &ord.before);
     let waiting = |o: usize| single.iter().filter(|&&i| before[i].contains(o)).count();
-    let mut out: Vec<(usize, usize)> = (0..n)
-        .filter(|&o| pending[o] > 1 || (pending[o] == 1 && before[o].is_empty()))
-        .map(|o| (usize::MAX - waiting(o), next_move[o]))
+    let mut out: Vec<(usize, usize)> = (0..sched.n)
+        .filter(|&o| ord.pending[o] > 1 || (ord.pending[o] == 1 && before[o].is_empty()))
+        .map(|o| (usize::MAX - waiting(o), ord.next_move[o]))
         .collect();
     out.sort_unstable();
     Some(out.into_iter().map(|(_, k)| k).collect())
+}
+
+/// For state `done` of `sched`, where every object has at most one move left,
+/// which object could be given one stop elsewhere (a move to some position,
+/// then on to its target) so that the state has a completion, the objects
+/// with no move left staying where they are. The orderings among the other
+/// objects hold whatever that one does, and only grow for an object it is not
+/// ordered with: it lies on every cycle of them, and it is each stuck object
+/// or one of its (closed) predecessors and successors. `Any` when the state
+/// passes [`analyse`].
+pub fn one_detour(
+    graph: &RegionGraph,
+    sched: &Schedule,
+    done: &MoveSet,
+    dict: &mut PathDictionary,
+) -> Detour {
+    let Some(mut ord) = Orderings::of(graph, sched, done, dict) else {
+        return Detour::Dead;
+    };
+    let direct = ord.before.clone();
+    ord.close();
+    let mut may: ObjSet = ord.single.iter().copied().collect();
+    if ord.cyclic() {
+        ord.before = direct;
+        may = (ord.single.iter().copied())
+            .filter(|&c| ord.acyclic_without(c))
+            .collect();
+    } else {
+        let mut any_stuck = false;
+        for &i in &ord.single {
+            if ord.stuck(graph, sched, dict, i) {
+                any_stuck = true;
+                let related: ObjSet = ord
+                    .single
+                    .iter()
+                    .copied()
+                    .filter(|&j| j == i || ord.before[i].contains(j) || ord.before[j].contains(i))
+                    .collect();
+                may = may.iter().filter(|&o| related.contains(o)).collect();
+            }
+        }
+        if !any_stuck {
+            return Detour::Any;
+        }
+    }
+    if may.is_empty() {
+        Detour::Dead
+    } else {
+        Detour::Only(may)
+    }
 }
 
 #[cfg(test)]
@@ -155,6 +307,54 @@ mod tests {
         // Each path crosses the other's start: a cycle of necessary orderings.
         let (inst, g) = corridor(14.0, 1.2);
         assert_eq!(root(&inst, &g), None);
+    }
+
+    fn detour(inst: &Instance, g: &RegionGraph) -> Detour {
+        let n = inst.n();
+        let at: Vec<usize> = (0..n).collect();
+        let goals: Vec<usize> = crate::instance::goal_ids(n).collect();
+        let sched = Schedule::monotone(&at, &goals, &ObjSet::new());
+        one_detour(g, &sched, &MoveSet::new(), &mut PathDictionary::default())
+    }
+
+    #[test]
+    fn a_swap_is_rescued_by_either_object_and_two_swaps_by_none() {
+        // Ordered, not dead: nothing to rescue.
+        let (inst, g) = corridor(12.0, 14.5);
+        assert_eq!(detour(&inst, &g), Detour::Any);
+        // A swap: a cycle of two, broken by a stop of either.
+        let (inst, g) = corridor(14.0, 1.2);
+        assert_eq!(
+            detour(&inst, &g),
+            Detour::Only([0, 1].into_iter().collect())
+        );
+        // Two swaps in one corridor: two disjoint cycles, no one object breaks both.
+        let inst = Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 40, "height": 2.5},
+                "starts": [[2, 1.25], [8, 1.25], [22, 1.25], [28, 1.25]],
+                "goals": [[14, 1.25], [1.2, 1.25], [34, 1.25], [21.2, 1.25]]}"#,
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        assert_eq!(detour(&inst, &g), Detour::Dead);
+    }
+
+    #[test]
+    fn an_object_ordered_with_no_other_rescues_nothing() {
+        // Object 0 goes right past object 1's goal, object 1 goes left past
+        // 0's goal; object 2, in a room of its own, is ordered with neither.
+        let inst = Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 30, "height": 2.5},
+                "starts": [[2, 1.25], [12, 1.25], [27, 1.25]],
+                "goals": [[9.5, 1.25], [4.5, 1.25], [24, 1.25]],
+                "obstacles": [[[19, 0], [20, 0], [20, 2.5], [19, 2.5]]]}"#,
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        assert_eq!(
+            detour(&inst, &g),
+            Detour::Only([0, 1].into_iter().collect())
+        );
     }
 
     #[test]
