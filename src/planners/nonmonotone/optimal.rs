@@ -73,6 +73,11 @@ impl Default for Optimal {
 /// analysis, so this is well under a millisecond.
 const CLOCK_STRIDE: u64 = 64;
 
+/// Budgets up to which the parking objects are restricted to those that could
+/// rescue the necessary orderings ([`precedence::detours`]): its cost grows
+/// steeply with the budget, and arrangements with more left are few.
+const DETOUR_BUDGET: u32 = 2;
+
 enum Step {
     Found,
     Failed,
@@ -264,17 +269,21 @@ impl Search<'_, '_> {
         // aside: no other object may move elsewhere than home.
         let tight = self.pruned && needed.extra == budget;
         let mut may_park: Option<ObjSet> = tight.then(|| needed.cycle_members.clone());
-        if budget == 1 && self.pruned {
-            // One extra action left, so the objects at their goals stay: the
-            // necessary orderings of the monotone rest, with them fixed, must
-            // be acyclic once the object moved elsewhere is taken out.
+        if (1..=DETOUR_BUDGET).contains(&budget) && self.pruned {
+            // Parking costs one, taking an object off its goal two: a plan
+            // that parks within this budget leaves the objects at their goals
+            // where they are, and the necessary orderings of the monotone rest
+            // say which objects could make the stops. With one extra action
+            // left, nothing else is possible.
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
-            match precedence::one_detour(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
-                Detour::Dead => {
+            let k = budget as usize;
+            match precedence::detours(graph, &sched, &MoveSet::new(), &mut self.prob.dict, k) {
+                Detour::Dead if budget == 1 => {
                     self.failed.insert(key, budget);
                     return Step::Failed;
                 }
+                Detour::Dead => may_park = Some(ObjSet::new()),
                 Detour::Any => {}
                 Detour::Only(rescuers) => {
                     may_park = Some(match may_park {
@@ -333,14 +342,20 @@ impl Search<'_, '_> {
         }
         let goals = &self.prob.goals;
         let blocks = &self.blocks;
-        let index = |o: usize| pending.iter().position(|&p| p == o).expect("pending");
-        let waits = |i: usize, j: usize| {
-            i != j
-                && (blocks[i].contains(at[j])
-                    || crossed[index(i)].contains(at[j])
-                    || crossed[index(j)].contains(goals[i]))
-        };
-        let cycles = disjoint_cycles(pending, waits);
+        // `waiting[i]`: the objects `i` waits for.
+        let mut waiting = vec![ObjSet::new(); at.len()];
+        for (a, &i) in pending.iter().enumerate() {
+            for (b, &j) in pending.iter().enumerate() {
+                if i != j
+                    && (blocks[i].contains(at[j])
+                        || crossed[a].contains(at[j])
+                        || crossed[b].contains(goals[i]))
+                {
+                    waiting[i].insert(j);
+                }
+            }
+        }
+        let cycles = disjoint_cycles(pending, |i, j| waiting[i].contains(j));
         let stepping_aside: ObjSet = (0..at.len())
             .filter(|&j| at[j] == goals[j] && crossed.iter().any(|c| c.contains(at[j])))
             .collect();
@@ -460,12 +475,52 @@ pub(crate) fn deepen(
     max_extra: u32,
     limits: &Limits,
 ) -> (Deepening, u64) {
-    deepen_with(prob, from_extra, max_extra, limits, true)
+    deepen_with(
+        prob,
+        &mut Memo::default(),
+        from_extra,
+        max_extra,
+        limits,
+        true,
+    )
 }
 
-/// [`deepen`], with the cuts or without them.
+/// What a deepening proved on one graph, kept so that a later deepening on
+/// the same graph (the same candidate positions) resumes where it stopped:
+/// the arrangements proved to fail with their budgets, the positions walks
+/// must cross, and the levels proved empty.
+#[derive(Default)]
+pub(crate) struct Memo {
+    failed: FxHashMap<Box<[u32]>, u32>,
+    crossed: FxHashMap<(u32, u32), Option<PosSet>>,
+    /// No plan over the candidates has fewer extra actions.
+    proved: u32,
+}
+
+impl Memo {
+    /// No plan over the candidates has fewer extra actions than this (the
+    /// levels below were searched through).
+    pub(crate) fn proved(&self) -> u32 {
+        self.proved
+    }
+}
+
+/// [`deepen`], resuming from what `memo` holds (which must come from
+/// deepenings over `prob`'s graph) and adding to it.
+pub(crate) fn deepen_resuming(
+    prob: &mut Problem,
+    memo: &mut Memo,
+    from_extra: u32,
+    max_extra: u32,
+    limits: &Limits,
+) -> (Deepening, u64) {
+    deepen_with(prob, memo, from_extra, max_extra, limits, true)
+}
+
+/// [`deepen_resuming`], with the cuts or without them.
 fn deepen_with(
     prob: &mut Problem,
+    memo: &mut Memo,
     from_extra: u32,
     max_extra: u32,
     limits: &Limits,
@@ -475,25 +530,32 @@ fn deepen_with(
     let mut s = Search {
         prob,
         limits,
-        failed: FxHashMap::default(),
+        failed: std::mem::take(&mut memo.failed),
         path: Vec::new(),
         nodes: 0,
         blocks,
-        crossed: FxHashMap::default(),
+        crossed: std::mem::take(&mut memo.crossed),
         pruned,
     };
-    for extra in from_extra..=max_extra {
+    let mut result = Deepening::NoneWithin;
+    for extra in from_extra.max(memo.proved)..=max_extra {
         let mut at = s.prob.start();
         match s.run(&mut at, extra) {
             Step::Found => {
                 let moves = std::mem::take(&mut s.path);
-                return (Deepening::Found { extra, moves }, s.nodes);
+                result = Deepening::Found { extra, moves };
+                break;
             }
-            Step::Failed => {}
-            Step::Stopped => return (Deepening::Stopped, s.nodes),
+            Step::Failed => memo.proved = memo.proved.max(extra + 1),
+            Step::Stopped => {
+                result = Deepening::Stopped;
+                break;
+            }
         }
     }
-    (Deepening::NoneWithin, s.nodes)
+    memo.failed = s.failed;
+    memo.crossed = s.crossed;
+    (result, s.nodes)
 }
 
 #[cfg(test)]
@@ -521,9 +583,10 @@ mod tests {
             let limits = Limits { max_nodes: Some(100_000), ..Limits::with_time(None) };
             let bg = ctx.buffered(Optimal::default().buffers, &limits).unwrap();
             let mut cut = Problem::new(&ctx, &bg);
-            let (with_cuts, _) = deepen_with(&mut cut, 0, 3, &limits, true);
+            let (with_cuts, _) = deepen_with(&mut cut, &mut Memo::default(), 0, 3, &limits, true);
             let mut plain = Problem::new(&ctx, &bg);
-            let (without, _) = deepen_with(&mut plain, 0, 3, &limits, false);
+            let (without, _) =
+                deepen_with(&mut plain, &mut Memo::default(), 0, 3, &limits, false);
             match (&with_cuts, &without) {
                 (Deepening::Stopped, _) | (_, Deepening::Stopped) => {}
                 (Deepening::Found { extra: a, moves }, Deepening::Found { extra: b, .. }) => {

@@ -11,7 +11,7 @@
 //! successors not yet placed, proves the state dead.
 //!
 //! The same facts say which object could rescue a dead state with one stop
-//! elsewhere on its way home ([`one_detour`]): the orderings among the other
+//! elsewhere on its way home ([`detours`], or a few objects): the orderings among the other
 //! objects do not depend on that object, so it must lie on every cycle, and
 //! be an object that is stuck or one ordered with it.
 
@@ -154,11 +154,13 @@ impl Orderings {
         !dict.reachable(graph, self.at[i], target(i), &forbidden)
     }
 
-    /// Whether the (not closed) orderings among the single objects other than
+    /// Whether the (not closed) orderings among the single objects not in
     /// `skip` have no cycle.
-    fn acyclic_without(&self, skip: usize) -> bool {
+    fn acyclic_without(&self, skip: &[usize]) -> bool {
         // Kahn's algorithm on the objects left.
-        let alive: Vec<usize> = self.single.iter().copied().filter(|&o| o != skip).collect();
+        let alive: Vec<usize> = (self.single.iter().copied())
+            .filter(|o| !skip.contains(o))
+            .collect();
         let mut preds: Vec<usize> = alive
             .iter()
             .map(|&i| {
@@ -219,53 +221,90 @@ pub fn analyse(
 }
 
 /// For state `done` of `sched`, where every object has at most one move left,
-/// which object could be given one stop elsewhere (a move to some position,
-/// then on to its target) so that the state has a completion, the objects
-/// with no move left staying where they are. The orderings among the other
-/// objects hold whatever that one does, and only grow for an object it is not
-/// ordered with: it lies on every cycle of them, and it is each stuck object
-/// or one of its (closed) predecessors and successors. `Any` when the state
-/// passes [`analyse`].
-pub fn one_detour(
+/// which objects could be among at most `k` that make stops elsewhere (moves
+/// to other positions, then on to their targets) so that the state has a
+/// completion, the objects with no move left staying where they are. The
+/// orderings among the other objects hold whatever those do, and only grow
+/// for an object none of them is ordered with: the set that stops meets every
+/// cycle of the orderings, and holds each stuck object or one of its (closed)
+/// predecessors and successors. `Any` when the state passes [`analyse`].
+///
+/// # Complexity
+/// That of [`analyse`], plus O(m^(k+2)) for `m` objects with one move left
+/// on a state whose orderings have a cycle: meant for small `k`.
+pub fn detours(
     graph: &RegionGraph,
     sched: &Schedule,
     done: &MoveSet,
     dict: &mut PathDictionary,
+    k: usize,
 ) -> Detour {
     let Some(mut ord) = Orderings::of(graph, sched, done, dict) else {
         return Detour::Dead;
     };
     let direct = ord.before.clone();
     ord.close();
-    let mut may: ObjSet = ord.single.iter().copied().collect();
-    if ord.cyclic() {
+    let single = ord.single.clone();
+    let may: ObjSet = if ord.cyclic() {
         ord.before = direct;
-        may = (ord.single.iter().copied())
-            .filter(|&c| ord.acyclic_without(c))
-            .collect();
+        let breaks = |set: &[usize]| ord.acyclic_without(set);
+        (single.iter().copied())
+            .filter(|&c| extends(&single, &mut vec![c], k - 1, &breaks))
+            .collect()
     } else {
-        let mut any_stuck = false;
-        for &i in &ord.single {
+        let mut needs: Vec<ObjSet> = Vec::new();
+        for &i in &single {
             if ord.stuck(graph, sched, dict, i) {
-                any_stuck = true;
-                let related: ObjSet = ord
-                    .single
-                    .iter()
-                    .copied()
-                    .filter(|&j| j == i || ord.before[i].contains(j) || ord.before[j].contains(i))
-                    .collect();
-                may = may.iter().filter(|&o| related.contains(o)).collect();
+                needs.push(
+                    (single.iter().copied())
+                        .filter(|&j| {
+                            j == i || ord.before[i].contains(j) || ord.before[j].contains(i)
+                        })
+                        .collect(),
+                );
             }
         }
-        if !any_stuck {
+        if needs.is_empty() {
             return Detour::Any;
         }
-    }
+        let hits = |set: &[usize]| needs.iter().all(|r| set.iter().any(|&c| r.contains(c)));
+        (single.iter().copied())
+            .filter(|&c| extends(&single, &mut vec![c], k - 1, &hits))
+            .collect()
+    };
     if may.is_empty() {
         Detour::Dead
     } else {
         Detour::Only(may)
     }
+}
+
+/// Whether `chosen`, with at most `more` of `from` added, satisfies `valid`
+/// (which holds for every superset of a set it holds for).
+fn extends(
+    from: &[usize],
+    chosen: &mut Vec<usize>,
+    more: usize,
+    valid: &impl Fn(&[usize]) -> bool,
+) -> bool {
+    if valid(chosen) {
+        return true;
+    }
+    if more == 0 {
+        return false;
+    }
+    for &d in from {
+        if chosen.contains(&d) {
+            continue;
+        }
+        chosen.push(d);
+        let ok = extends(from, chosen, more - 1, valid);
+        chosen.pop();
+        if ok {
+            return true;
+        }
+    }
+    false
 }
 
 #[cfg(test)]
@@ -314,7 +353,13 @@ mod tests {
         let at: Vec<usize> = (0..n).collect();
         let goals: Vec<usize> = crate::instance::goal_ids(n).collect();
         let sched = Schedule::monotone(&at, &goals, &ObjSet::new());
-        one_detour(g, &sched, &MoveSet::new(), &mut PathDictionary::default())
+        detours(
+            g,
+            &sched,
+            &MoveSet::new(),
+            &mut PathDictionary::default(),
+            1,
+        )
     }
 
     #[test]

@@ -131,10 +131,9 @@ pub(super) struct Anytime<'c> {
     stop: Option<Stop>,
     /// The graph of the exhaustive search, once it ran.
     buffered: Option<Rc<BufferedGraph>>,
-    /// The best plan's actions when an exhaustive search last spent its node
-    /// budget without an answer: the same search again, from scratch with a
-    /// budget not much larger, is not worth its time.
-    spent_at: Option<usize>,
+    /// What the exhaustive searches proved so far, on the graph they ran on:
+    /// the next one resumes from there.
+    memo: Option<(Rc<BufferedGraph>, optimal::Memo)>,
 }
 
 impl<'c> Anytime<'c> {
@@ -162,7 +161,7 @@ impl<'c> Anytime<'c> {
             optimal: false,
             stop: None,
             buffered: None,
-            spent_at: None,
+            memo: None,
         })
     }
 
@@ -516,12 +515,18 @@ impl<'c> Anytime<'c> {
             }
         };
         self.stop = Some(stop);
-        // On small instances the exhaustive search runs again, with more nodes.
+        // On small instances the exhaustive search goes on, with more nodes,
+        // when only its last level (one action fewer than the best plan) is
+        // left to search: a search still proving lower levels is far from a
+        // better plan.
         if let Some(best) = self.best_len()
             && matches!(stop, Stop::Patience | Stop::Runs)
-            && self.spent_at != Some(best)
             && self.cfg.final_exhaustive_nodes > 0
             && moving <= self.cfg.final_exhaustive_objects
+            && self.memo.as_ref().is_none_or(|(_, m)| {
+                m.proved() as usize + 1
+                    >= (best - moving).min(self.cfg.exhaustive_extra as usize + 1)
+            })
         {
             self.stop = Some(
                 if self.exhaustive(best, moving, self.cfg.final_exhaustive_nodes) {
@@ -555,7 +560,12 @@ impl<'c> Anytime<'c> {
         // Plans with fewer extra actions than the in-plane bound's do not exist.
         let bound = self.ctx.plane_bound();
         let from = ((bound.actions - bound.moving) as u32).min(cap + 1);
-        let (result, used) = optimal::deepen(&mut prob, from, cap, &limits);
+        let mut memo = match self.memo.take() {
+            Some((graph, memo)) if Rc::ptr_eq(&graph, &bg) => memo,
+            _ => optimal::Memo::default(),
+        };
+        let (result, used) = optimal::deepen_resuming(&mut prob, &mut memo, from, cap, &limits);
+        self.memo = Some((bg.clone(), memo));
         self.nodes += used;
         self.ctx.progress.set_nodes(self.nodes);
         self.optimal = match result {
@@ -572,12 +582,7 @@ impl<'c> Anytime<'c> {
             // No plan with at most `cap` extra actions: the best is optimal
             // when that was one fewer than its own.
             Deepening::NoneWithin => cap + 1 == extra,
-            Deepening::Stopped => {
-                if !self.limits.expired() {
-                    self.spent_at = Some(best);
-                }
-                false
-            }
+            Deepening::Stopped => false,
         };
         self.optimal
     }

@@ -70,11 +70,12 @@ pub struct Lazy {
     /// exhaustive search looks for: its cost grows steeply with them.
     pub exhaustive_extra: u32,
     /// On instances with at most this many objects away from their goals, the
-    /// exhaustive search runs again once the runs stop, with
-    /// [`Lazy::final_exhaustive_nodes`] nodes: the plan is then optimal among
-    /// the candidate positions whenever that search ends within them.
+    /// exhaustive search goes on once the runs stop, from where the first
+    /// attempt stopped (what it proved is kept), with
+    /// [`Lazy::final_exhaustive_nodes`] more nodes: the plan is then optimal
+    /// among the candidate positions whenever that search ends within them.
     pub final_exhaustive_objects: usize,
-    /// Nodes of that last exhaustive search.
+    /// Nodes of that last exhaustive search, beyond the first attempt's.
     pub final_exhaustive_nodes: u64,
     /// Steps taken back in all when a run finds no option (a depth-first
     /// search over the options of each step).
@@ -108,7 +109,7 @@ impl Default for Lazy {
             exhaustive_objects: 24,
             exhaustive_extra: 6,
             final_exhaustive_objects: 20,
-            final_exhaustive_nodes: 300_000,
+            final_exhaustive_nodes: 100_000,
             backtracks: 64,
             noise: 1.5,
             lookahead: 3,
