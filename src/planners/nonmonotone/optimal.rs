@@ -69,6 +69,11 @@ impl Default for Optimal {
     }
 }
 
+/// An arrangement as a key of the failure memo: inline (no allocation of its
+/// own) up to 24 objects, so that a memo of millions of arrangements is freed
+/// at once when a search ends at its deadline.
+type Key = smallvec::SmallVec<[u32; 24]>;
+
 /// How often (in nodes) the deadline is read: each node may run a precedence
 /// analysis, so this is well under a millisecond.
 const CLOCK_STRIDE: u64 = 64;
@@ -119,7 +124,7 @@ struct Search<'p, 'a> {
     prob: &'p mut Problem<'a>,
     limits: &'p Limits,
     /// Largest budget each arrangement failed with.
-    failed: FxHashMap<Box<[u32]>, u32>,
+    failed: FxHashMap<Key, u32>,
     path: Vec<(usize, PositionId)>,
     nodes: u64,
     /// For each object, the positions whose disc overlaps its goal: while
@@ -213,7 +218,7 @@ fn find_cycle(alive: &[usize], waits: &impl Fn(usize, usize) -> bool) -> Option<
 
 impl Search<'_, '_> {
     fn run(&mut self, at: &mut Vec<PositionId>, budget: u32) -> Step {
-        let key: Box<[u32]> = at.iter().map(|&p| p as u32).collect();
+        let key: Key = at.iter().map(|&p| p as u32).collect();
         if self.failed.get(&key).is_some_and(|&b| b >= budget) {
             return Step::Failed;
         }
@@ -491,7 +496,7 @@ pub(crate) fn deepen(
 /// must cross, and the levels proved empty.
 #[derive(Default)]
 pub(crate) struct Memo {
-    failed: FxHashMap<Box<[u32]>, u32>,
+    failed: FxHashMap<Key, u32>,
     crossed: FxHashMap<(u32, u32), Option<PosSet>>,
     /// No plan over the candidates has fewer extra actions.
     proved: u32,
