@@ -21,10 +21,12 @@
 //!   objects at their goals may leave;
 //! - *no budget left*: the rest is monotone; the precedence analysis of DFS_DP
 //!   cuts dead arrangements and leaves only the moves others wait for;
-//! - *one extra action left*: the objects at their goals stay, and the
-//!   necessary orderings among the others say which single object could make
-//!   the stop elsewhere (on every cycle of them, ordered with every stuck
-//!   object; `precedence::one_detour`): no other moves elsewhere.
+//! - *one or two extra actions left*: a plan that parks within them leaves
+//!   the objects at their goals where they are, and the necessary orderings
+//!   among the others say which objects could make the stops (together they
+//!   meet every cycle of orderings and each object stuck in every order;
+//!   `precedence::detours`): no other object parks. With one left and no such
+//!   object, the arrangement is cut.
 //!
 //! The first plan found is optimal among the candidates; `exhausted` once the
 //! budget passes `max_extra`.
@@ -123,17 +125,13 @@ impl Needed {
 struct Search<'p, 'a> {
     prob: &'p mut Problem<'a>,
     limits: &'p Limits,
-    /// Largest budget each arrangement failed with.
-    failed: FxHashMap<Key, u32>,
+    /// What is proved so far, this search's and earlier ones'.
+    memo: &'p mut Memo,
     path: Vec<(usize, PositionId)>,
     nodes: u64,
     /// For each object, the positions whose disc overlaps its goal: while
     /// another object stands on one, it cannot go home.
     blocks: Vec<PosSet>,
-    /// For an object standing on a position, the positions every walk of the
-    /// graph from there to its goal crosses (`None`: no walk at all), computed
-    /// when first needed.
-    crossed: FxHashMap<(u32, u32), Option<PosSet>>,
     /// Whether the bounds and rules that cut the search apply (the plain
     /// deepening, with only the precedence analysis of DFS_DP at no budget,
     /// is what the tests compare the cut search with).
@@ -219,7 +217,7 @@ fn find_cycle(alive: &[usize], waits: &impl Fn(usize, usize) -> bool) -> Option<
 impl Search<'_, '_> {
     fn run(&mut self, at: &mut Vec<PositionId>, budget: u32) -> Step {
         let key: Key = at.iter().map(|&p| p as u32).collect();
-        if self.failed.get(&key).is_some_and(|&b| b >= budget) {
+        if self.memo.failed.get(&key).is_some_and(|&b| b >= budget) {
             return Step::Failed;
         }
         self.nodes += 1;
@@ -242,7 +240,7 @@ impl Search<'_, '_> {
             Needed::none()
         };
         if needed.extra > budget {
-            self.failed.insert(key, budget);
+            self.memo.failed.insert(key, budget);
             return Step::Failed;
         }
         // Goal moves (free), then parking moves (one extra each), then taking an
@@ -254,7 +252,7 @@ impl Search<'_, '_> {
             let graph = &self.prob.bg.graph;
             match precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
                 None => {
-                    self.failed.insert(key, budget);
+                    self.memo.failed.insert(key, budget);
                     return Step::Failed;
                 }
                 Some(_) if !self.pruned => pending.clone(),
@@ -285,7 +283,7 @@ impl Search<'_, '_> {
             let k = budget as usize;
             match precedence::detours(graph, &sched, &MoveSet::new(), &mut self.prob.dict, k) {
                 Detour::Dead if budget == 1 => {
-                    self.failed.insert(key, budget);
+                    self.memo.failed.insert(key, budget);
                     return Step::Failed;
                 }
                 Detour::Dead => may_park = Some(ObjSet::new()),
@@ -322,7 +320,7 @@ impl Search<'_, '_> {
                 }
             }
         }
-        self.failed.insert(key, budget);
+        self.memo.failed.insert(key, budget);
         Step::Failed
     }
 
@@ -340,7 +338,7 @@ impl Search<'_, '_> {
             self.crossed_sets(at[i], i);
         }
         for &i in pending {
-            match &self.crossed[&(at[i] as u32, i as u32)] {
+            match &self.memo.crossed[&(at[i] as u32, i as u32)] {
                 Some(set) => crossed.push(set),
                 None => return Needed::unreachable(),
             }
@@ -376,7 +374,7 @@ impl Search<'_, '_> {
     /// avoids. Only the positions of one walk can be on all of them.
     fn crossed_sets(&mut self, p: PositionId, i: usize) {
         let key = (p as u32, i as u32);
-        if self.crossed.contains_key(&key) {
+        if self.memo.crossed.contains_key(&key) {
             return;
         }
         let graph = &self.prob.bg.graph;
@@ -387,7 +385,7 @@ impl Search<'_, '_> {
                 .filter(|&q| q != p && q != g && !dict.reachable(graph, p, g, &PosSet::single(q)))
                 .collect()
         });
-        self.crossed.insert(key, set);
+        self.memo.crossed.insert(key, set);
     }
 
     fn try_move(
@@ -496,7 +494,11 @@ pub(crate) fn deepen(
 /// must cross, and the levels proved empty.
 #[derive(Default)]
 pub(crate) struct Memo {
+    /// Largest budget each arrangement failed with.
     failed: FxHashMap<Key, u32>,
+    /// For an object standing on a position, the positions every walk of the
+    /// graph from there to its goal crosses (`None`: no walk at all), computed
+    /// when first needed.
     crossed: FxHashMap<(u32, u32), Option<PosSet>>,
     /// No plan over the candidates has fewer extra actions.
     proved: u32,
@@ -535,15 +537,14 @@ fn deepen_with(
     let mut s = Search {
         prob,
         limits,
-        failed: std::mem::take(&mut memo.failed),
+        memo,
         path: Vec::new(),
         nodes: 0,
         blocks,
-        crossed: std::mem::take(&mut memo.crossed),
         pruned,
     };
     let mut result = Deepening::NoneWithin;
-    for extra in from_extra.max(memo.proved)..=max_extra {
+    for extra in from_extra.max(s.memo.proved)..=max_extra {
         let mut at = s.prob.start();
         match s.run(&mut at, extra) {
             Step::Found => {
@@ -551,15 +552,13 @@ fn deepen_with(
                 result = Deepening::Found { extra, moves };
                 break;
             }
-            Step::Failed => memo.proved = memo.proved.max(extra + 1),
+            Step::Failed => s.memo.proved = s.memo.proved.max(extra + 1),
             Step::Stopped => {
                 result = Deepening::Stopped;
                 break;
             }
         }
     }
-    memo.failed = s.failed;
-    memo.crossed = s.crossed;
     (result, s.nodes)
 }
 

@@ -10,10 +10,10 @@
 //! them, or an object that cannot move even with its predecessors gone and its
 //! successors not yet placed, proves the state dead.
 //!
-//! The same facts say which object could rescue a dead state with one stop
-//! elsewhere on its way home ([`detours`], or a few objects): the orderings among the other
-//! objects do not depend on that object, so it must lie on every cycle, and
-//! be an object that is stuck or one ordered with it.
+//! The same facts say which objects could rescue a dead state with stops
+//! elsewhere on their way home ([`detours`]): the orderings among the other
+//! objects do not depend on them, so together they meet every cycle, and
+//! hold each stuck object or one ordered with it.
 
 use super::schedule::{MoveSet, Schedule};
 use crate::bitset::{ObjSet, PosSet};
@@ -21,15 +21,16 @@ use crate::instance::PositionId;
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::RegionGraph;
 
-/// Which object could give a dead state a completion by one stop elsewhere:
-/// see [`one_detour`].
+/// Which objects could give a dead state a completion by stops elsewhere:
+/// see [`detours`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Detour {
-    /// None: no single stop of one object gives the state a completion.
+    /// None: no stops of at most the objects allowed give the state a
+    /// completion.
     Dead,
-    /// Nothing is proved: any object may be the one (or none is needed).
+    /// Nothing is proved: any object may stop (or none needs to).
     Any,
-    /// Only one of these objects.
+    /// Only these objects may be among those that stop.
     Only(ObjSet),
 }
 

@@ -131,9 +131,9 @@ pub(super) struct Anytime<'c> {
     stop: Option<Stop>,
     /// The graph of the exhaustive search, once it ran.
     buffered: Option<Rc<BufferedGraph>>,
-    /// What the exhaustive searches proved so far, on the graph they ran on:
+    /// What the exhaustive searches proved so far, on [`Anytime::buffered`]:
     /// the next one resumes from there.
-    memo: Option<(Rc<BufferedGraph>, optimal::Memo)>,
+    memo: optimal::Memo,
 }
 
 impl<'c> Anytime<'c> {
@@ -161,7 +161,7 @@ impl<'c> Anytime<'c> {
             optimal: false,
             stop: None,
             buffered: None,
-            memo: None,
+            memo: optimal::Memo::default(),
         })
     }
 
@@ -523,10 +523,9 @@ impl<'c> Anytime<'c> {
             && matches!(stop, Stop::Patience | Stop::Runs)
             && self.cfg.final_exhaustive_nodes > 0
             && moving <= self.cfg.final_exhaustive_objects
-            && self.memo.as_ref().is_none_or(|(_, m)| {
-                m.proved() as usize + 1
-                    >= (best - moving).min(self.cfg.exhaustive_extra as usize + 1)
-            })
+            && (self.buffered.is_none()
+                || self.memo.proved() as usize + 1
+                    >= (best - moving).min(self.cfg.exhaustive_extra as usize + 1))
         {
             self.stop = Some(
                 if self.exhaustive(best, moving, self.cfg.final_exhaustive_nodes) {
@@ -555,17 +554,17 @@ impl<'c> Anytime<'c> {
         };
         let extra = (best - moving) as u32;
         let cap = extra.saturating_sub(1).min(self.cfg.exhaustive_extra);
+        // What an earlier search proved holds on the same graph only.
+        if !self.buffered.as_ref().is_some_and(|g| Rc::ptr_eq(g, &bg)) {
+            self.memo = optimal::Memo::default();
+        }
         self.buffered = Some(bg.clone());
         let mut prob = Problem::new(self.ctx, &bg);
         // Plans with fewer extra actions than the in-plane bound's do not exist.
         let bound = self.ctx.plane_bound();
         let from = ((bound.actions - bound.moving) as u32).min(cap + 1);
-        let mut memo = match self.memo.take() {
-            Some((graph, memo)) if Rc::ptr_eq(&graph, &bg) => memo,
-            _ => optimal::Memo::default(),
-        };
-        let (result, used) = optimal::deepen_resuming(&mut prob, &mut memo, from, cap, &limits);
-        self.memo = Some((bg.clone(), memo));
+        let (result, used) =
+            optimal::deepen_resuming(&mut prob, &mut self.memo, from, cap, &limits);
         self.nodes += used;
         self.ctx.progress.set_nodes(self.nodes);
         self.optimal = match result {
