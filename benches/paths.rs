@@ -36,6 +36,7 @@ fn paths(c: &mut Criterion) {
                 density,
                 seed: 1,
                 workspace_width: None,
+                sizes: Vec::new(),
             })
             .expect("generate");
             let graph = RegionGraph::build(&inst, RegionSettings::default());

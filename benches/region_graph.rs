@@ -16,6 +16,7 @@ fn instance(n: usize, density: f64) -> Instance {
         density,
         seed: 1,
         workspace_width: None,
+        sizes: Vec::new(),
     })
     .expect("generate")
 }

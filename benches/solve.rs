@@ -15,6 +15,7 @@ fn solve(c: &mut Criterion) {
         density: 0.1,
         seed: 1,
         workspace_width: None,
+        sizes: Vec::new(),
     };
     let (inst, _) = generate_kind(&spec, Kind::Monotone).expect("monotone");
     let planner = planners::by_name("dfs-dp").expect("dfs-dp");

@@ -64,6 +64,7 @@ pub fn demo(dir: &Path, seed: u64) -> Result<DemoReport, DemoError> {
         density: DEMO_DENSITY,
         seed,
         workspace_width: None,
+        sizes: Vec::new(),
     };
     let (instance, used) = generate_kind(&spec, Kind::NonMonotone)?;
     let planner = planners::by_name(planners::default_name()).expect("default planner");

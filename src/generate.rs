@@ -2,15 +2,16 @@
 //!
 //! Starts and goals are sampled independently and uniformly in a square
 //! workspace, each arrangement without overlaps. The size follows the paper's
-//! density `n pi r^2 / area`.
+//! density `n pi r^2 / area` (with discs of several sizes, their summed area
+//! over the workspace's).
 
 use crate::geometry::Point;
-use crate::instance::{Instance, Workspace, discs_collide};
+use crate::instance::{Instance, Workspace, discs_overlap};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 /// What to generate.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct GenerateSpec {
     /// Number of objects.
     pub objects: usize,
@@ -20,6 +21,13 @@ pub struct GenerateSpec {
     pub seed: u64,
     /// Side of the square workspace; `None` fixes the radius to 1 instead.
     pub workspace_width: Option<f64>,
+    /// Discs of several sizes: `(radius, share of the objects)` for each
+    /// size (shares need not sum to one); empty for discs of one size. The
+    /// radii are taken as given without a workspace width, and scaled
+    /// together to meet the density with one. Objects `0, 1, ...` take the
+    /// sizes in this order, each size as many objects as its share gives
+    /// (largest remainders).
+    pub sizes: Vec<(f64, f64)>,
 }
 
 /// Why no instance was generated.
@@ -70,7 +78,7 @@ const SAMPLES_PER_DISC: usize = 2000;
 /// # Examples
 /// ```
 /// use rearrange::generate::{generate, GenerateSpec};
-/// let spec = GenerateSpec { objects: 10, density: 0.2, seed: 7, workspace_width: None };
+/// let spec = GenerateSpec { objects: 10, density: 0.2, seed: 7, workspace_width: None, sizes: Vec::new() };
 /// let inst = generate(&spec).unwrap();
 /// assert_eq!(inst.n(), 10);
 /// assert!((inst.density() - 0.2).abs() < 1e-12);
@@ -88,12 +96,18 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
         )));
     }
     let pi = std::f64::consts::PI;
+    let relative = relative_radii(spec)?;
+    // The discs' summed area over pi, for discs of relative radius 1 = one each.
+    let unit_area: f64 = match &relative {
+        Some(rel) => rel.iter().map(|r| r * r).sum(),
+        None => n as f64,
+    };
     let (width, radius) = match spec.workspace_width {
         Some(w) if w.is_finite() && w > 0.0 => {
             if n == 0 {
                 (w, w / 10.0)
             } else {
-                (w, (spec.density * w * w / (n as f64 * pi)).sqrt())
+                (w, (spec.density * w * w / (unit_area * pi)).sqrt())
             }
         }
         Some(w) => {
@@ -101,7 +115,12 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
                 "workspace width must be positive, got {w}"
             )));
         }
+        None if relative.is_some() => ((unit_area * pi / spec.density).sqrt(), 1.0),
         None => ((n.max(1) as f64 * pi / spec.density).sqrt(), 1.0),
+    };
+    let radii: Vec<f64> = match &relative {
+        Some(rel) => rel.iter().map(|r| r * radius).collect(),
+        None => vec![radius; n],
     };
     if !(width.is_finite() && radius.is_finite() && radius > 0.0) {
         return Err(GenerateError::BadSpec(format!(
@@ -111,22 +130,31 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
         )));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let starts = place(&mut rng, n, width, radius).map_err(|object| GenerateError::TooDense {
+    let starts = place(&mut rng, &radii, width).map_err(|object| GenerateError::TooDense {
         density: spec.density,
         objects: n,
         object,
         arrangement: "start",
         attempts: RESTARTS,
     })?;
-    let goals = place(&mut rng, n, width, radius).map_err(|object| GenerateError::TooDense {
+    let goals = place(&mut rng, &radii, width).map_err(|object| GenerateError::TooDense {
         density: spec.density,
         objects: n,
         object,
         arrangement: "goal",
         attempts: RESTARTS,
     })?;
+    let largest = radii.iter().copied().fold(0.0, f64::max);
+    let uniform = radii.iter().all(|&r| r == radii[0]);
     Ok(Instance {
-        radius,
+        radius: if uniform && !radii.is_empty() {
+            radii[0]
+        } else if uniform {
+            radius
+        } else {
+            largest
+        },
+        radii: if uniform { Vec::new() } else { radii },
         workspace: Workspace::Rect {
             width,
             height: width,
@@ -200,7 +228,10 @@ fn generate_kind_by(
 ) -> Result<(Instance, u64), GenerateError> {
     for k in 0..tries.max(1) as u64 {
         let seed = spec.seed.wrapping_add(k);
-        let inst = generate(&GenerateSpec { seed, ..*spec })?;
+        let inst = generate(&GenerateSpec {
+            seed,
+            ..spec.clone()
+        })?;
         let wanted = match kind {
             Kind::Any => true,
             Kind::Monotone => is_monotone(&inst) == Some(true),
@@ -217,25 +248,80 @@ fn generate_kind_by(
     })
 }
 
-/// Random sequential placement of `n` non-overlapping discs in `[r, w - r]^2`;
-/// `Err(i)` when disc `i` found no room in any restart.
-fn place(rng: &mut ChaCha8Rng, n: usize, w: f64, r: f64) -> Result<Vec<Point>, usize> {
-    let mut worst = 0;
-    if w <= 2.0 * r {
-        return if n == 0 { Ok(Vec::new()) } else { Err(0) };
+/// The radius of each object relative to the sizes' scale, when
+/// `spec.sizes` asks for several sizes; `None` for discs of one size.
+fn relative_radii(spec: &GenerateSpec) -> Result<Option<Vec<f64>>, GenerateError> {
+    if spec.sizes.is_empty() {
+        return Ok(None);
     }
+    for &(r, share) in &spec.sizes {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(GenerateError::BadSpec(format!(
+                "every size must be a positive radius, got {r}"
+            )));
+        }
+        if !(share.is_finite() && share >= 0.0) {
+            return Err(GenerateError::BadSpec(format!(
+                "every share of the mix must be a number at least 0, got {share}"
+            )));
+        }
+    }
+    let total: f64 = spec.sizes.iter().map(|s| s.1).sum();
+    if total <= 0.0 {
+        return Err(GenerateError::BadSpec("the mix's shares sum to 0".into()));
+    }
+    // Largest remainders: each size its share of the objects, rounded so
+    // that the counts sum to the number of objects.
+    let n = spec.objects;
+    let exact: Vec<f64> = spec.sizes.iter().map(|s| s.1 / total * n as f64).collect();
+    let mut counts: Vec<usize> = exact.iter().map(|e| e.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..exact.len()).collect();
+    let rest = |k: usize| exact[k] - exact[k].floor();
+    order.sort_by(|&a, &b| rest(b).total_cmp(&rest(a)));
+    let mut left = n.saturating_sub(counts.iter().sum::<usize>());
+    for &k in order.iter().cycle() {
+        if left == 0 {
+            break;
+        }
+        counts[k] += 1;
+        left -= 1;
+    }
+    Ok(Some(
+        spec.sizes
+            .iter()
+            .zip(counts)
+            .flat_map(|(&(r, _), c)| std::iter::repeat_n(r, c))
+            .collect(),
+    ))
+}
+
+/// Random sequential placement of non-overlapping discs of radii `radii` in
+/// the square of side `w`, the largest first (disc `i` of radius `radii[i]`
+/// inside `[r_i, w - r_i]^2`); `Err(i)` when disc `i` found no room in any
+/// restart.
+fn place(rng: &mut ChaCha8Rng, radii: &[f64], w: f64) -> Result<Vec<Point>, usize> {
+    let n = radii.len();
+    let mut worst = 0;
+    if radii.iter().any(|&r| w <= 2.0 * r) {
+        return Err(0);
+    }
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| radii[b].total_cmp(&radii[a]));
     for _ in 0..RESTARTS {
-        let mut pts: Vec<Point> = Vec::with_capacity(n);
+        let mut pts: Vec<Point> = vec![Point::new(0.0, 0.0); n];
+        let mut done: Vec<usize> = Vec::with_capacity(n);
         let mut ok = true;
-        for i in 0..n {
+        for &i in &order {
+            let r = radii[i];
             let mut placed = false;
             for _ in 0..SAMPLES_PER_DISC {
                 let p = Point::new(rng.random_range(r..=w - r), rng.random_range(r..=w - r));
-                if pts
-                    .iter()
-                    .all(|&q| !discs_collide(p, q, r) && p.dist(q) > 2.0 * r)
-                {
-                    pts.push(p);
+                if done.iter().all(|&j| {
+                    let q = pts[j];
+                    !discs_overlap(p, r, q, radii[j]) && p.dist(q) > r + radii[j]
+                }) {
+                    pts[i] = p;
+                    done.push(i);
                     placed = true;
                     break;
                 }
@@ -264,6 +350,7 @@ mod tests {
             density: 0.3,
             seed: 3,
             workspace_width: Some(1000.0),
+            sizes: Vec::new(),
         };
         let a = generate(&spec).unwrap();
         assert_eq!(a, generate(&spec).unwrap());
@@ -280,6 +367,7 @@ mod tests {
             density: 0.85,
             seed: 1,
             workspace_width: None,
+            sizes: Vec::new(),
         };
         let e = generate(&spec).unwrap_err().to_string();
         assert!(e.contains("density 0.85 cannot be reached"), "{e}");

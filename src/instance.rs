@@ -88,8 +88,12 @@ impl Workspace {
 /// A rearrangement problem: move object `i` from `starts[i]` to `goals[i]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Instance {
-    /// Radius of every object.
+    /// Radius of every object; with [`Instance::radii`], the largest radius.
     pub radius: f64,
+    /// Radius of each object when they differ (object `i` has `radii[i]`);
+    /// empty when every object has [`Instance::radius`]. A list that repeats
+    /// one radius is read as that radius alone.
+    pub radii: Vec<f64>,
     /// Where the discs must stay.
     pub workspace: Workspace,
     /// Static polygons (counter-clockwise) that discs must stay out of.
@@ -196,7 +200,7 @@ pub enum InstanceError {
         obstacle: usize,
     },
     /// Two starts or two goals collide.
-    #[error("{kind}s of objects {a} and {b} overlap: centres {d} apart, less than 2r = {two_r}")]
+    #[error("{kind}s of objects {a} and {b} overlap: centres {d} apart, less than {} = {two_r}", if *.equal { "2r" } else { "the sum of their radii" })]
     Overlap {
         /// Start or goal.
         kind: PositionKind,
@@ -206,8 +210,18 @@ pub enum InstanceError {
         b: usize,
         /// Distance between the centres.
         d: f64,
-        /// Twice the radius.
+        /// The sum of the two radii (twice the radius when they are equal).
         two_r: f64,
+        /// Whether the two radii are equal.
+        equal: bool,
+    },
+    /// `radii` does not give one radius per object.
+    #[error("{radii} radii for {objects} objects: `radii` needs one radius per object")]
+    RadiiLength {
+        /// Length of `radii`.
+        radii: usize,
+        /// Number of objects.
+        objects: usize,
     },
     /// The two TRLB files do not describe the same setting.
     #[error("TRLB start and goal files disagree on {0}")]
@@ -217,7 +231,8 @@ pub enum InstanceError {
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct InstanceJson {
-    radius: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    radius: Option<f64>,
     workspace: WorkspaceJson,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     obstacles: Vec<Vec<[f64; 2]>>,
@@ -225,6 +240,8 @@ struct InstanceJson {
     goals: Vec<[f64; 2]>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     buffers: Vec<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    radii: Option<Vec<f64>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -299,9 +316,38 @@ impl Instance {
         goal_ids(self.n())
     }
 
-    /// The paper's density: `n pi r^2 / area of the workspace`.
+    /// The paper's density: `n pi r^2 / area of the workspace`; with
+    /// [`Instance::radii`], the discs' summed area over the workspace's.
     pub fn density(&self) -> f64 {
-        self.n() as f64 * std::f64::consts::PI * self.radius * self.radius / self.workspace.area()
+        let area = if self.radii.is_empty() {
+            self.n() as f64 * self.radius * self.radius
+        } else {
+            self.radii.iter().map(|r| r * r).sum()
+        };
+        std::f64::consts::PI * area / self.workspace.area()
+    }
+
+    /// The radius of object `i`.
+    pub(crate) fn radius_of(&self, i: usize) -> f64 {
+        self.radii.get(i).copied().unwrap_or(self.radius)
+    }
+
+    /// The distinct radii of the objects, largest first (one, the
+    /// instance's [`Instance::radius`], when all are equal).
+    pub(crate) fn object_radii(&self) -> Vec<f64> {
+        let mut out = vec![self.radius];
+        for &r in &self.radii {
+            if !out.contains(&r) {
+                out.push(r);
+            }
+        }
+        out.sort_by(|a, b| b.total_cmp(a));
+        out
+    }
+
+    /// The smallest radius of an object.
+    pub(crate) fn smallest_radius(&self) -> f64 {
+        self.radii.iter().copied().fold(self.radius, f64::min)
     }
 
     /// Parses and validates an instance from its JSON text.
@@ -320,14 +366,32 @@ impl Instance {
             (None, None, Some(p)) => Workspace::Polygon(ccw(points(&p))),
             _ => return Err(InstanceError::WorkspaceForm),
         };
-        let inst = Instance {
-            radius: raw.radius,
+        let (radius, radii) = match (raw.radius, raw.radii) {
+            (None, None) => return Err(InstanceError::Json("missing field `radius`".into())),
+            (Some(r), None) => (r, Vec::new()),
+            (given, Some(radii)) => {
+                if let Some(r) = given {
+                    finite_positive("radius", r)?;
+                }
+                for (i, &r) in radii.iter().enumerate() {
+                    finite_positive(&format!("radii[{i}]"), r)?;
+                }
+                let largest = radii.iter().copied().fold(0.0, f64::max);
+                (largest, radii)
+            }
+        };
+        let mut inst = Instance {
+            radius,
+            radii,
             workspace,
             obstacles: raw.obstacles.iter().map(|o| ccw(points(o))).collect(),
             starts: points(&raw.starts),
             goals: points(&raw.goals),
             buffers: points(&raw.buffers),
         };
+        if inst.radii.len() == inst.starts.len() && inst.radii.iter().all(|&r| r == inst.radius) {
+            inst.radii.clear();
+        }
         inst.validate()?;
         Ok(inst)
     }
@@ -389,6 +453,7 @@ impl Instance {
         }
         let inst = Instance {
             radius: s.object_radius,
+            radii: Vec::new(),
             workspace: Workspace::Rect {
                 width: s.workspace_width,
                 height: s.workspace_height,
@@ -418,7 +483,8 @@ impl Instance {
             },
         };
         let raw = InstanceJson {
-            radius: self.radius,
+            radius: Some(self.radius),
+            radii: (!self.radii.is_empty()).then(|| self.radii.clone()),
             workspace,
             obstacles: self.obstacles.iter().map(|o| arr(o)).collect(),
             starts: arr(&self.starts),
@@ -450,11 +516,21 @@ impl Instance {
                 goals: self.goals.len(),
             });
         }
+        if !self.radii.is_empty() && self.radii.len() != self.starts.len() {
+            return Err(InstanceError::RadiiLength {
+                radii: self.radii.len(),
+                objects: self.starts.len(),
+            });
+        }
+        for (i, &r) in self.radii.iter().enumerate() {
+            finite_positive(&format!("radii[{i}]"), r)?;
+        }
         let lists = [
             (PositionKind::Start, &self.starts),
             (PositionKind::Goal, &self.goals),
             (PositionKind::Buffer, &self.buffers),
         ];
+        let smallest = self.smallest_radius();
         for (kind, list) in lists {
             for (i, &p) in list.iter().enumerate() {
                 if !p.is_finite() {
@@ -462,20 +538,28 @@ impl Instance {
                         field: format!("{kind} {i}"),
                     });
                 }
-                self.check_disc_placement(kind, i, p)?;
+                // A buffer is a spot for any object that fits there: it must
+                // hold the smallest.
+                let r = match kind {
+                    PositionKind::Buffer => smallest,
+                    _ => self.radius_of(i),
+                };
+                self.check_disc_placement(kind, i, p, r)?;
             }
         }
+        let radii: Vec<f64> = (0..self.n()).map(|i| self.radius_of(i)).collect();
         for (kind, list) in [
             (PositionKind::Start, &self.starts),
             (PositionKind::Goal, &self.goals),
         ] {
-            if let Some((a, b)) = first_colliding_pair(list, self.radius) {
+            if let Some((a, b)) = first_colliding_pair(list, &radii) {
                 return Err(InstanceError::Overlap {
                     kind,
                     a,
                     b,
                     d: list[a].dist(list[b]),
-                    two_r: 2.0 * self.radius,
+                    two_r: radii[a] + radii[b],
+                    equal: radii[a] == radii[b],
                 });
             }
         }
@@ -487,15 +571,16 @@ impl Instance {
         kind: PositionKind,
         index: usize,
         p: Point,
+        radius: f64,
     ) -> Result<(), InstanceError> {
-        let r_min = self.radius * (1.0 - CONTACT_TOLERANCE);
+        let r_min = radius * (1.0 - CONTACT_TOLERANCE);
         let ring = self.workspace.ring();
         if !point_in_ring(p, &ring) || point_ring_distance(p, &ring) < r_min {
             return Err(InstanceError::OutsideWorkspace {
                 kind,
                 index,
                 point: p,
-                radius: self.radius,
+                radius,
             });
         }
         for (k, o) in self.obstacles.iter().enumerate() {
@@ -512,14 +597,16 @@ impl Instance {
     }
 }
 
-/// Whether two discs of radius `r` at `a` and `b` collide (closer than `2r`, touching allowed).
-pub(crate) fn discs_collide(a: Point, b: Point, r: f64) -> bool {
-    a.dist(b) < 2.0 * r * (1.0 - CONTACT_TOLERANCE)
+/// Whether discs of radii `ra` at `a` and `rb` at `b` collide (centres closer
+/// than `ra + rb`, touching allowed).
+pub(crate) fn discs_overlap(a: Point, ra: f64, b: Point, rb: f64) -> bool {
+    a.dist(b) < (ra + rb) * (1.0 - CONTACT_TOLERANCE)
 }
 
-/// The first pair `(i, j)`, `i < j`, of colliding discs, found with a uniform grid.
-pub(crate) fn first_colliding_pair(points: &[Point], r: f64) -> Option<(usize, usize)> {
-    let cell = 2.0 * r;
+/// The first pair `(i, j)`, `i < j`, of colliding discs (disc `i` of radius
+/// `radii[i]` at `points[i]`), found with a uniform grid.
+pub(crate) fn first_colliding_pair(points: &[Point], radii: &[f64]) -> Option<(usize, usize)> {
+    let cell = 2.0 * radii.iter().copied().fold(0.0, f64::max);
     let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut grid: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();
     for (i, &p) in points.iter().enumerate() {
@@ -531,7 +618,10 @@ pub(crate) fn first_colliding_pair(points: &[Point], r: f64) -> Option<(usize, u
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for &i in grid.get(&(cx + dx, cy + dy)).into_iter().flatten() {
-                    if i < j && discs_collide(points[i], p, r) && best.is_none_or(|b| (i, j) < b) {
+                    if i < j
+                        && discs_overlap(points[i], radii[i], p, radii[j])
+                        && best.is_none_or(|b| (i, j) < b)
+                    {
                         best = Some((i, j));
                     }
                 }
@@ -641,6 +731,40 @@ mod tests {
             "\"obstacles\": [[[4,5],[6,5],[6,7],[4,7]]], \"starts\"",
         );
         assert!(err(&obst).contains("goal 1 at (5, 6) overlaps obstacle 0"));
+    }
+
+    #[test]
+    fn discs_of_different_sizes_are_read_checked_and_written() {
+        let two = r#"{"workspace": {"width": 10, "height": 8}, "radii": [1, 0.5],
+            "starts": [[2, 2], [3.6, 2]], "goals": [[2, 6], [5, 6]]}"#;
+        let inst = Instance::from_json(two).unwrap();
+        assert_eq!((inst.radius, inst.radius_of(1)), (1.0, 0.5));
+        assert_eq!(Instance::from_json(&inst.to_json()).unwrap(), inst);
+        let area = std::f64::consts::PI * (1.0 + 0.25) / 80.0;
+        assert!((inst.density() - area).abs() < 1e-12);
+        // Centres 1.6 apart: clear of each other with radii 1 and 0.5,
+        // overlapping with 1 and 1.
+        assert!(
+            err(&two.replace("[1, 0.5]", "[1, 1]")).contains("less than 2r = 2"),
+            "{}",
+            err(&two.replace("[1, 0.5]", "[1, 1]"))
+        );
+        let e = err(&two.replace("[1, 0.5]", "[1, 0.7]"));
+        assert!(
+            e.contains("starts of objects 0 and 1 overlap") && e.contains("sum of their radii"),
+            "{e}"
+        );
+        assert!(err(&two.replace("[1, 0.5]", "[1]")).contains("1 radii for 2 objects"));
+        assert!(err(&two.replace("[1, 0.5]", "[1, -0.5]")).contains("radii[1] must be positive"));
+        // Each disc fits by its own radius: the small one may stand 0.5 from a wall.
+        let wall = two.replace("[5, 6]]", "[9.5, 6]]");
+        assert!(Instance::from_json(&wall).is_ok());
+        let big = two.replace("[2, 6], [5, 6]", "[9.5, 6], [5, 6]");
+        assert!(err(&big).contains("goal 0 at (9.5, 6) is not inside the workspace"));
+        // One radius repeated is the uniform instance.
+        let same =
+            Instance::from_json(&OK.replace("\"radius\": 1,", "\"radii\": [1, 1],")).unwrap();
+        assert_eq!(same, Instance::from_json(OK).unwrap());
     }
 
     #[test]

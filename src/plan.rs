@@ -303,7 +303,8 @@ pub enum Fault {
         /// The disc radius.
         radius: f64,
     },
-    /// A segment brings the disc closer than `2r` to another disc.
+    /// A segment brings the disc closer than the sum of the radii (`2r`
+    /// when equal) to another disc.
     Collides {
         /// The object.
         object: usize,
@@ -313,7 +314,7 @@ pub enum Fault {
         other: usize,
         /// Smallest distance between the centres.
         distance: f64,
-        /// Twice the radius.
+        /// The sum of the two discs' radii.
         two_r: f64,
     },
     /// After the last action an object is not at its goal.
@@ -390,7 +391,7 @@ impl fmt::Display for Fault {
                 two_r,
             } => write!(
                 f,
-                "object {object}, segment {segment}: collides with object {other}: centres {distance} apart, less than 2r = {two_r}"
+                "object {object}, segment {segment}: collides with object {other}: centres {distance} apart, less than the sum of their radii, {two_r}"
             ),
             Fault::Unfinished { object, at, goal } => write!(
                 f,
@@ -529,7 +530,7 @@ pub(crate) fn segment_fault(
     a: Point,
     b: Point,
 ) -> Option<Fault> {
-    let r = inst.radius;
+    let r = inst.radius_of(object);
     let rmin = r * (1.0 - CONTACT_TOLERANCE);
     if !point_in_ring(a, ring) || !point_in_ring(b, ring) {
         return Some(Fault::LeavesWorkspace { object, segment });
@@ -562,17 +563,17 @@ pub(crate) fn segment_fault(
             });
         }
     }
-    let dmin = 2.0 * r * (1.0 - CONTACT_TOLERANCE);
     for (j, &q) in at.iter().enumerate() {
         if j != object {
+            let reach = r + inst.radius_of(j);
             let d = point_segment_distance(q, a, b);
-            if d < dmin {
+            if d < reach * (1.0 - CONTACT_TOLERANCE) {
                 return Some(Fault::Collides {
                     object,
                     segment,
                     other: j,
                     distance: d,
-                    two_r: 2.0 * r,
+                    two_r: reach,
                 });
             }
         }
@@ -618,6 +619,39 @@ mod tests {
         ]);
         assert_eq!(check(&inst(), &p), Ok(()));
         assert_eq!(p.buffers_used(), 1);
+    }
+
+    #[test]
+    fn each_disc_keeps_its_own_radius_from_walls_and_the_sum_from_others() {
+        // A gap 1.2 wide in a wall: a disc of radius 0.5 passes it, one of
+        // radius 1 does not; and 1.6 between centres is clear for radii 1 and
+        // 0.5 but not for two of radius 1.
+        let inst = Instance::from_json(
+            r#"{"workspace": {"width": 12, "height": 6}, "radii": [0.5, 1.0],
+                "obstacles": [[[5.5, 0], [6.5, 0], [6.5, 2.4], [5.5, 2.4]],
+                              [[5.5, 3.6], [6.5, 3.6], [6.5, 6], [5.5, 6]]],
+                "starts": [[2, 3], [2, 1.2]], "goals": [[10, 3], [2, 1.2]]}"#,
+        )
+        .unwrap();
+        let small = plan(vec![(0, vec![[2.0, 3.0], [10.0, 3.0]])]);
+        assert_eq!(check(&inst, &small), Ok(()));
+        let mut big = inst.clone();
+        big.starts.swap(0, 1);
+        big.goals = vec![[2.0, 3.0].into(), [10.0, 3.0].into()];
+        let squeezed = plan(vec![(1, vec![[2.0, 3.0], [10.0, 3.0]])]);
+        let e = check(&big, &squeezed).unwrap_err();
+        assert!(
+            matches!(e.fault, Fault::NearObstacle { object: 1, radius, .. } if radius == 1.0),
+            "{e}"
+        );
+        let brush = plan(vec![(
+            0,
+            vec![[2.0, 3.0], [3.6, 3.0], [3.6, 1.2], [3.6, 3.0], [10.0, 3.0]],
+        )]);
+        assert_eq!(check(&inst, &brush), Ok(()));
+        let close = plan(vec![(0, vec![[2.0, 3.0], [3.4, 3.0], [3.4, 1.2]])]);
+        let e = check(&inst, &close).unwrap_err();
+        assert!(e.to_string().contains("sum of their radii, 1.5"), "{e}");
     }
 
     #[test]

@@ -536,7 +536,7 @@ fn regions_layer(g: &RegionGraph, f: &Frame) -> Group {
             .map(|ring| {
                 format!(
                     "M {} Z ",
-                    f.points(&g.space.grid.points(ring)).replace(' ', " L ")
+                    f.points(&g.space().grid.points(ring)).replace(' ', " L ")
                 )
             })
             .collect();

@@ -211,6 +211,7 @@ fn plans_respect_the_lower_bound_and_the_optimum() {
             density: 0.25,
             seed: 300 + seed,
             workspace_width: None,
+            sizes: Vec::new(),
         })
         .unwrap();
         let lb = lower_bound(&inst).actions;
@@ -253,6 +254,7 @@ fn dense_tables_are_solved_within_a_node_budget() {
             density: 0.3,
             seed: 7_300_030_000 + seed,
             workspace_width: None,
+            sizes: Vec::new(),
         })
         .unwrap();
         let plan = run(&inst, "lazy", budget(20_000));

@@ -20,6 +20,7 @@ fn small_random() -> Vec<Instance> {
                         density: d,
                         seed: seed * 1000 + n as u64,
                         workspace_width: None,
+                        sizes: Vec::new(),
                     })
                     .unwrap(),
                 );
@@ -91,6 +92,7 @@ fn pts(v: &[(f64, f64)]) -> Vec<Point> {
 fn chain() -> Instance {
     let inst = Instance {
         radius: 1.0,
+        radii: Vec::new(),
         workspace: Workspace::Polygon(pts(&[
             (0.0, 0.0),
             (16.0, 0.0),
@@ -117,6 +119,7 @@ fn ring(k: usize) -> Instance {
     };
     let inst = Instance {
         radius: 1.0,
+        radii: Vec::new(),
         workspace: Workspace::Rect {
             width: 14.0,
             height: 14.0,
@@ -160,6 +163,7 @@ fn l_room_order_matters() {
     // at the far end of the vertical arm and 1's goal back in the horizontal arm's dead end.
     let inst = Instance {
         radius: 1.0,
+        radii: Vec::new(),
         workspace: Workspace::Polygon(pts(&[
             (0.0, 0.0),
             (10.0, 0.0),

@@ -36,6 +36,7 @@ fn tray(cols: usize, rows: usize, r: f64, widen: f64, empty: &[(usize, usize)]) 
     }
     Instance {
         radius: r,
+        radii: Vec::new(),
         workspace: Workspace::Rect {
             width: 2.0 * r * cols as f64 * s,
             height: 2.0 * r * rows as f64 * s,

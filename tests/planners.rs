@@ -24,6 +24,7 @@ fn instances() -> Vec<(String, Instance)> {
             density: 0.15 + 0.03 * seed as f64,
             seed,
             workspace_width: None,
+            sizes: Vec::new(),
         };
         v.push((format!("random seed {seed}"), generate(&spec).unwrap()));
     }
@@ -66,6 +67,7 @@ fn a_zero_time_limit_gives_timeout() {
         density: 0.2,
         seed: 1,
         workspace_width: None,
+        sizes: Vec::new(),
     })
     .unwrap();
     for p in planners::registry() {

@@ -213,6 +213,7 @@ fn random_instances() -> Vec<Instance> {
                 density: 0.15 + 0.03 * k as f64,
                 seed: 900 + k as u64,
                 workspace_width: None,
+                sizes: Vec::new(),
             })
             .unwrap()
         })

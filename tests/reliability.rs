@@ -103,6 +103,7 @@ fn tiny_and_huge_scales_give_the_same_answers() {
         let scale = |p: &Point| Point::new(p.x * k, p.y * k);
         let i = Instance {
             radius: ring.radius * k,
+            radii: Vec::new(),
             workspace: Workspace::Rect {
                 width: 20.0 * k,
                 height: 20.0 * k,
@@ -239,6 +240,7 @@ fn the_same_seed_gives_byte_identical_plan_files_at_any_load() {
             density,
             seed,
             workspace_width: None,
+            sizes: Vec::new(),
         })
         .unwrap();
         std::fs::write(&f, inst.to_json()).unwrap();
@@ -291,6 +293,7 @@ fn benchmark_rows_do_not_depend_on_the_thread_count() {
                     density: 0.22,
                     seed,
                     workspace_width: None,
+                    sizes: Vec::new(),
                 })
                 .unwrap(),
             );
@@ -326,6 +329,7 @@ fn small_instance() -> impl Strategy<Value = Instance> {
             density,
             seed,
             workspace_width: None,
+            sizes: Vec::new(),
         })
         .unwrap()
     })
@@ -360,7 +364,7 @@ proptest! {
         (n, seed, density) in (2usize..6, any::<u64>(), 0.3f64..0.45)
     ) {
         // Dense little tables, where discs cut each other's ways.
-        let Ok(i) = generate(&GenerateSpec { objects: n, density, seed, workspace_width: None }) else {
+        let Ok(i) = generate(&GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new() }) else {
             return Ok(());
         };
         let ctx = Context::new(&i, 0);

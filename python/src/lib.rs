@@ -478,7 +478,7 @@ fn generate(
         objects,
         density,
         seed,
-        workspace_width,
+        workspace_width, sizes: Vec::new(),
     };
     let made = py.detach(|| generate_kind(&spec, kind));
     match made {

@@ -111,14 +111,18 @@ impl NearSegment {
         }
     }
 
-    /// Whether `c` is closer than `reach` to the segment.
+    /// Whether `c` is closer than `within` (at most the `reach` the segment
+    /// was made with) to the segment.
     #[inline]
-    pub(crate) fn near(&self, c: Point) -> bool {
-        c.x > self.lo.x
-            && c.x < self.hi.x
-            && c.y > self.lo.y
-            && c.y < self.hi.y
-            && point_segment_distance_sq(c, self.a, self.b) < self.reach2
+    pub(crate) fn near_within(&self, c: Point, within: f64) -> bool {
+        debug_assert!(within <= self.reach2.sqrt() * (1.0 + 1e-12));
+        self.in_box(c) && point_segment_distance_sq(c, self.a, self.b) < within * within
+    }
+
+    /// Whether `c` lies inside the segment's box grown by `reach`.
+    #[inline]
+    fn in_box(&self, c: Point) -> bool {
+        c.x > self.lo.x && c.x < self.hi.x && c.y > self.lo.y && c.y < self.hi.y
     }
 }
 

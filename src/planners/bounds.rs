@@ -36,7 +36,7 @@
 
 use crate::bitset::PosSet;
 use crate::geometry::Point;
-use crate::instance::{Instance, PositionId, discs_collide, goal_id};
+use crate::instance::{Instance, PositionId, discs_overlap, goal_id};
 use crate::regions::RegionGraph;
 use petgraph::algo::tarjan_scc;
 use petgraph::graph::DiGraph;
@@ -82,7 +82,12 @@ pub struct LowerBound {
 /// ```
 pub fn lower_bound(inst: &Instance) -> LowerBound {
     let moving = moving_objects(inst);
-    let g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
+    let g = dependency_graph(
+        |i| inst.starts[i],
+        |i| inst.goals[i],
+        &moving,
+        |i| inst.radius_of(i),
+    );
     let (fvs, exact) = min_fvs_of_graph(&g);
     LowerBound {
         actions: moving.len() + fvs,
@@ -107,7 +112,12 @@ pub(crate) fn plane_bound(
 ) -> LowerBound {
     let n = inst.n();
     let moving = moving_objects(inst);
-    let mut g = dependency_graph(|i| inst.starts[i], |i| inst.goals[i], &moving, inst.radius);
+    let mut g = dependency_graph(
+        |i| inst.starts[i],
+        |i| inst.goals[i],
+        &moving,
+        |i| inst.radius_of(i),
+    );
     let node = |i: usize| {
         moving
             .iter()
@@ -214,18 +224,18 @@ fn min_fvs_of_graph(g: &DiGraph<usize, ()>) -> (usize, bool) {
 /// stands for `objects[k]`, and an edge `a -> b` says that the target of
 /// `objects[b]` overlaps where `objects[a]` stands now (`objects[a]` must leave
 /// before `objects[b]` arrives). `here` and `target` give each object's centre
-/// in the two arrangements; `r` is the discs' radius.
+/// in the two arrangements, `radius` each object's radius.
 pub(crate) fn dependency_graph(
     here: impl Fn(usize) -> Point,
     target: impl Fn(usize) -> Point,
     objects: &[usize],
-    r: f64,
+    radius: impl Fn(usize) -> f64,
 ) -> DiGraph<usize, ()> {
     let mut g: DiGraph<usize, ()> = DiGraph::new();
     let nodes: Vec<_> = objects.iter().map(|&i| g.add_node(i)).collect();
     for (a, &j) in objects.iter().enumerate() {
         for (b, &i) in objects.iter().enumerate() {
-            if i != j && discs_collide(target(i), here(j), r) {
+            if i != j && discs_overlap(target(i), radius(i), here(j), radius(j)) {
                 g.add_edge(nodes[a], nodes[b], ());
             }
         }

@@ -7,7 +7,7 @@ use super::infeasibility;
 use super::nonmonotone::buffers::{BufferSettings, BufferedGraph};
 use super::{Limits, Planner, Progress};
 use crate::instance::Instance;
-use crate::regions::{Bound, RegionGraph, RegionSettings, Space};
+use crate::regions::{Bound, RegionGraph, RegionSettings};
 use serde::Serialize;
 use serde_json::Value;
 use std::cell::{OnceCell, RefCell};
@@ -174,8 +174,7 @@ impl<'a> Context<'a> {
         if let Some(g) = self.graph.get() {
             return Some(g);
         }
-        let space = Space::new(self.instance, self.settings);
-        let g = RegionGraph::build_interruptible(&space, limits)?;
+        let g = RegionGraph::of_instance(self.instance, self.settings, Bound::Inner, limits)?;
         Some(self.graph.get_or_init(|| g))
     }
 
@@ -196,8 +195,12 @@ impl<'a> Context<'a> {
             segments,
             ..self.settings
         };
-        let space = Space::bounded(self.instance, &self.instance.positions(), settings, bound);
-        let g = Rc::new(RegionGraph::build_interruptible(&space, limits)?);
+        let g = Rc::new(RegionGraph::of_instance(
+            self.instance,
+            settings,
+            bound,
+            limits,
+        )?);
         self.refined.borrow_mut().push((key, g.clone()));
         Some(g)
     }

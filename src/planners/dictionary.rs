@@ -154,7 +154,7 @@ impl PathDictionary {
             Some(w) => {
                 let found = Found {
                     set: w.interference,
-                    positions: graph.space.num_positions(),
+                    positions: graph.space().num_positions(),
                 };
                 let s = found.set.clone();
                 // A walk whose set contains another's, known for no more

@@ -36,6 +36,8 @@ pub(crate) struct Region {
     pub(crate) hi: IntPoint<i32>,
     /// Area in plane units.
     pub(crate) area: f64,
+    /// The layer of the region graph the region belongs to (its [`Space`]'s).
+    pub(crate) layer: usize,
 }
 
 impl Region {
@@ -49,6 +51,7 @@ impl Region {
             lo,
             hi,
             area,
+            layer: space.layer,
         }
     }
 
@@ -119,7 +122,7 @@ pub(crate) fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> O
         .map(|s| Region::new(s.clone(), PosSet::new(), space))
         .filter(|r| r.area >= min_area)
         .collect();
-    let mut seen_centres: rustc_hash::FxHashMap<(u64, u64), usize> = Default::default();
+    let mut seen_centres: rustc_hash::FxHashMap<(u64, u64, u64), usize> = Default::default();
     for p in 0..space.num_positions() {
         if interrupt.should_stop() {
             return None;
@@ -127,7 +130,8 @@ pub(crate) fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> O
         let c = space.centres[p];
         // A position at exactly the same place as an earlier one (one object's goal on
         // another's start) covers exactly the same regions: label them, split nothing.
-        if let Some(&q) = seen_centres.get(&(c.x.to_bits(), c.y.to_bits())) {
+        let key = (c.x.to_bits(), c.y.to_bits(), space.disc_radii[p].to_bits());
+        if let Some(&q) = seen_centres.get(&key) {
             for r in &mut regions {
                 if r.interference.contains(q) {
                     r.interference.insert(p);
@@ -135,7 +139,7 @@ pub(crate) fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> O
             }
             continue;
         }
-        seen_centres.insert((c.x.to_bits(), c.y.to_bits()), p);
+        seen_centres.insert(key, p);
         let mut next: Vec<Region> = Vec::with_capacity(regions.len() + 8);
         for mut r in regions.drain(..) {
             match split_region(&r, p, space) {
@@ -164,10 +168,10 @@ pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<
         + space.discs.iter().map(Vec::len).sum::<usize>();
     let mut ov: StringOverlay<i32> = StringOverlay::new(capacity);
     ov.add_shape_source(&space.free);
-    let mut seen: rustc_hash::FxHashSet<(u64, u64)> = Default::default();
+    let mut seen: rustc_hash::FxHashSet<(u64, u64, u64)> = Default::default();
     for (p, disc) in space.discs.iter().enumerate() {
         let c = space.centres[p];
-        if seen.insert((c.x.to_bits(), c.y.to_bits())) {
+        if seen.insert((c.x.to_bits(), c.y.to_bits(), space.disc_radii[p].to_bits())) {
             ov.add_string_contour(disc);
         }
     }
@@ -210,9 +214,15 @@ pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<
     // the distance to the centre decides away from that annulus; inside it the
     // exact test decides, or `Unsure` when `careful` and the point is within
     // the slice's rounding of the boundary.
-    let (near, far) = space.polygon_radii();
-    let r_in = 3.0 * near / space.grid.step();
-    let r_out = 3.0 * far / space.grid.step();
+    let spans: Vec<(f64, f64)> = (0..space.num_positions())
+        .map(|p| {
+            let (near, far) = space.polygon_radii(p);
+            (
+                3.0 * near / space.grid.step(),
+                3.0 * far / space.grid.step(),
+            )
+        })
+        .collect();
     let centres3: Vec<(f64, f64)> = space
         .centres
         .iter()
@@ -223,6 +233,7 @@ pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<
         .collect();
     let side = |p: usize, s: (i64, i64), careful: bool| -> Side {
         let (cx, cy) = centres3[p];
+        let (r_in, r_out) = spans[p];
         let d = (s.0 as f64 - cx).hypot(s.1 as f64 - cy);
         // Grid rounding of the polygon's vertices moves them by under a step.
         let slack = 3.0 * 2.0 + LABEL_CLEARANCE;

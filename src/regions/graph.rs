@@ -17,9 +17,12 @@ pub(crate) type RegionId = u32;
 /// The region graph of an instance's positions.
 #[derive(Clone, Debug)]
 pub struct RegionGraph {
-    /// The conservative geometry the regions were cut from.
-    pub(crate) space: Space,
-    /// The regions.
+    /// The conservative geometry the regions were cut from, one layer per
+    /// radius of a moving disc (one for discs of one size): the positions,
+    /// their centres and the grid are the same in every layer.
+    pub(crate) layers: Vec<Space>,
+    /// The regions of every layer (each region knows its layer); no edge
+    /// joins two layers.
     pub(crate) regions: Vec<Region>,
     /// Neighbours of each region, sorted.
     pub(crate) adjacency: Vec<Vec<RegionId>>,
@@ -53,7 +56,24 @@ impl RegionGraph {
     /// assert_eq!(RegionGraph::build_by_splits(&inst, RegionSettings::default()).len(), 5);
     /// ```
     pub fn build(inst: &Instance, settings: RegionSettings) -> Self {
-        Self::build_interruptible(&Space::new(inst, settings), &()).expect("never interrupted")
+        Self::of_instance(inst, settings, super::Bound::Inner, &()).expect("never interrupted")
+    }
+
+    /// The region graph of the instance's positions, one layer per radius of
+    /// an object, on the given side of the true geometry; `None` when
+    /// interrupted.
+    pub(crate) fn of_instance(
+        inst: &Instance,
+        settings: RegionSettings,
+        bound: super::Bound,
+        interrupt: &dyn Interrupt,
+    ) -> Option<Self> {
+        let centres = inst.positions();
+        let radii = super::position_radii(inst, centres.len());
+        Self::build_layers(
+            super::layers(inst, &centres, &radii, settings, bound),
+            interrupt,
+        )
     }
 
     /// Builds the region graph of a prepared [`Space`]; `None` when interrupted.
@@ -61,27 +81,76 @@ impl RegionGraph {
     /// # Complexity
     /// One overlay of every disc polygon with the free space (see
     /// [`decompose`]), then linear in the regions' boundary segments.
+    #[cfg(test)]
     pub(crate) fn build_interruptible(space: &Space, interrupt: &dyn Interrupt) -> Option<Self> {
-        let regions = decompose(space, interrupt)?;
-        if interrupt.should_stop() {
-            return None;
+        Self::build_layers(vec![space.clone()], interrupt)
+    }
+
+    /// Builds the region graph of several layers of one set of positions
+    /// (one per radius of a moving disc, see [`Space::layer`]): each
+    /// decomposed on its own, their regions side by side; `None` when
+    /// interrupted.
+    pub(crate) fn build_layers(mut layers: Vec<Space>, interrupt: &dyn Interrupt) -> Option<Self> {
+        let mut regions = Vec::new();
+        let mut adjacency = Vec::new();
+        for (k, space) in layers.iter_mut().enumerate() {
+            space.layer = k;
+            let own = decompose(space, interrupt)?;
+            if interrupt.should_stop() {
+                return None;
+            }
+            let offset = regions.len() as RegionId;
+            adjacency.extend(
+                shared_segment_adjacency(space, &own)
+                    .into_iter()
+                    .map(|v| v.into_iter().map(|r| r + offset).collect::<Vec<_>>()),
+            );
+            regions.extend(own);
         }
-        let adjacency = shared_segment_adjacency(space, &regions);
-        Some(Self::from_parts(space.clone(), regions, adjacency))
+        Some(Self::from_parts(layers, regions, adjacency))
     }
 
     /// The graph of `regions` with their adjacency, positions located.
-    fn from_parts(space: Space, regions: Vec<Region>, adjacency: Vec<Vec<RegionId>>) -> Self {
+    fn from_parts(layers: Vec<Space>, regions: Vec<Region>, adjacency: Vec<Vec<RegionId>>) -> Self {
         let mut g = RegionGraph {
-            space,
+            layers,
             regions,
             adjacency,
             position_region: Vec::new(),
         };
-        g.position_region = (0..g.space.num_positions())
-            .map(|p| g.locate(g.space.anchors[p]))
+        g.position_region = (0..g.space().num_positions())
+            .map(|p| g.locate_position(p))
             .collect();
         g
+    }
+
+    /// The first layer: the positions, their centres and the grid, the same
+    /// in every layer (the layer of the instance's radius when all discs
+    /// have one size).
+    pub(crate) fn space(&self) -> &Space {
+        &self.layers[0]
+    }
+
+    /// The layer in which the disc at position `p` moves (the one of its
+    /// radius).
+    pub(crate) fn layer_of(&self, p: PositionId) -> &Space {
+        &self.layers[self.layer_index(p)]
+    }
+
+    /// The index of [`RegionGraph::layer_of`].
+    fn layer_index(&self, p: PositionId) -> usize {
+        let r = self.layers[0].radii[p];
+        self.layers.iter().position(|l| l.radius == r).unwrap_or(0)
+    }
+
+    /// The region of position `p`'s anchor in its own layer, if any.
+    fn locate_position(&self, p: PositionId) -> Option<RegionId> {
+        let k = self.layer_index(p);
+        let space = &self.layers[k];
+        if !space.is_own(p) {
+            return None;
+        }
+        self.locate_in(k, space.anchors[p])
     }
 
     /// The region graph of the instance's positions built by the paper's
@@ -104,7 +173,7 @@ impl RegionGraph {
         for v in &mut adjacency {
             v.sort_unstable();
         }
-        Self::from_parts(space.clone(), regions, adjacency)
+        Self::from_parts(vec![space.clone()], regions, adjacency)
     }
 
     /// Adds a position at `centre` (e.g. a buffer spot a planner chose) and
@@ -120,19 +189,32 @@ impl RegionGraph {
     /// One boolean operation per region whose bounding box meets the disc's,
     /// then adjacency among the cut regions and their former neighbours.
     pub fn add_position(&mut self, centre: Point) -> PositionId {
-        self.add_position_touching(centre).0
+        let r = self.space().radius;
+        self.add_position_touching(centre, r).0
     }
 
-    /// [`RegionGraph::add_position`], also returning the regions the new
-    /// position's disc covers now (cut or not): the walks through them are the
-    /// ones that cross the new position.
-    pub(crate) fn add_position_touching(&mut self, centre: Point) -> (PositionId, Vec<RegionId>) {
-        let p = self.space.push_position(centre);
+    /// [`RegionGraph::add_position`] for a disc of radius `radius` (one an
+    /// object has), also returning the regions the new position's disc
+    /// covers now (cut or not), in every layer: the walks through them are
+    /// the ones that cross the new position.
+    pub(crate) fn add_position_touching(
+        &mut self,
+        centre: Point,
+        radius: f64,
+    ) -> (PositionId, Vec<RegionId>) {
+        let added: Vec<PositionId> = self
+            .layers
+            .iter_mut()
+            .map(|l| l.push_position(centre, radius))
+            .collect();
+        let p = added[0];
+        debug_assert!(added.iter().all(|&q| q == p));
         let mut changed: Vec<RegionId> = Vec::new();
         let mut split: Vec<RegionId> = Vec::new();
         let mut covered: Vec<RegionId> = Vec::new();
         for id in 0..self.regions.len() {
-            match split_region(&self.regions[id], p, &self.space) {
+            let layer = &self.layers[self.regions[id].layer];
+            match split_region(&self.regions[id], p, layer) {
                 Split::Outside => {}
                 Split::Inside => {
                     self.regions[id].interference.insert(p);
@@ -182,17 +264,22 @@ impl RegionGraph {
                 self.adjacency[a as usize].retain(|b| !fresh.contains(b));
             }
         }
-        let live: Vec<RegionId> = ids
-            .iter()
-            .copied()
-            .filter(|&a| !self.regions[a as usize].shape.is_empty())
-            .collect();
-        let pairs = adjacent_pairs(&self.space, &self.regions, &live, |a, b| {
-            fresh.contains(&a) || fresh.contains(&b)
-        });
-        for (a, b) in pairs {
-            self.adjacency[a as usize].push(b);
-            self.adjacency[b as usize].push(a);
+        for (k, layer) in self.layers.iter().enumerate() {
+            let live: Vec<RegionId> = ids
+                .iter()
+                .copied()
+                .filter(|&a| {
+                    let r = &self.regions[a as usize];
+                    r.layer == k && !r.shape.is_empty()
+                })
+                .collect();
+            let pairs = adjacent_pairs(layer, &self.regions, &live, |a, b| {
+                fresh.contains(&a) || fresh.contains(&b)
+            });
+            for (a, b) in pairs {
+                self.adjacency[a as usize].push(b);
+                self.adjacency[b as usize].push(a);
+            }
         }
         for &a in &ids {
             self.adjacency[a as usize].sort_unstable();
@@ -200,11 +287,15 @@ impl RegionGraph {
         // Positions whose region was cut lie in one of the pieces now.
         let split: FxHashSet<RegionId> = split.into_iter().collect();
         for q in 0..p {
-            if self.position_region[q].is_some_and(|r| split.contains(&r)) {
-                self.position_region[q] = self.locate_among(self.space.anchors[q], &changed);
+            if let Some(r) = self.position_region[q]
+                && split.contains(&r)
+            {
+                let layer = self.regions[r as usize].layer;
+                let anchor = self.layers[layer].anchors[q];
+                self.position_region[q] = self.locate_among(anchor, layer, &changed);
             }
         }
-        let at = self.locate(self.space.anchors[p]);
+        let at = self.locate_position(p);
         self.position_region.push(at);
         covered.extend(split.iter().copied());
         covered.extend(
@@ -218,21 +309,23 @@ impl RegionGraph {
         (p, covered)
     }
 
-    /// The region among `ids` containing a point, if any.
-    fn locate_among(&self, p: Point, ids: &[RegionId]) -> Option<RegionId> {
-        let ip = self.space.grid.to_int(p);
+    /// The region of `layer` among `ids` containing a point, if any.
+    fn locate_among(&self, p: Point, layer: usize, ids: &[RegionId]) -> Option<RegionId> {
+        let ip = self.space().grid.to_int(p);
         ids.iter().copied().find(|&i| {
             let r = &self.regions[i as usize];
-            r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
+            r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
         })
     }
 
-    /// The region containing a point, if any.
-    pub(crate) fn locate(&self, p: Point) -> Option<RegionId> {
-        let ip = self.space.grid.to_int(p);
+    /// The region of `layer` containing a point, if any.
+    pub(crate) fn locate_in(&self, layer: usize, p: Point) -> Option<RegionId> {
+        let ip = self.space().grid.to_int(p);
         self.regions
             .iter()
-            .position(|r| r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip))
+            .position(|r| {
+                r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
+            })
             .map(|i| i as RegionId)
     }
 
@@ -439,8 +532,8 @@ impl RegionGraph {
             return None;
         }
         let (x3, y3) = super::decompose::interior_point3(shape)?;
-        let step = self.space.grid.step();
-        let origin = self.space.grid.to_point(IntPoint::new(0, 0));
+        let step = self.space().grid.step();
+        let origin = self.space().grid.to_point(IntPoint::new(0, 0));
         Some(Point::new(
             origin.x + x3 as f64 / 3.0 * step,
             origin.y + y3 as f64 / 3.0 * step,
@@ -455,8 +548,8 @@ impl RegionGraph {
         if shape.is_empty() {
             return Vec::new();
         }
-        let step = self.space.grid.step();
-        let origin = self.space.grid.to_point(IntPoint::new(0, 0));
+        let step = self.space().grid.step();
+        let origin = self.space().grid.to_point(IntPoint::new(0, 0));
         let mut out: Vec<Point> = Vec::new();
         for (x3, y3) in super::decompose::triangle_centroids3(shape) {
             if out.len() >= max {

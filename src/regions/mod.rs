@@ -14,4 +14,4 @@ pub use space::RegionSettings;
 pub(crate) use decompose::Interrupt;
 pub(crate) use graph::RegionId;
 pub(crate) use path::{RealizeError, realize, realize_in};
-pub(crate) use space::{Bound, MIN_SIDES, Space};
+pub(crate) use space::{Bound, MIN_SIDES, Space, layers, position_radii};

@@ -52,12 +52,12 @@ pub(crate) fn realize(
     to: PositionId,
     occupied: &PosSet,
 ) -> Result<Vec<Point>, RealizeError> {
-    let space = &graph.space;
+    let space = graph.layer_of(from);
     let (src, dst) = (space.centres[from], space.centres[to]);
     if from == to || src == dst {
         return Ok(vec![src, dst]);
     }
-    let others: Vec<Point> = occupied.iter().map(|q| space.centres[q]).collect();
+    let others: Vec<(Point, f64)> = occupied.iter().map(|q| space.disc_at(q)).collect();
     if space.segment_clear(src, dst, others.iter().copied()) {
         return Ok(vec![src, dst]);
     }
@@ -90,18 +90,19 @@ const DETOUR_ROUNDS: usize = 12;
 
 /// A short path from `src` to `dst` round the occupied discs: the shortest
 /// path (A*) over the corners of polygons circumscribing a disc of radius
-/// `2r (1 + DETOUR_MARGIN)` round a set of discs, first those in the way of the
+/// `(r + r_j) (1 + DETOUR_MARGIN)` round each of a set of discs `j`, first those in the way of the
 /// straight segment; when a leg of that path meets another disc, that disc
 /// joins the set and the search runs again. Each leg is checked against the
 /// set and the walls while searching, and against every occupied disc at the
 /// end. `None` when the set grows too large or no such path exists (the walls
 /// or a crowd in the way).
-fn detour(space: &Space, src: Point, dst: Point, others: &[Point]) -> Option<Vec<Point>> {
-    let reach = 2.0 * space.radius * (1.0 + DETOUR_MARGIN);
+fn detour(space: &Space, src: Point, dst: Point, others: &[(Point, f64)]) -> Option<Vec<Point>> {
+    let reach = |rj: f64| (space.radius + rj) * (1.0 + DETOUR_MARGIN);
+    let widest = others.iter().map(|o| reach(o.1)).fold(0.0, f64::max);
     let in_way = |a: Point, b: Point| -> Vec<usize> {
-        let segment = crate::geometry::NearSegment::new(a, b, reach);
+        let segment = crate::geometry::NearSegment::new(a, b, widest);
         (0..others.len())
-            .filter(|&k| segment.near(others[k]))
+            .filter(|&k| segment.near_within(others[k].0, reach(others[k].1)))
             .collect()
     };
     let mut set: Vec<usize> = in_way(src, dst);
@@ -109,8 +110,8 @@ fn detour(space: &Space, src: Point, dst: Point, others: &[Point]) -> Option<Vec
         if set.is_empty() || set.len() > DETOUR_DISCS {
             return None;
         }
-        let discs: Vec<Point> = set.iter().map(|&k| others[k]).collect();
-        let path = shortest_round(space, src, dst, &discs, reach)?;
+        let discs: Vec<(Point, f64)> = set.iter().map(|&k| others[k]).collect();
+        let path = shortest_round(space, src, dst, &discs)?;
         let mut met: Vec<usize> = path
             .windows(2)
             .flat_map(|w| in_way(w[0], w[1]))
@@ -127,21 +128,21 @@ fn detour(space: &Space, src: Point, dst: Point, others: &[Point]) -> Option<Vec
 }
 
 /// The shortest path from `src` to `dst` over the corners of the detour
-/// polygons round `discs` (each `reach` from its centre), every leg clear of
-/// `discs` and the walls.
+/// polygons round `discs` (each disc's centre and radius), every leg clear
+/// of `discs` and the walls.
 fn shortest_round(
     space: &Space,
     src: Point,
     dst: Point,
-    discs: &[Point],
-    reach: f64,
+    discs: &[(Point, f64)],
 ) -> Option<Vec<Point>> {
     // Each corner's place among the walls is found once: legs between the
     // same corners are tried many times.
     let clear = |a: End, b: End| space.leg_clear(a, b, discs.iter().copied());
+    let reach = |rj: f64| (space.radius + rj) * (1.0 + DETOUR_MARGIN);
     let polygons: Vec<Vec<Point>> = discs
         .iter()
-        .map(|&c| crate::geometry::disc::circumscribed_polygon(c, reach, DETOUR_SIDES))
+        .map(|&(c, rj)| crate::geometry::disc::circumscribed_polygon(c, reach(rj), DETOUR_SIDES))
         .collect();
     let mut nodes = vec![space.end(src), space.end(dst)];
     nodes.extend(
@@ -168,10 +169,10 @@ fn shortest_round(
                 along.scale(1.0 / len),
                 Point::new(-along.y / len, along.x / len),
             );
-            for (&c, corners) in discs.iter().zip(&polygons) {
+            for (&(c, rj), corners) in discs.iter().zip(&polygons) {
                 let t = c.minus(a).dot(u);
                 if !(0.0..=len).contains(&t)
-                    || crate::geometry::point_segment_distance(c, a, b) > reach + 2.0 * r
+                    || crate::geometry::point_segment_distance(c, a, b) > reach(rj) + 2.0 * r
                 {
                     continue;
                 }
@@ -266,9 +267,9 @@ fn path_along(
     occupied: &PosSet,
     from: PositionId,
     to: PositionId,
-    others: &[Point],
+    others: &[(Point, f64)],
 ) -> Option<Vec<Point>> {
-    let space = &graph.space;
+    let space = graph.layer_of(from);
     let allowed =
         |r: super::graph::RegionId| !graph.regions[r as usize].interference.intersects(occupied);
     let mut ids: Vec<super::graph::RegionId> = regions.to_vec();
@@ -306,7 +307,7 @@ pub(crate) fn realize_in(
     from: PositionId,
     to: PositionId,
     occupied: &PosSet,
-    others: &[Point],
+    others: &[(Point, f64)],
 ) -> Result<Vec<Point>, RealizeError> {
     let (src, dst) = (space.centres[from], space.centres[to]);
     if from == to || src == dst {
@@ -346,7 +347,7 @@ fn verified(
     from: PositionId,
     to: PositionId,
     middle: Vec<Point>,
-    others: &[Point],
+    others: &[(Point, f64)],
 ) -> Result<Vec<Point>, RealizeError> {
     let (src, dst) = (space.centres[from], space.centres[to]);
     let mut path = Vec::with_capacity(middle.len() + 2);
@@ -541,12 +542,12 @@ mod tests {
         )
         .unwrap();
         let graph = RegionGraph::build(&inst, Default::default());
-        let space = &graph.space;
-        let blocker = [inst.starts[1]];
+        let space = graph.space();
+        let blocker = [(inst.starts[1], 1.0)];
         let path = detour(space, inst.starts[0], inst.goals[0], &blocker).expect("a detour");
         assert!(
             path.windows(2)
-                .all(|w| space.segment_clear(w[0], w[1], [inst.starts[1]])),
+                .all(|w| space.segment_clear(w[0], w[1], [(inst.starts[1], 1.0)])),
             "{path:?}"
         );
         assert!(

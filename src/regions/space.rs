@@ -118,8 +118,11 @@ const ANCHOR_REACH: f64 = 0.35;
 /// The conservative geometry of an instance, shared by the decomposition and the path realiser.
 #[derive(Clone, Debug)]
 pub(crate) struct Space {
-    /// The instance's disc radius.
+    /// The radius of the disc that moves in this space (one layer of the
+    /// region graph per radius of an object).
     pub(crate) radius: f64,
+    /// The radius of the disc at each position (its object's).
+    pub(crate) radii: Vec<f64>,
     /// The grid every polygon lives on.
     pub(crate) grid: Grid,
     /// The settings used.
@@ -133,7 +136,9 @@ pub(crate) struct Space {
     /// Centre of each position.
     pub(crate) centres: Vec<Point>,
     /// `D(p)` of each position: for the inner bound a polygon containing the
-    /// open disc of radius `2r`, for the outer one a polygon inside it.
+    /// open disc of radius `r + r_p` (`2r` for equal discs), where the moving
+    /// disc's centre may not go while `p` is occupied; for the outer one a
+    /// polygon inside it.
     pub(crate) discs: Vec<IntRing>,
     /// Where walks and paths of each position begin: the position itself, or a
     /// point very close to it where the decomposition sees it free.
@@ -145,20 +150,31 @@ pub(crate) struct Space {
     pub(crate) convex_room: bool,
     /// Number of objects (positions `0..n` are starts, `n..2n` goals).
     pub(crate) n: usize,
-    /// The radius the discs' polygons are built on: for the inner bound their
-    /// inradius, `2r` plus the margin; for the outer one their circumradius,
-    /// `2r` less a few grid steps.
+    /// The radius each position's polygon is built on: for the inner bound
+    /// its inradius, `r + r_p` plus the margin; for the outer one its
+    /// circumradius, `r + r_p` less a few grid steps.
+    pub(crate) disc_radii: Vec<f64>,
+    /// The largest of [`Space::disc_radii`] (or of what a position of the
+    /// largest radius would get).
     pub(crate) disc_radius: f64,
+    /// What the polygon radius adds to (inner) or takes from (outer) `r + r_p`.
+    pad: f64,
+    /// The largest radius of a disc at rest (the instance's).
+    largest: f64,
+    /// This space's index among the layers of its region graph.
+    pub(crate) layer: usize,
 }
 
 impl Space {
-    /// Builds the conservative geometry for the instance's positions.
+    /// Builds the conservative geometry for the instance's positions, for
+    /// a moving disc of the instance's [`Instance::radius`].
     pub(crate) fn new(inst: &Instance, settings: RegionSettings) -> Self {
         Self::with_positions(inst, &inst.positions(), settings)
     }
 
     /// Same as [`Space::new`] for an explicit list of position centres
-    /// (the instance's own followed by planner-chosen buffers).
+    /// (the instance's own followed by planner-chosen buffers), every
+    /// buffer a disc of the instance's radius.
     pub(crate) fn with_positions(
         inst: &Instance,
         centres: &[Point],
@@ -177,11 +193,30 @@ impl Space {
         settings: RegionSettings,
         bound: Bound,
     ) -> Self {
-        let r = inst.radius;
+        let radii = position_radii(inst, centres.len());
+        Self::layer(inst, centres, &radii, inst.radius, settings, bound)
+    }
+
+    /// The geometry for a moving disc of radius `moving` among discs of
+    /// radius `radii[p]` at `centres[p]`: one layer of a region graph of
+    /// discs of different sizes. Positions whose radius is not `moving` are
+    /// obstacles only (their anchors are their centres, never used).
+    pub(crate) fn layer(
+        inst: &Instance,
+        centres: &[Point],
+        radii: &[f64],
+        moving: f64,
+        settings: RegionSettings,
+        bound: Bound,
+    ) -> Self {
+        debug_assert_eq!(centres.len(), radii.len());
+        let r = moving;
         let ring = inst.workspace.ring();
         let (lo, hi) = crate::geometry::bbox(&ring);
-        let pad = Point::new(3.0 * r, 3.0 * r);
-        let grid = Grid::new(lo.minus(pad), hi.plus(pad), r);
+        // One grid for every layer: the instance's (largest) radius sets it.
+        let unit = inst.radius;
+        let pad = Point::new(3.0 * unit, 3.0 * unit);
+        let grid = Grid::new(lo.minus(pad), hi.plus(pad), unit);
         let k = sides(settings);
         // The outer side may drop nothing: no sliver (it holds true free
         // space) and no short shared boundary (a true way may cross it).
@@ -193,27 +228,31 @@ impl Space {
                 ..settings
             },
         };
-        let (margin, free, disc_radius) = match bound {
+        let (margin, free, pad) = match bound {
             Bound::Inner => {
                 let margin = (settings.margin * r).max(16.0 * grid.step());
                 let free = free_space(inst, &grid, r + margin, k, Bound::Inner);
-                (margin, free, 2.0 * r + margin)
+                (margin, free, margin)
             }
             Bound::Outer => {
                 let inside = OUTER_STEPS * grid.step();
                 let free = free_space(inst, &grid, r - inside, k, Bound::Outer);
-                (0.0, free, 2.0 * r - inside)
+                (0.0, free, -inside)
             }
         };
-        let polygon = |c: Point| match bound {
-            Bound::Inner => circumscribed_polygon(c, disc_radius, k),
-            Bound::Outer => inscribed_polygon(c, disc_radius, k),
-        };
-        let discs = centres.iter().map(|&c| grid.ring(&polygon(c))).collect();
+        let disc_radii: Vec<f64> = radii.iter().map(|&rp| (r + rp) + pad).collect();
+        let largest = radii.iter().copied().fold(inst.radius, f64::max);
+        let disc_radius = (r + largest) + pad;
+        let discs = centres
+            .iter()
+            .zip(&disc_radii)
+            .map(|(&c, &d)| grid.ring(&disc_polygon(bound, c, d, k)))
+            .collect();
         let mut walls = vec![ring];
         walls.extend(inst.obstacles.iter().cloned());
         let mut space = Space {
             radius: r,
+            radii: radii.to_vec(),
             grid,
             settings,
             bound,
@@ -225,19 +264,41 @@ impl Space {
             convex_room: inst.obstacles.is_empty() && is_convex(&walls[0]),
             walls,
             n: inst.n(),
+            disc_radii,
             disc_radius,
+            pad,
+            largest,
+            layer: 0,
         };
         space.anchors = (0..centres.len()).map(|p| space.anchor(p)).collect();
         space
     }
 
-    /// The radii between which every disc polygon lies (around its centre).
-    pub(crate) fn polygon_radii(&self) -> (f64, f64) {
+    /// The radii between which the polygon of a disc built on `radius`
+    /// lies (around its centre).
+    fn polygon_span(&self, radius: f64) -> (f64, f64) {
         let k = self.sides();
         match self.bound {
-            Bound::Inner => (self.disc_radius, self.disc_radius * (1.0 + overshoot(k))),
-            Bound::Outer => (self.disc_radius * (1.0 - undershoot(k)), self.disc_radius),
+            Bound::Inner => (radius, radius * (1.0 + overshoot(k))),
+            Bound::Outer => (radius * (1.0 - undershoot(k)), radius),
         }
+    }
+
+    /// The radii between which position `p`'s polygon lies (around its centre).
+    pub(crate) fn polygon_radii(&self, p: PositionId) -> (f64, f64) {
+        self.polygon_span(self.disc_radii[p])
+    }
+
+    /// Whether position `p` holds a disc of the radius that moves in this
+    /// space (its walks and paths begin and end in this layer).
+    pub(crate) fn is_own(&self, p: PositionId) -> bool {
+        self.radii[p] == self.radius
+    }
+
+    /// The other discs, as [`Space::segment_clear`] takes them: each
+    /// position's centre and radius.
+    pub(crate) fn disc_at(&self, p: PositionId) -> (Point, f64) {
+        (self.centres[p], self.radii[p])
     }
 
     /// Number of positions.
@@ -249,14 +310,15 @@ impl Space {
     /// The anchors of earlier positions are kept (they were chosen clear of
     /// every position that does not touch them, and a new position meant to be
     /// occupied is placed clear of those it does not touch).
-    pub(crate) fn push_position(&mut self, centre: Point) -> PositionId {
+    pub(crate) fn push_position(&mut self, centre: Point, radius: f64) -> PositionId {
+        debug_assert!(radius <= self.largest);
         let k = self.sides();
         self.centres.push(centre);
-        let polygon = match self.bound {
-            Bound::Inner => circumscribed_polygon(centre, self.disc_radius, k),
-            Bound::Outer => inscribed_polygon(centre, self.disc_radius, k),
-        };
-        self.discs.push(self.grid.ring(&polygon));
+        self.radii.push(radius);
+        let d = (self.radius + radius) + self.pad;
+        self.disc_radii.push(d);
+        self.discs
+            .push(self.grid.ring(&disc_polygon(self.bound, centre, d, k)));
         let p = self.centres.len() - 1;
         let anchor = self.anchor(p);
         self.anchors.push(anchor);
@@ -268,7 +330,7 @@ impl Space {
     pub(crate) fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
         let k = self.sides();
         let d = p.minus(self.centres[q]);
-        let band = self.disc_radius + 4.0 * self.grid.step();
+        let band = self.disc_radii[q] + 4.0 * self.grid.step();
         (0..k).any(|j| {
             let a = 2.0 * std::f64::consts::PI * j as f64 / k as f64;
             d.x * a.cos() + d.y * a.sin() > band
@@ -284,7 +346,7 @@ impl Space {
     /// included: a point farther than this from a path is the centre of a disc
     /// whose polygon leaves the path free.
     pub(crate) fn blocking_reach(&self) -> f64 {
-        self.polygon_radii().1 + ROUNDING_STEPS * self.grid.step()
+        self.polygon_span(self.disc_radius).1 + ROUNDING_STEPS * self.grid.step()
     }
 
     /// Whether the grid point of `p` lies in the conservative free space.
@@ -293,13 +355,14 @@ impl Space {
         self.free.iter().any(|s| overlay::shape_contains(s, ip))
     }
 
-    /// The exact validity of a straight move of a disc from `a` to `b` with respect
-    /// to the walls and to discs at `others`.
+    /// The exact validity of a straight move of a disc of this space's
+    /// radius from `a` to `b` with respect to the walls and to `others`
+    /// (each disc's centre and radius).
     pub(crate) fn segment_clear(
         &self,
         a: Point,
         b: Point,
-        others: impl IntoIterator<Item = Point>,
+        others: impl IntoIterator<Item = (Point, f64)>,
     ) -> bool {
         self.leg_clear(self.end(a), self.end(b), others)
     }
@@ -327,7 +390,7 @@ impl Space {
         &self,
         a: End,
         b: End,
-        others: impl IntoIterator<Item = Point>,
+        others: impl IntoIterator<Item = (Point, f64)>,
     ) -> bool {
         let rmin = self.radius * (1.0 - CONTACT_TOLERANCE);
         let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
@@ -347,12 +410,17 @@ impl Space {
         {
             return false;
         }
-        // Squared distances, and a hair stricter than the checker's `2r (1 -
-        // tolerance)`, so that rounding never passes here what it rejects;
-        // discs outside the segment's box grown by `2r` are far enough.
-        let dmin = 2.0 * self.radius * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
-        let segment = crate::geometry::NearSegment::new(a.p, b.p, dmin);
-        !others.into_iter().any(|c| segment.near(c))
+        // Squared distances, and a hair stricter than the checker's `(r +
+        // r_j) (1 - tolerance)`, so that rounding never passes here what it
+        // rejects; discs outside the segment's box grown by `r + r_j` are
+        // far enough.
+        let dmin =
+            |rj: f64| (self.radius + rj) * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
+        let widest = dmin(self.largest);
+        let segment = crate::geometry::NearSegment::new(a.p, b.p, widest);
+        !others
+            .into_iter()
+            .any(|(c, rj)| segment.near_within(c, dmin(rj)))
     }
 
     /// The anchor of position `p`: `p` itself when it lies strictly inside the
@@ -365,16 +433,17 @@ impl Space {
     /// (the outer decomposition, which needs no anchors, settles proofs there).
     fn anchor(&self, p: PositionId) -> Point {
         let c = self.centres[p];
-        if self.bound == Bound::Outer {
+        if self.bound == Bound::Outer || !self.is_own(p) {
             // Polygons inside the discs leave every centre outside the polygons
             // of the positions it does not overlap.
             return c;
         }
         let r = self.radius;
         let reach = 2.0 * self.disc_radius + r;
+        let rp = self.radii[p];
         let near: Vec<PositionId> = (0..self.num_positions())
             .filter(|&q| q != p && self.centres[q].dist(c) < reach)
-            .filter(|&q| !crate::instance::discs_collide(self.centres[q], c, r))
+            .filter(|&q| !crate::instance::discs_overlap(self.centres[q], self.radii[q], c, rp))
             .collect();
         let good = |a: Point| {
             self.in_free_space(a) && near.iter().all(|&q| self.outside_disc_polygon(a, q))
@@ -387,13 +456,60 @@ impl Space {
             for j in 0..64 {
                 let ang = std::f64::consts::TAU * j as f64 / 64.0;
                 let a = c.plus(Point::new(t * ang.cos(), t * ang.sin()));
-                if good(a) && self.segment_clear(c, a, near.iter().map(|&q| self.centres[q])) {
+                if good(a) && self.segment_clear(c, a, near.iter().map(|&q| self.disc_at(q))) {
                     return a;
                 }
             }
             t *= 2.0;
         }
         c
+    }
+}
+
+/// One layer per radius of an object (see [`Space::layer`]), largest first,
+/// over the positions at `centres` of radii `radii`, on the given side.
+pub(crate) fn layers(
+    inst: &Instance,
+    centres: &[Point],
+    radii: &[f64],
+    settings: RegionSettings,
+    bound: Bound,
+) -> Vec<Space> {
+    inst.object_radii()
+        .into_iter()
+        .enumerate()
+        .map(|(k, moving)| {
+            let mut space = Space::layer(inst, centres, radii, moving, settings, bound);
+            space.layer = k;
+            space
+        })
+        .collect()
+}
+
+/// The radius of the disc at each of the first `count` positions of `inst`
+/// (its starts, goals and buffers, then planner-chosen buffers): its
+/// object's for a start or a goal, the smallest object's for a buffer (the
+/// loader checks that it holds that one).
+pub(crate) fn position_radii(inst: &Instance, count: usize) -> Vec<f64> {
+    let n = inst.n();
+    (0..count)
+        .map(|p| {
+            if p < 2 * n {
+                inst.radius_of(p % n)
+            } else {
+                inst.smallest_radius()
+            }
+        })
+        .collect()
+}
+
+/// The polygon of a disc of radius `d` round `c` on the given side: it
+/// circumscribes the circle for [`Bound::Inner`], is inscribed for
+/// [`Bound::Outer`].
+fn disc_polygon(bound: Bound, c: Point, d: f64, k: usize) -> Vec<Point> {
+    match bound {
+        Bound::Inner => circumscribed_polygon(c, d, k),
+        Bound::Outer => inscribed_polygon(c, d, k),
     }
 }
 

@@ -31,6 +31,7 @@ fn random_instances() -> Vec<Instance> {
                     density: d,
                     seed: 100 * k as u64 + seed,
                     workspace_width: None,
+                    sizes: Vec::new(),
                 })
                 .unwrap(),
             );
@@ -56,13 +57,13 @@ fn interference_sets_agree_with_distances_at_sampled_points() {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     for inst in random_instances().iter().chain(hand_made().iter()) {
         let g = RegionGraph::build(inst, RegionSettings::default());
-        let band =
-            2.0 * inst.radius * (1.0 + overshoot(g.space.settings.segments)) + 2.0 * g.space.margin;
+        let band = 2.0 * inst.radius * (1.0 + overshoot(g.space().settings.segments))
+            + 2.0 * g.space().margin;
         let (lo, hi) = bbox(&inst.workspace.ring());
         let mut located = 0;
         for _ in 0..3000 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
-            let Some(r) = g.locate(p) else { continue };
+            let Some(r) = g.locate_in(0, p) else { continue };
             located += 1;
             let set = &g.regions[r as usize].interference;
             for (q, c) in inst.positions().iter().enumerate() {
@@ -92,9 +93,9 @@ fn regions_cover_the_free_space() {
     for inst in random_instances().iter().chain(hand_made().iter()) {
         let g = RegionGraph::build(inst, RegionSettings::default());
         let total: f64 = g.regions.iter().map(|r| r.area).sum();
-        let step = g.space.grid.step();
+        let step = g.space().grid.step();
         let free: f64 = g
-            .space
+            .space()
             .free
             .iter()
             .map(|s| rearrange::geometry::overlay::shape_area2(s) as f64 * 0.5 * step * step)
@@ -109,7 +110,7 @@ fn regions_cover_the_free_space() {
             (&inst.workspace, inst.obstacles.is_empty())
         {
             let (width, height) = (*width, *height);
-            let c = inst.radius + g.space.margin;
+            let c = inst.radius + g.space().margin;
             let exact = (width - 2.0 * c) * (height - 2.0 * c);
             // Rounding to the grid moves each side by at most half a step.
             let tol = (width + height) * 2.0 * step;
@@ -120,7 +121,7 @@ fn regions_cover_the_free_space() {
         let (lo, hi) = bbox(&inst.workspace.ring());
         for _ in 0..500 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
-            let ip = g.space.grid.to_int(p);
+            let ip = g.space().grid.to_int(p);
             let holders = g
                 .regions
                 .iter()
@@ -341,13 +342,13 @@ fn positions_added_one_by_one_give_the_graph_built_with_them() {
         let mut spots = Vec::new();
         while spots.len() < 4 {
             let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
-            if g.space.in_free_space(p) {
+            if g.space().in_free_space(p) {
                 spots.push(p);
             }
         }
         for &p in &spots {
             let id = g.add_position(p);
-            assert_eq!(id, g.space.num_positions() - 1);
+            assert_eq!(id, g.space().num_positions() - 1);
             added += 1;
         }
         let mut centres = inst.positions();
@@ -394,6 +395,7 @@ fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
         density: 0.3,
         seed: 2,
         workspace_width: Some(100.0),
+        sizes: Vec::new(),
     })
     .unwrap();
     let space = Space::new(&big, RegionSettings::default());
@@ -411,6 +413,7 @@ fn proof_instances() -> Vec<Instance> {
                 density: 0.15 + 0.03 * k as f64,
                 seed: 900 + k as u64,
                 workspace_width: None,
+                sizes: Vec::new(),
             })
             .unwrap()
         })

@@ -51,6 +51,7 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
                 density: d,
                 seed,
                 workspace_width: None,
+                sizes: Vec::new(),
             };
             match generate(&spec) {
                 Ok(inst) => {

@@ -92,6 +92,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
                         density,
                         seed,
                         workspace_width: None,
+                        sizes: Vec::new(),
                     })?;
                     Ok(Task {
                         experiment: "fig6-classify".into(),

@@ -156,6 +156,7 @@ fn generated_tasks(
                     density: d,
                     seed,
                     workspace_width: None,
+                    sizes: Vec::new(),
                 })?;
                 let id = format!("{name}_d{d}_n{n}_{k:02}");
                 write_instance(&inst_dir, &id, &inst)?;

@@ -98,6 +98,17 @@ fn density(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
+/// A share of a mix: a finite number at least zero.
+fn share(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .parse()
+        .map_err(|_| format!("must be a number, got {s:?}"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!("must be a finite number at least 0, got {s}"));
+    }
+    Ok(v)
+}
+
 /// A finite length above zero.
 fn length(s: &str) -> Result<f64, String> {
     let v: f64 = s
@@ -251,6 +262,14 @@ pub enum Command {
         /// Side of the square (the radius then follows from the density); default: radius 1.
         #[arg(long, value_parser = length, allow_negative_numbers = true)]
         workspace_width: Option<f64>,
+        /// Discs of several sizes: their radii, e.g. `1,1.5` (scaled together
+        /// to meet the density when a workspace width is given). Default: one size.
+        #[arg(long, value_delimiter = ',', value_parser = length, allow_negative_numbers = true)]
+        sizes: Vec<f64>,
+        /// The share of the objects of each of `--sizes`, e.g. `0.5,0.5`
+        /// (default: equal shares); objects 0, 1, ... take the sizes in order.
+        #[arg(long, value_delimiter = ',', value_parser = share, allow_negative_numbers = true, requires = "sizes")]
+        mix: Vec<f64>,
         /// The kind of instance: seeds S, S+1, ... are tried (up to 1000) until
         /// DFS_DP classifies one as asked.
         #[arg(long, value_enum, default_value_t = KindArg::Any)]

@@ -116,14 +116,30 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             density,
             seed,
             workspace_width,
+            sizes,
+            mix,
             kind,
             output,
         } => {
+            if !mix.is_empty() && mix.len() != sizes.len() {
+                eprintln!(
+                    "error: --mix gives {} shares for {} sizes: one share per size",
+                    mix.len(),
+                    sizes.len()
+                );
+                return Ok(ExitCode::from(2));
+            }
+            let shares = if mix.is_empty() {
+                vec![1.0; sizes.len()]
+            } else {
+                mix
+            };
             let spec = GenerateSpec {
                 objects,
                 density,
                 seed,
                 workspace_width,
+                sizes: sizes.into_iter().zip(shares).collect(),
             };
             generate(&spec, kind.into(), &output)
         }

@@ -70,6 +70,15 @@ struct Contact {
 /// The objects of `inst` that can never leave their starts.
 pub(crate) fn locked(inst: &Instance) -> Locked {
     let n = inst.n();
+    if !inst.radii.is_empty() {
+        // The contacts below are those of equal discs: with discs of
+        // several sizes nothing is claimed locked (no proof, never a false
+        // one).
+        return Locked {
+            objects: Vec::new(),
+            reach: Vec::new(),
+        };
+    }
     let r = inst.radius;
     let rp = r * (1.0 - CONTACT_TOLERANCE);
     let rho = RATTLE * r;
@@ -293,6 +302,7 @@ mod tests {
         }
         Instance {
             radius: 1.0,
+            radii: Vec::new(),
             workspace: Workspace::Rect {
                 width: 2.0 * cols as f64,
                 height: 2.0 * rows as f64,

@@ -110,14 +110,24 @@ fn unreachable(inst: &Instance, settings: &RegionSettings) -> Option<Infeasible>
         segments,
         ..*settings
     };
-    let space = Space::bounded(inst, &[], settings, Bound::Outer);
-    let part = |p: Point| {
+    // The free space of each size of disc: a smaller disc passes where a
+    // larger one cannot.
+    let spaces: Vec<Space> = inst
+        .object_radii()
+        .into_iter()
+        .map(|r| Space::layer(inst, &[], &[], r, settings, Bound::Outer))
+        .collect();
+    let part = |i: usize, p: Point| {
+        let space = spaces
+            .iter()
+            .find(|s| s.radius == inst.radius_of(i))
+            .expect("a layer per radius");
         let ip = space.grid.to_int(p);
         space.free.iter().position(|s| shape_contains(s, ip))
     };
     let i = (0..inst.n())
         .filter(|&i| inst.starts[i] != inst.goals[i])
-        .find(|&i| part(inst.starts[i]) != part(inst.goals[i]))?;
+        .find(|&i| part(i, inst.starts[i]) != part(i, inst.goals[i]))?;
     Some(Infeasible {
         reason: format!(
             "object {i}: its start and its goal lie in parts of the free space that \

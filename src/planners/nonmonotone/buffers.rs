@@ -8,7 +8,7 @@
 //! sample may miss), the least constrained regions first.
 
 use crate::geometry::Point;
-use crate::instance::{Instance, PositionId, discs_collide, first_buffer_id, goal_id, goal_ids};
+use crate::instance::{Instance, PositionId, discs_overlap, first_buffer_id, goal_id, goal_ids};
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::{Interrupt, RegionGraph, Space};
 use rand::{Rng, SeedableRng};
@@ -79,11 +79,14 @@ const POINTS_PER_REGION: usize = 8;
 /// goal, then the others by how many ways they cross and goals they overlap;
 /// within one such tier, spread out (each the farthest from the spots chosen
 /// and the positions), none closer than `SPOT_SPACING` to another.
-pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
+///
+/// The spots are for a disc of the radius of `graph`'s layer `layer`: points
+/// inside that layer's regions.
+pub(crate) fn free_space_spots_in(graph: &RegionGraph, layer: usize, max: usize) -> Vec<Point> {
     if max == 0 {
         return Vec::new();
     }
-    let space = &graph.space;
+    let space = &graph.layers[layer];
     let (n, r) = (space.n, space.radius);
     let ways: Vec<Vec<Point>> = (0..n)
         .filter(|&i| space.centres[i] != space.centres[goal_id(n, i)])
@@ -94,17 +97,17 @@ pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
     let spacing = SPOT_SPACING * r;
     let mut scored: Vec<((usize, usize, usize), Point)> = Vec::new();
     for reg in 0..graph.len() as crate::regions::RegionId {
+        if graph.regions[reg as usize].layer != layer {
+            continue;
+        }
         for x in graph.interior_points(reg, POINTS_PER_REGION, spacing) {
             let crossed = ways
                 .iter()
                 .filter(|w| crate::geometry::point_polyline_distance(x, w) <= keep)
                 .count();
-            let goals = goal_ids(n)
-                .filter(|&g| discs_collide(space.centres[g], x, r))
-                .count();
-            let starts = (0..n)
-                .filter(|&s| discs_collide(space.centres[s], x, r))
-                .count();
+            let hits = |p: PositionId| discs_overlap(space.centres[p], space.radii[p], x, r);
+            let goals = goal_ids(n).filter(|&g| hits(g)).count();
+            let starts = (0..n).filter(|&s| hits(s)).count();
             scored.push(((crossed, goals, starts), x));
         }
     }
@@ -143,14 +146,17 @@ pub fn free_space_spots(graph: &RegionGraph, max: usize) -> Vec<Point> {
 }
 
 /// Samples `settings.count` buffer centres inside the conservative free space of
-/// `space`, each where it overlaps the fewest starts, goals, instance buffers and
-/// earlier sampled buffers. Deterministic for a given seed.
+/// `space` (for a disc of its radius), each where it overlaps the fewest
+/// starts, goals, instance buffers and earlier sampled buffers. Deterministic
+/// for a given seed.
 pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u64) -> Vec<Point> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ SAMPLING_STREAM);
     let (lo, hi) = crate::geometry::bbox(&inst.workspace.ring());
-    let mut taken: Vec<Point> = inst.positions();
+    let centres = inst.positions();
+    let radii = crate::regions::position_radii(inst, centres.len());
+    let mut taken: Vec<(Point, f64)> = centres.into_iter().zip(radii).collect();
     let mut out = Vec::with_capacity(settings.count);
-    let r = inst.radius;
+    let r = space.radius;
     for _ in 0..settings.count {
         let mut best: Option<(usize, Point)> = None;
         let mut drawn = 0;
@@ -159,11 +165,14 @@ pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u6
             tries += 1;
             let p = Point::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
             // A spot on an existing position would add nothing.
-            if !space.in_free_space(p) || taken.iter().any(|&q| q.dist(p) < 1e-6 * r) {
+            if !space.in_free_space(p) || taken.iter().any(|&(q, _)| q.dist(p) < 1e-6 * r) {
                 continue;
             }
             drawn += 1;
-            let overlaps = taken.iter().filter(|&&q| discs_collide(p, q, r)).count();
+            let overlaps = taken
+                .iter()
+                .filter(|&&(q, rq)| discs_overlap(p, r, q, rq))
+                .count();
             if best.is_none_or(|(b, _)| overlaps < b) {
                 best = Some((overlaps, p));
             }
@@ -172,7 +181,7 @@ pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u6
             }
         }
         let Some((_, p)) = best else { break };
-        taken.push(p);
+        taken.push((p, r));
         out.push(p);
     }
     out
@@ -208,28 +217,58 @@ pub struct BufferedGraph {
 impl BufferedGraph {
     /// Chooses the candidate buffers and builds the graph over them; `base` is
     /// the graph of the instance's own positions, `extra` more spots (those of
-    /// `lazy`'s runs). `None` when interrupted.
+    /// `lazy`'s runs, each with the radius of the disc parked there). With
+    /// discs of several sizes, buffers are chosen for each size (in the
+    /// layer of that radius), and the instance's own buffers, which hold the
+    /// smallest disc, are offered to each larger one where it fits too.
+    /// `None` when interrupted.
     pub fn build(
         inst: &Instance,
         base: &RegionGraph,
         buffers: BufferSettings,
-        extra: &[Point],
+        extra: &[(Point, f64)],
         seed: u64,
         interrupt: &dyn Interrupt,
     ) -> Option<Self> {
-        let region = base.space.settings;
+        let region = base.space().settings;
         let mut centres = inst.positions();
-        centres.extend(sample(inst, &base.space, buffers, seed));
-        centres.extend(free_space_spots(base, buffers.free_space));
-        centres.extend(extra.iter().copied());
-        let space = Space::with_positions(inst, &centres, region);
-        let graph = RegionGraph::build_interruptible(&space, interrupt)?;
+        let mut radii = crate::regions::position_radii(inst, centres.len());
+        let smallest = inst.smallest_radius();
+        for (k, layer) in base.layers.iter().enumerate() {
+            let mut add = |spots: Vec<Point>| {
+                radii.extend(std::iter::repeat_n(layer.radius, spots.len()));
+                centres.extend(spots);
+            };
+            if layer.radius != smallest {
+                add(inst
+                    .buffers
+                    .iter()
+                    .copied()
+                    .filter(|&b| layer.in_free_space(b))
+                    .collect());
+            }
+            // Each size draws from a stream of its own; the first from the
+            // planner's.
+            let stream = seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            add(sample(inst, layer, buffers, stream));
+            add(free_space_spots_in(base, k, buffers.free_space));
+        }
+        for &(c, r) in extra {
+            centres.push(c);
+            radii.push(r);
+        }
+        let layers =
+            crate::regions::layers(inst, &centres, &radii, region, crate::regions::Bound::Inner);
+        let graph = RegionGraph::build_layers(layers, interrupt)?;
         let n = inst.n();
-        let r = inst.radius;
-        let sg = &centres[..first_buffer_id(n)];
-        let clean = centres
-            .iter()
-            .map(|&p| !sg.iter().any(|&q| q != p && discs_collide(p, q, r)))
+        let sg = first_buffer_id(n);
+        let clean = (0..centres.len())
+            .map(|p| {
+                !(0..sg).any(|q| {
+                    centres[q] != centres[p]
+                        && discs_overlap(centres[p], radii[p], centres[q], radii[q])
+                })
+            })
             .collect();
         let buffers = (first_buffer_id(n)..centres.len())
             .filter(|&b| graph.position_region[b].is_some())
@@ -243,7 +282,7 @@ impl BufferedGraph {
 
     /// Number of objects.
     pub fn n(&self) -> usize {
-        self.graph.space.n
+        self.graph.space().n
     }
 
     /// Buffer candidates for object `o` in arrangement `at`, best first (paper
@@ -261,7 +300,7 @@ impl BufferedGraph {
         dict: &mut PathDictionary,
     ) -> Vec<PositionId> {
         let n = self.n();
-        let space = &self.graph.space;
+        let space = self.graph.space();
         let blocked = |p: PositionId| !self.free_for(at, o, p);
         let forbidden = crate::planners::held_by_others(at, o);
         let mut ranked: Vec<(Tier, bool, PositionId)> = Vec::new();
@@ -317,19 +356,23 @@ impl BufferedGraph {
         goals: &[PositionId],
         o: usize,
     ) -> Vec<PositionId> {
-        (0..self.graph.space.num_positions())
+        (0..self.graph.space().num_positions())
             .filter(|&p| p != at[o] && p != goals[o] && self.graph.position_region[p].is_some())
             .filter(|&p| self.free_for(at, o, p))
             .collect()
     }
 
-    /// Whether position `p` is neither held by an object other than `o` in `at`
-    /// nor overlapping one that is.
+    /// Whether position `p` holds a disc of `o`'s size and is neither held by
+    /// an object other than `o` in `at` nor overlapping one that is.
     fn free_for(&self, at: &[PositionId], o: usize, p: PositionId) -> bool {
-        let space = &self.graph.space;
-        !at.iter().enumerate().any(|(j, &q)| {
-            j != o && (q == p || discs_collide(space.centres[q], space.centres[p], space.radius))
-        })
+        let space = self.graph.space();
+        let r = space.radii[o];
+        space.radii[p] == r
+            && !at.iter().enumerate().any(|(j, &q)| {
+                j != o
+                    && (q == p
+                        || discs_overlap(space.centres[q], space.radii[j], space.centres[p], r))
+            })
     }
 }
 

@@ -63,12 +63,15 @@ impl Default for Informed {
 /// graph where `j` depends on `i` when the discs at `i`'s current position and
 /// at `j`'s goal overlap (centres closer than `2r + 2r`: the paper's
 /// `V(A_C[o_i]) ∩ V(A_F[o_j]) ≠ ∅` for discs of radius `2r`, which is how the
-/// region decomposition's `D(p)` sees a position).
+/// region decomposition's `D(p)` sees a position; `2 (r_i + r_j)` for discs
+/// of two sizes).
 pub(crate) fn rank_objects(prob: &Problem, at: &[PositionId]) -> Vec<usize> {
-    let space = &prob.bg.graph.space;
-    let reach = 4.0 * space.radius * (1.0 - CONTACT_TOLERANCE);
+    let space = prob.bg.graph.space();
     let pending = prob.pending(at);
-    let edge = |j: usize, i: usize| space.centres[at[i]].dist(space.centres[prob.goals[j]]) < reach;
+    let edge = |j: usize, i: usize| {
+        let reach = 2.0 * (space.radii[i] + space.radii[j]) * (1.0 - CONTACT_TOLERANCE);
+        space.centres[at[i]].dist(space.centres[prob.goals[j]]) < reach
+    };
     let mut scored: Vec<(usize, usize)> = pending
         .iter()
         .map(|&i| {

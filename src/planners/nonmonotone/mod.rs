@@ -75,7 +75,7 @@ impl<'a> Problem<'a> {
 
     /// The start arrangement (see [`start_arrangement`]).
     pub fn start(&self) -> Vec<PositionId> {
-        start_arrangement(&self.bg.graph.space)
+        start_arrangement(self.bg.graph.space())
     }
 
     /// Objects not at their goals in `at`. (An object whose start is its goal

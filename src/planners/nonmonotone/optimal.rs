@@ -34,7 +34,7 @@
 use super::Problem;
 use super::buffers::BufferSettings;
 use crate::bitset::{ObjSet, PosSet};
-use crate::instance::{PositionId, discs_collide};
+use crate::instance::{PositionId, discs_overlap};
 use crate::plan::Status;
 use crate::planners::monotone::dfs_dp::precedence::{self, Detour};
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
@@ -141,13 +141,19 @@ struct Search<'p, 'a> {
 /// The positions of `prob`'s graph whose disc overlaps each object's goal
 /// (the goal itself left out).
 fn goal_blockers(prob: &Problem) -> Vec<PosSet> {
-    let space = &prob.bg.graph.space;
+    let space = prob.bg.graph.space();
     prob.goals
         .iter()
         .map(|&g| {
             (0..space.centres.len())
                 .filter(|&q| {
-                    q != g && discs_collide(space.centres[g], space.centres[q], space.radius)
+                    q != g
+                        && discs_overlap(
+                            space.centres[g],
+                            space.radii[g],
+                            space.centres[q],
+                            space.radii[q],
+                        )
                 })
                 .collect()
         })
@@ -579,7 +585,7 @@ mod tests {
         fn the_cuts_keep_the_optimum(
             (n, seed, density) in (3usize..8, 0u64..1_000_000, 0.3f64..0.45)
         ) {
-            let spec = GenerateSpec { objects: n, density, seed, workspace_width: None };
+            let spec = GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new() };
             let Ok((inst, _)) = generate_kind(&spec, Kind::NonMonotone) else {
                 return Ok(());
             };

@@ -148,7 +148,7 @@ impl<'c> Anytime<'c> {
             base,
             limits,
             goals: ctx.instance.goal_ids().collect(),
-            start: start_arrangement(&base.space),
+            start: start_arrangement(base.space()),
             started,
             best: None,
             best_plan: None,

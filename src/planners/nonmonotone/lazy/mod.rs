@@ -127,16 +127,16 @@ const SPOT_RUN_NODES: u64 = 20_000;
 
 /// Where the first `runs` runs of `lazy` (greedy, then with the lookahead)
 /// park objects on the graph `base` of an instance's positions: the centres
-/// of the spots their shortened plans use, for the candidates of the
-/// exhaustive search.
+/// of the spots their shortened plans use, with the radius of the disc
+/// parked there, for the candidates of the exhaustive search.
 pub(crate) fn parking_spots(
     base: &crate::regions::RegionGraph,
     runs: u32,
     limits: &Limits,
-) -> Vec<crate::geometry::Point> {
+) -> Vec<(crate::geometry::Point, f64)> {
     let cfg = Lazy::default();
-    let start = super::start_arrangement(&base.space);
-    let goals: Vec<_> = crate::instance::goal_ids(base.space.n).collect();
+    let start = super::start_arrangement(base.space());
+    let goals: Vec<_> = crate::instance::goal_ids(base.space().n).collect();
     let limits = limits.capped(SPOT_RUN_NODES);
     let mut spots = Vec::new();
     for k in 0..runs {
@@ -160,8 +160,8 @@ pub(crate) fn parking_spots(
         let moves = run.decisions();
         let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves);
         for (_, p) in moves {
-            let c = world.graph.space.centres[p];
-            if p >= base.space.num_positions() && !spots.contains(&c) {
+            let c = world.graph.space().disc_at(p);
+            if p >= base.space().num_positions() && !spots.contains(&c) {
                 spots.push(c);
             }
         }

@@ -12,7 +12,7 @@
 
 use super::run::Run;
 use crate::geometry::{Point, point_polyline_distance};
-use crate::instance::{PositionId, discs_collide};
+use crate::instance::{PositionId, discs_overlap};
 use crate::planners::held_by_others;
 use crate::regions::{RegionGraph, RegionId};
 use rustc_hash::FxHashMap;
@@ -43,8 +43,9 @@ impl SpotCache {
 impl Run<'_> {
     /// Adds a position at `spot` to the graph; the ways through the regions
     /// its disc covers are found again.
-    fn add_spot(&mut self, spot: Point) -> PositionId {
-        let (p, covered) = self.w.graph.add_position_touching(spot);
+    fn add_spot(&mut self, b: usize, spot: Point) -> PositionId {
+        let r = self.w.graph.space().radii[b];
+        let (p, covered) = self.w.graph.add_position_touching(spot, r);
         self.ways.cover(covered);
         p
     }
@@ -53,7 +54,7 @@ impl Run<'_> {
     /// when that is clear of the path, else to the best spot reachable now;
     /// `false` (nothing changed) when neither works.
     pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
-        let space = &self.w.graph.space;
+        let space = self.w.graph.space();
         let keep = space.blocking_reach();
         let gb = self.goals[b];
         if gb != self.at[b]
@@ -66,7 +67,7 @@ impl Run<'_> {
         let Some(spot) = self.ranked_spots(b, o, path, keep, 1).pop() else {
             return false;
         };
-        let p = self.add_spot(spot);
+        let p = self.add_spot(b, spot);
         if !self.can_move(b, p) {
             return false;
         }
@@ -79,7 +80,7 @@ impl Run<'_> {
     /// among the best few does.
     pub(super) fn park_off_way(&mut self, b: usize, o: usize) -> bool {
         for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
-            let p = self.add_spot(spot);
+            let p = self.add_spot(b, spot);
             if !self.can_move(b, p) {
                 continue;
             }
@@ -107,17 +108,15 @@ impl Run<'_> {
     ) -> Vec<Point> {
         let others = held_by_others(&self.at, b);
         let regions = self.w.graph.reachable_regions(self.at[b], &others);
-        let r = self.w.graph.space.radius;
-        let here = self.w.graph.space.centres[self.at[b]];
-        let occupied: Vec<Point> = others
-            .iter()
-            .map(|q| self.w.graph.space.centres[q])
-            .collect();
+        let layer = self.w.graph.layer_of(self.at[b]);
+        let r = layer.radius;
+        let here = layer.centres[self.at[b]];
+        let occupied: Vec<(Point, f64)> = others.iter().map(|q| layer.disc_at(q)).collect();
         let pending = self.pending();
-        let remaining: Vec<Point> = pending
+        let remaining: Vec<(Point, f64)> = pending
             .iter()
             .filter(|&&j| j != b && j != o)
-            .map(|&j| self.w.graph.space.centres[self.goals[j]])
+            .map(|&j| layer.disc_at(self.goals[j]))
             .collect();
         // Which other objects' ways pass through each region.
         let mut through: FxHashMap<RegionId, Vec<u32>> = FxHashMap::default();
@@ -137,14 +136,14 @@ impl Run<'_> {
                 continue;
             };
             if point_polyline_distance(x, path) <= keep
-                || occupied.iter().any(|&c| discs_collide(c, x, r))
-                || !self.w.graph.space.in_free_space(x)
+                || occupied.iter().any(|&(c, rc)| discs_overlap(c, rc, x, r))
+                || !self.w.graph.layer_of(self.at[b]).in_free_space(x)
             {
                 continue;
             }
             let goals_hit = remaining
                 .iter()
-                .filter(|&&g| discs_collide(g, x, r))
+                .filter(|&&(g, rg)| discs_overlap(g, rg, x, r))
                 .count();
             // Ways through the spot's region or the regions around it (a disc
             // reaches about two regions away in a cluttered decomposition).
@@ -178,7 +177,7 @@ impl Run<'_> {
 mod tests {
     use super::super::Lazy;
     use super::super::run::{Run, Style, World};
-    use crate::instance::{Instance, discs_collide};
+    use crate::instance::{Instance, discs_overlap};
     use crate::planners::Limits;
     use crate::regions::{RegionGraph, RegionSettings};
 
@@ -208,7 +207,7 @@ mod tests {
         run.refresh_ways();
         let spots = run.ranked_spots(1, 0, &[], 0.0, 50);
         assert!(!spots.is_empty());
-        let covers_goal = |x| discs_collide(x, inst.goals[2], 1.0);
+        let covers_goal = |x| discs_overlap(x, 1.0, inst.goals[2], 1.0);
         // Some spots cover object 2's goal, some do not, and every one that
         // does not comes first.
         let first_bad = spots.iter().position(|&x| covers_goal(x));

@@ -66,7 +66,7 @@ pub(super) fn plan_around(
     work: &mut u64,
 ) -> Option<Moves> {
     let times = others.len();
-    let positions = graph.space.num_positions();
+    let positions = graph.space().num_positions();
     // What the others hold before each of their moves (and after the last),
     // and where each mover starts from.
     let mut at = start.to_vec();

@@ -331,15 +331,16 @@ impl<'w> Run<'w> {
     /// overlap in a cycle (each must wait for the next to leave).
     fn surely_not_monotone(&self) -> bool {
         let pending = self.pending();
-        let space = &self.w.graph.space;
+        let space = self.w.graph.space();
         let centre = |p: PositionId| space.centres[p];
         let blocked_by_one_at_rest = pending.iter().any(|&i| {
             (0..self.n()).any(|j| {
                 self.at[j] == self.goals[j]
-                    && crate::instance::discs_collide(
+                    && crate::instance::discs_overlap(
                         centre(self.at[j]),
+                        space.radii[j],
                         centre(self.goals[i]),
-                        space.radius,
+                        space.radii[i],
                     )
             })
         });
@@ -348,7 +349,7 @@ impl<'w> Run<'w> {
                 |i| centre(self.at[i]),
                 |i| centre(self.goals[i]),
                 &pending,
-                space.radius,
+                |i| space.radii[i],
             ))
     }
 
@@ -475,8 +476,8 @@ impl<'w> Run<'w> {
             // through more of the free space and leaves fewer spots clear of
             // it). The straight segment when it keeps clear of them, which
             // needs no overlay of the whole free space.
-            let space = &self.w.graph.space;
-            let others: Vec<_> = occupied.iter().map(|q| space.centres[q]).collect();
+            let space = self.w.graph.layer_of(self.at[o]);
+            let others: Vec<_> = occupied.iter().map(|q| space.disc_at(q)).collect();
             let (from, to) = (space.centres[self.at[o]], space.centres[goal]);
             let path = if space.segment_clear(from, to, others.iter().copied()) {
                 vec![from, to]
@@ -570,10 +571,11 @@ mod tests {
             density: 0.35,
             seed: 3,
             workspace_width: None,
+            sizes: Vec::new(),
         })
         .unwrap();
         let g = RegionGraph::build(&inst, RegionSettings::default());
-        let start = crate::planners::nonmonotone::start_arrangement(&g.space);
+        let start = crate::planners::nonmonotone::start_arrangement(g.space());
         let goals: Vec<PositionId> = inst.goal_ids().collect();
         let limits = no_limits();
         let outcome = |backtracks: u32| {

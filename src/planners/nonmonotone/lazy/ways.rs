@@ -244,7 +244,7 @@ mod tests {
         ways.refresh(&g, &at, &goals, &[0, 1]);
         assert!(ways.get(0).is_some());
         // A position no way crosses: both ways stay.
-        ways.touch(g.space.num_positions());
+        ways.touch(g.space().num_positions());
         ways.refresh(&g, &at, &goals, &[]);
         assert!(ways.get(0).is_some() && ways.get(1).is_some());
         // Object 1's start lies on object 0's way.

@@ -1,0 +1,241 @@
+//! Discs of different sizes: a small disc passes where a large one cannot,
+//! pockets that hold only the small one, and every planner on random tables
+//! of two sizes, each plan replayed through the checker and through this
+//! file's own replay of the collision rule (`r_i + r_j` between discs, `r_i`
+//! from the walls).
+
+mod common;
+
+use rearrange::generate::{GenerateSpec, generate};
+use rearrange::geometry::Point;
+use rearrange::instance::Instance;
+use rearrange::plan::{Plan, Status, check};
+use rearrange::planners::{self, Context, Limits};
+
+/// The radius of object `i`.
+fn radius(inst: &Instance, i: usize) -> f64 {
+    inst.radii.get(i).copied().unwrap_or(inst.radius)
+}
+
+/// Replays `plan` by the rule of the instance format, independently of the
+/// crate's checker: every segment of object `o`'s path keeps `r_o` from the
+/// walls and obstacles and `r_o + r_j` from every other disc `j` where it
+/// stands (a hair of rounding allowed).
+fn replays(inst: &Instance, plan: &Plan) -> Result<(), String> {
+    let ring = inst.workspace.ring();
+    let mut at = inst.starts.clone();
+    for (k, act) in plan.actions.iter().enumerate() {
+        let o = act.object;
+        let r = radius(inst, o);
+        let tol = 1e-9 * r;
+        for w in act.path.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let walls = std::iter::once(&ring).chain(&inst.obstacles);
+            for wall in walls {
+                for (c, d) in common::edges(wall) {
+                    if common::segment_segment_distance(a, b, c, d) < r - tol {
+                        return Err(format!("action {k}: object {o} within {r} of a wall"));
+                    }
+                }
+            }
+            for (j, &q) in at.iter().enumerate() {
+                let reach = r + radius(inst, j);
+                if j != o && common::point_segment_distance(q, a, b) < reach - tol {
+                    return Err(format!(
+                        "action {k}: object {o} within {reach} of object {j}"
+                    ));
+                }
+            }
+        }
+        at[o] = *act.path.last().unwrap();
+    }
+    Ok(())
+}
+
+fn run(inst: &Instance, planner: &str, limits: &Limits) -> Plan {
+    let p = planners::by_name(planner).unwrap();
+    let ctx = Context::new(inst, 1);
+    let plan = planners::solve(p.as_ref(), &ctx, limits);
+    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    if plan.status == Status::Solved {
+        replays(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    }
+    plan
+}
+
+fn budget() -> Limits {
+    Limits {
+        max_nodes: Some(200_000),
+        ..Limits::with_time(Some(120.0))
+    }
+}
+
+/// A wall across a 12 x 9 room with a gap 1.2 wide in the middle (a disc of
+/// radius 0.5 fits, one of radius 1 does not) and, unless `closed`, one 2.4
+/// wide at the top. A small disc and a large one cross from left to right.
+fn gate(closed: bool) -> Instance {
+    let top = if closed { 9.0 } else { 6.6 };
+    Instance::from_json(&format!(
+        r#"{{"workspace": {{"width": 12, "height": 9}},
+        "obstacles": [[[5.5, 0], [6.5, 0], [6.5, 2.4], [5.5, 2.4]],
+                      [[5.5, 3.6], [6.5, 3.6], [6.5, {top}], [5.5, {top}]]],
+        "radii": [0.5, 1.0],
+        "starts": [[2, 3], [2, 1.2]], "goals": [[10, 3], [10, 1.2]]}}"#
+    ))
+    .unwrap()
+}
+
+/// Where `path` crosses the line `x = 6` (the wall's middle), if it does.
+fn crossing(path: &[Point]) -> Option<f64> {
+    path.windows(2).find_map(|w| {
+        let (a, b) = (w[0], w[1]);
+        ((a.x - 6.0) * (b.x - 6.0) <= 0.0 && a.x != b.x)
+            .then(|| a.y + (b.y - a.y) * (6.0 - a.x) / (b.x - a.x))
+    })
+}
+
+#[test]
+fn a_small_disc_passes_a_gap_a_large_one_goes_round() {
+    let inst = gate(false);
+    for planner in ["dfs-dp", "lazy", "optimal"] {
+        let plan = run(&inst, planner, &budget());
+        assert_eq!(
+            (plan.status, plan.actions.len()),
+            (Status::Solved, 2),
+            "{planner}"
+        );
+        for act in &plan.actions {
+            let y = crossing(&act.path).expect("the path crosses the wall");
+            if act.object == 0 {
+                assert!((2.4..3.6).contains(&y), "{planner}: small disc at y = {y}");
+            } else {
+                assert!(y > 6.6, "{planner}: large disc at y = {y}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_large_disc_with_only_a_small_gap_is_proved_stuck() {
+    let inst = gate(true);
+    for planner in ["dfs-dp", "lazy", "optimal"] {
+        let plan = run(&inst, planner, &budget());
+        assert_eq!(plan.status, Status::Infeasible, "{planner}");
+        let reason = plan.stats.reason.clone().unwrap_or_default();
+        assert!(reason.contains("object 1"), "{planner}: {reason}");
+    }
+    // The same room with two small discs is solved straight through.
+    let small = Instance {
+        radii: vec![0.5, 0.5],
+        radius: 0.5,
+        ..gate(true)
+    };
+    small.validate().unwrap();
+    let small = Instance::from_json(&small.to_json()).unwrap();
+    assert_eq!(run(&small, "dfs-dp", &budget()).status, Status::Solved);
+}
+
+/// A corridor 2.2 high with a pocket 1.2 wide above its middle: a disc of
+/// radius 0.5 fits in the pocket, one of radius 1 does not. The large disc
+/// and the small one swap ends.
+fn pocket_swap() -> Instance {
+    Instance::from_json(
+        r#"{"workspace": {"polygon": [[0, 0], [12, 0], [12, 2.2], [6.6, 2.2], [6.6, 3.4],
+                                     [5.4, 3.4], [5.4, 2.2], [0, 2.2]]},
+            "radii": [1.0, 0.5],
+            "starts": [[2, 1.1], [10, 1.1]], "goals": [[10, 1.1], [2, 1.1]]}"#,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_large_and_a_small_disc_swap_through_a_pocket_only_the_small_one_fits() {
+    let inst = pocket_swap();
+    for planner in ["lazy", "optimal"] {
+        let plan = run(&inst, planner, &budget());
+        assert_eq!(
+            (plan.status, plan.actions.len()),
+            (Status::Solved, 3),
+            "{planner}: {:?}",
+            plan.stats
+        );
+        // The small disc parks in the pocket; the large one never enters it.
+        let parked = &plan.actions[0];
+        assert_eq!(parked.object, 1, "{planner}");
+        assert!(parked.path.last().unwrap().y > 2.2, "{planner}");
+        for act in plan.actions.iter().filter(|a| a.object == 0) {
+            assert!(act.path.iter().all(|p| p.y <= 1.2 + 1e-9), "{planner}");
+        }
+    }
+    assert_eq!(run(&inst, "dfs-dp", &budget()).status, Status::NotMonotone);
+}
+
+/// Tables of two sizes from the generator, small enough for `optimal`.
+fn tables() -> Vec<(String, Instance)> {
+    let mut out = Vec::new();
+    for seed in 0..8u64 {
+        let big = if seed % 2 == 0 { 1.5 } else { 2.0 };
+        let spec = GenerateSpec {
+            objects: 4 + (seed as usize % 4),
+            density: 0.2 + 0.02 * seed as f64,
+            seed,
+            workspace_width: None,
+            sizes: vec![(1.0, 0.5), (big, 0.5)],
+        };
+        out.push((
+            format!("seed {seed}, sizes 1 : {big}"),
+            generate(&spec).unwrap(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn every_planner_on_tables_of_two_sizes_gives_checked_plans_and_none_beats_optimal() {
+    let limits = Limits::with_time(Some(20.0));
+    let mut proved = 0;
+    for (name, inst) in tables() {
+        assert!(!inst.radii.is_empty(), "{name}: two sizes");
+        let optimal = run(&inst, "optimal", &budget());
+        eprintln!(
+            "{name}: optimal {:?} in {}",
+            optimal.status,
+            optimal.actions.len()
+        );
+        proved += usize::from(optimal.status == Status::Solved);
+        let mut monotone: Vec<(String, Status)> = Vec::new();
+        for p in planners::registry() {
+            let plan = run(&inst, p.name(), &limits);
+            if plan.status == Status::Solved && optimal.status == Status::Solved {
+                assert!(
+                    plan.actions.len() >= optimal.actions.len(),
+                    "{} beats optimal on {name}",
+                    p.name()
+                );
+            }
+            if optimal.status == Status::Infeasible {
+                assert_ne!(plan.status, Status::Solved, "{} on {name}", p.name());
+            }
+            if p.specs().monotone && p.specs().complete {
+                monotone.push((p.name().to_string(), plan.status));
+            }
+        }
+        // The complete monotone planners agree on whether a monotone plan exists.
+        let solved: Vec<bool> = monotone
+            .iter()
+            .filter(|(_, s)| matches!(s, Status::Solved | Status::NotMonotone))
+            .map(|(_, s)| *s == Status::Solved)
+            .collect();
+        assert!(
+            solved.windows(2).all(|w| w[0] == w[1]),
+            "{name}: {monotone:?}"
+        );
+        // The lower bound counts the true overlaps of two sizes.
+        let ctx = Context::new(&inst, 1);
+        if optimal.status == Status::Solved {
+            assert!(ctx.plane_bound().actions <= optimal.actions.len(), "{name}");
+        }
+    }
+    // Not a test of nothing: most tables have a proven optimum to compare with.
+    assert!(proved >= 6, "optimal solved {proved} of 8");
+}
