@@ -100,7 +100,7 @@ pub fn render(inst: &Instance, opts: &RenderOptions) -> String {
     let moves = opts.plan.map_or(0, |p| p.actions.len());
     let columns = moves.div_ceil(LIST_LINES).max(1);
     let panel = PANEL + (columns - 1) as f64 * (PANEL - 40.0);
-    let total_h = h.max(legend_height() + 30.0 + (moves.min(LIST_LINES) as f64 + 1.0) * 14.0);
+    let total_h = h.max(legend_height(inst) + 30.0 + (moves.min(LIST_LINES) as f64 + 1.0) * 14.0);
     let mut doc = Document::new()
         .set("viewBox", (0.0, 0.0, w + panel, total_h))
         .set("width", w + panel)
@@ -165,12 +165,14 @@ fn halo_label(x: f64, y: f64, size: f64, text: &str, colour: &str) -> Text {
 }
 
 fn disc_font(inst: &Instance, f: &Frame) -> f64 {
-    (f.len(inst.radius) * 0.9).clamp(6.0, 24.0)
+    (f.len(inst.smallest_radius()) * 0.9).clamp(6.0, 24.0)
 }
 
 fn buffers_layer(inst: &Instance, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "buffers");
-    let r = f.len(inst.radius);
+    // A buffer of the instance holds the smallest disc (and larger ones
+    // where they fit).
+    let r = f.len(inst.smallest_radius());
     for (i, b) in inst.buffers.iter().enumerate() {
         let (x, y) = f.map(*b);
         g = g.add(dashed_ring((x, y), r, "#888", 1.5, "1.5,3").set("data-buffer", i));
@@ -181,9 +183,9 @@ fn buffers_layer(inst: &Instance, f: &Frame) -> Group {
 
 fn goals_layer(inst: &Instance, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "goals");
-    let r = f.len(inst.radius);
     for (i, goal) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*goal);
+        let r = f.len(inst.radius_of(i));
         g = g.add(dashed_ring((x, y), r, &object_colour(i), 2.0, "5,4"));
     }
     g
@@ -191,10 +193,10 @@ fn goals_layer(inst: &Instance, f: &Frame) -> Group {
 
 fn starts_layer(inst: &Instance, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "starts");
-    let r = f.len(inst.radius);
     let font = disc_font(inst, f);
     for (i, s) in inst.starts.iter().enumerate() {
         let (x, y) = f.map(*s);
+        let r = f.len(inst.radius_of(i));
         g = g.add(
             Circle::new()
                 .set("cx", x)
@@ -213,9 +215,9 @@ fn starts_layer(inst: &Instance, f: &Frame) -> Group {
 fn goal_labels_layer(inst: &Instance, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "goal-labels");
     let font = (disc_font(inst, f) * 0.8).max(SMALL);
-    let r = f.len(inst.radius);
     for (i, goal) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*goal);
+        let r = f.len(inst.radius_of(i));
         // In the upper half of the goal circle, where a start disc that
         // covers the goal's centre leaves the label apart from its own number.
         g = g.add(halo_label(
@@ -361,11 +363,11 @@ fn badges_layer(inst: &Instance, plan: &Plan, f: &Frame, bad: Option<usize>) -> 
 /// impossible (a plan's `culprits`), and round their goals, dashed.
 fn culprits_layer(inst: &Instance, plan: &Plan, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "culprits");
-    let r = f.len(inst.radius);
     for &i in plan.stats.culprits.iter().flatten() {
         if i >= inst.n() {
             continue;
         }
+        let r = f.len(inst.radius_of(i));
         g = g.add(dashed_ring(
             f.map(inst.starts[i]),
             r + 3.0,
@@ -384,8 +386,9 @@ fn culprits_layer(inst: &Instance, plan: &Plan, f: &Frame) -> Group {
     g
 }
 
-fn legend_height() -> f64 {
-    6.0 * 20.0 + 20.0
+fn legend_height(inst: &Instance) -> f64 {
+    let rows = if inst.radii.is_empty() { 6.0 } else { 7.0 };
+    rows * 20.0 + 20.0
 }
 
 /// A dashed ring (a goal, a buffer) centred at `c` in pixels.
@@ -461,6 +464,21 @@ fn panel_layer(inst: &Instance, plan: Option<&Plan>, bad: Option<usize>, x0: f64
     );
     g = g.add(text(x0 + 5.0, y, "k", "#222"));
     g = g.add(text(x0 + 24.0, y, "end of move number k", "#222"));
+    if !inst.radii.is_empty() {
+        y = row(y);
+        let sizes: Vec<String> = inst
+            .object_radii()
+            .iter()
+            .rev()
+            .map(|r| format!("{r}"))
+            .collect();
+        g = g.add(text(
+            x0,
+            y,
+            &format!("discs drawn to size: radii {}", sizes.join(", ")),
+            "#222",
+        ));
+    }
     if bad.is_some() {
         y = row(y);
         g = g.add(text(x0, y, "red: the first invalid move", INVALID));
@@ -469,7 +487,7 @@ fn panel_layer(inst: &Instance, plan: Option<&Plan>, bad: Option<usize>, x0: f64
     let Some(plan) = plan else {
         return g;
     };
-    let y0 = legend_height() + 20.0;
+    let y0 = legend_height(inst) + 20.0;
     let title = format!(
         "{}: {}, {} moves",
         plan.planner,

@@ -22,6 +22,7 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
                 "start": map(inst.starts[i]),
                 "goal": map(inst.goals[i]),
                 "colour": object_colour(i),
+                "radius": round2(f.len(inst.radius_of(i))),
                 "culprit": culprits.contains(&i),
             })
         })
@@ -42,7 +43,7 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
         })
         .collect();
     let data = json!({
-        "radius": round2(f.len(inst.radius)),
+        "radius": round2(f.len(inst.smallest_radius())),
         "objects": objects,
         "moves": moves,
         "status": plan.status.to_string(),
@@ -74,7 +75,7 @@ fn background_svg(inst: &Instance, f: &Frame) -> String {
             f.points(o)
         ));
     }
-    let r = f.len(inst.radius);
+    let r = f.len(inst.smallest_radius());
     for b in &inst.buffers {
         let (x, y) = f.map(*b);
         s.push_str(&format!(
@@ -85,6 +86,7 @@ fn background_svg(inst: &Instance, f: &Frame) -> String {
     for (i, g) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*g);
         let c = object_colour(i);
+        let r = f.len(inst.radius_of(i));
         s.push_str(&format!(
             r##"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="none" stroke="{c}" stroke-width="2" stroke-dasharray="5,4"/><text x="{x:.2}" y="{:.2}" font-size="{font:.1}" font-family="sans-serif" text-anchor="middle" fill="{c}">{i}'</text>"##,
             y + font * 0.35
@@ -147,11 +149,11 @@ const nodes = DATA.objects.map((o, i) => {
   const g = document.createElementNS(NS, "g");
   g.setAttribute("data-object", i);
   const c = document.createElementNS(NS, "circle");
-  c.setAttribute("r", r);
+  c.setAttribute("r", o.radius);
   c.setAttribute("fill", o.colour);
   c.setAttribute("fill-opacity", "0.85");
   c.setAttribute("stroke", o.culprit ? "#d00000" : "#222");
-  if (o.culprit) c.setAttribute("stroke-width", Math.max(2, r * 0.25));
+  if (o.culprit) c.setAttribute("stroke-width", Math.max(2, o.radius * 0.25));
   const t = document.createElementNS(NS, "text");
   t.textContent = i;
   t.setAttribute("font-size", font);

@@ -1,7 +1,7 @@
 """Type stubs of the native module (see the package docstring)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -43,11 +43,16 @@ class Instance:
         seed: int = 0,
         kind: str = "any",
         workspace_width: Optional[float] = None,
+        sizes: Optional[Sequence[float]] = None,
+        mix: Optional[Sequence[float]] = None,
     ) -> "Instance":
         """A seeded instance in a square workspace (see `generate`)."""
     @property
     def radius(self) -> float:
-        """The discs' radius."""
+        """The discs' radius (the largest, when they differ)."""
+    @property
+    def radii(self) -> "npt.NDArray[np.float64]":
+        """Each object's radius, (n,)."""
     @property
     def n(self) -> int:
         """Number of objects."""
@@ -140,8 +145,11 @@ def generate(
     seed: int = 0,
     kind: str = "any",
     workspace_width: Optional[float] = None,
+    sizes: Optional[Sequence[float]] = None,
+    mix: Optional[Sequence[float]] = None,
 ) -> Instance:
-    """A seeded instance in a square workspace; kind: any, monotone or non-monotone."""
+    """A seeded instance in a square workspace; kind: any, monotone or non-monotone;
+    sizes: radii of discs of several sizes, mix: their shares of the objects."""
 
 def render_svg(instance: Instance, plan: Optional[Plan] = None, regions: bool = False) -> str:
     """The instance (and its regions, a plan) as an SVG picture."""

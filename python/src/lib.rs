@@ -7,7 +7,7 @@
 //! `KeyboardInterrupt` stops the planner (as at its deadline) before it is
 //! raised. Errors are Python exceptions; no panic crosses the boundary.
 
-use numpy::PyArray2;
+use numpy::{PyArray1, PyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -82,8 +82,9 @@ fn instance_error(e: rearrange::instance::InstanceError) -> PyErr {
     InstanceError::new_err(e.to_string())
 }
 
-/// A rearrangement instance: a workspace, discs of one radius, each with a
-/// start and a goal, optional obstacles and buffers. Validated on creation.
+/// A rearrangement instance: a workspace, discs of one radius (or each of
+/// its own, `radii`), each with a start and a goal, optional obstacles and
+/// buffers. Validated on creation.
 #[pyclass(module = "rearrange", frozen)]
 #[derive(Clone)]
 struct Instance {
@@ -133,7 +134,8 @@ impl Instance {
 
     /// A seeded instance in a square workspace (see `rearrange.generate`).
     #[staticmethod]
-    #[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None))]
+    #[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None))]
+    #[allow(clippy::too_many_arguments)]
     fn generate(
         py: Python<'_>,
         objects: usize,
@@ -141,14 +143,37 @@ impl Instance {
         seed: u64,
         kind: &str,
         workspace_width: Option<f64>,
+        sizes: Option<Vec<f64>>,
+        mix: Option<Vec<f64>>,
     ) -> PyResult<Self> {
-        generate(py, objects, density, seed, kind, workspace_width)
+        generate(
+            py,
+            objects,
+            density,
+            seed,
+            kind,
+            workspace_width,
+            sizes,
+            mix,
+        )
     }
 
-    /// The discs' radius.
+    /// The discs' radius (the largest, when they differ).
     #[getter]
     fn radius(&self) -> f64 {
         self.inner.radius
+    }
+
+    /// Each object's radius, shape (n,).
+    #[getter]
+    fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let inst = &self.inner;
+        let radii: Vec<f64> = if inst.radii.is_empty() {
+            vec![inst.radius; inst.n()]
+        } else {
+            inst.radii.clone()
+        };
+        PyArray1::from_vec(py, radii)
     }
 
     /// Number of objects.
@@ -458,9 +483,12 @@ fn planners_info(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
 /// A seeded instance in a square workspace: `objects` discs at the paper's
 /// `density`; `kind` is `any`, `monotone` or `non-monotone` (seeds from `seed`
 /// on are tried until DFS_DP classifies one so); `workspace_width` fixes the
-/// square's side (the radius then follows), by default the radius is 1.
+/// square's side (the radius then follows), by default the radius is 1;
+/// `sizes` asks for discs of several radii (e.g. `[1, 1.5]`), `mix` for
+/// their shares of the objects (default: equal).
 #[pyfunction]
-#[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None))]
+#[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None))]
+#[allow(clippy::too_many_arguments)]
 fn generate(
     py: Python<'_>,
     objects: usize,
@@ -468,17 +496,29 @@ fn generate(
     seed: u64,
     kind: &str,
     workspace_width: Option<f64>,
+    sizes: Option<Vec<f64>>,
+    mix: Option<Vec<f64>>,
 ) -> PyResult<Instance> {
     let Some(kind) = Kind::from_name(kind) else {
         return Err(PyValueError::new_err(format!(
             "kind must be 'any', 'monotone' or 'non-monotone', got {kind:?}"
         )));
     };
+    let sizes = sizes.unwrap_or_default();
+    let shares = mix.unwrap_or_else(|| vec![1.0; sizes.len()]);
+    if shares.len() != sizes.len() {
+        return Err(PyValueError::new_err(format!(
+            "mix gives {} shares for {} sizes: one share per size",
+            shares.len(),
+            sizes.len()
+        )));
+    }
     let spec = GenerateSpec {
         objects,
         density,
         seed,
-        workspace_width, sizes: Vec::new(),
+        workspace_width,
+        sizes: sizes.into_iter().zip(shares).collect(),
     };
     let made = py.detach(|| generate_kind(&spec, kind));
     match made {

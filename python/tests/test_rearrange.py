@@ -174,3 +174,30 @@ def test_planners_state_their_promises():
     assert not info["lazy"]["monotone"]
     assert set(info) >= {"lazy", "informed", "dfs-dp", "mrs", "fmrs", "ip", "optimal",
                          "rrt-mrs", "rrt-fmrs", "rrt-dfs-dp", "supernode-rrt"}
+
+
+def test_discs_of_two_sizes_from_a_dict_and_from_the_generator():
+    inst = rearrange.Instance.from_dict(
+        {
+            "workspace": {"width": 12, "height": 9},
+            "obstacles": [
+                [[5.5, 0], [6.5, 0], [6.5, 2.4], [5.5, 2.4]],
+                [[5.5, 3.6], [6.5, 3.6], [6.5, 6.6], [5.5, 6.6]],
+            ],
+            "radii": np.array([0.5, 1.0]),
+            "starts": [[2, 3], [2, 1.2]],
+            "goals": [[10, 3], [10, 1.2]],
+        }
+    )
+    assert inst.radius == 1.0
+    assert inst.radii.dtype == np.float64 and inst.radii.tolist() == [0.5, 1.0]
+    plan = rearrange.solve(inst, time_limit=30)
+    assert plan.status == "solved" and len(plan.actions) == 2
+    rearrange.check(inst, plan)
+    mixed = rearrange.generate(10, 0.25, seed=3, sizes=[1, 1.5], mix=[0.5, 0.5])
+    assert sorted(set(mixed.radii.tolist())) == [1.0, 1.5]
+    assert abs(mixed.density - 0.25) < 1e-9
+    uniform = rearrange.generate(10, 0.25, seed=3)
+    assert uniform.radii.tolist() == [1.0] * 10
+    with pytest.raises(ValueError, match="one share per size"):
+        rearrange.generate(10, 0.25, sizes=[1, 1.5], mix=[1])
