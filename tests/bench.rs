@@ -92,3 +92,50 @@ fn fig4_classifies_instances_and_counts_failures() {
             .all(|r| r.class == Class::Monotone || r.class == Class::NonMonotone)
     );
 }
+
+#[test]
+fn sizes_runs_two_size_tables_beside_their_one_size_counterparts() {
+    let out = dir("sizes");
+    let opts = BenchOptions {
+        planners: Some(vec!["informed".into()]),
+        objects: Some(vec![6]),
+        instances: Some(2),
+        ..tiny(out.clone())
+    };
+    let report = experiments::sizes(&opts).unwrap();
+    // Two mixes, each a two-size table and its one-size counterpart.
+    assert_eq!(report.rows.len(), 2 * 2 * 2);
+    for class in [
+        Class::Mix15,
+        Class::Mix15Uniform,
+        Class::Mix2,
+        Class::Mix2Uniform,
+    ] {
+        let rows: Vec<_> = report.rows.iter().filter(|r| r.class == class).collect();
+        assert_eq!(rows.len(), 2, "{class}");
+        for r in rows {
+            assert!(
+                (r.density - 0.2).abs() < 1e-9,
+                "{class}: density {}",
+                r.density
+            );
+        }
+    }
+    let mixed =
+        rearrange::instance::Instance::load(&out.join("instances/sizes_mix2_d0.2_n6_00.json"))
+            .unwrap();
+    let one =
+        rearrange::instance::Instance::load(&out.join("instances/sizes_one2_d0.2_n6_00.json"))
+            .unwrap();
+    assert_eq!(mixed.radii.len(), 6);
+    assert!(one.radii.is_empty());
+    assert_eq!(mixed.workspace, one.workspace);
+    assert!(
+        report.table.contains("| 1:2 as one size |"),
+        "{}",
+        report.table
+    );
+    for f in &report.files {
+        assert!(f.is_file(), "{}", f.display());
+    }
+}

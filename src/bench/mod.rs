@@ -106,6 +106,18 @@ pub enum Class {
     /// Fig. 6: the optimum has one extra action.
     #[serde(rename = "1-buffer")]
     OneBuffer,
+    /// `bench sizes`: half the discs of radius 1, half of radius 1.5.
+    #[serde(rename = "1:1.5")]
+    Mix15,
+    /// `bench sizes`: the counterpart of a 1 : 1.5 table with discs of one size.
+    #[serde(rename = "1:1.5 as one size")]
+    Mix15Uniform,
+    /// `bench sizes`: half the discs of radius 1, half of radius 2.
+    #[serde(rename = "1:2")]
+    Mix2,
+    /// `bench sizes`: the counterpart of a 1 : 2 table with discs of one size.
+    #[serde(rename = "1:2 as one size")]
+    Mix2Uniform,
     /// Fig. 6: the optimum has two extra actions.
     #[serde(rename = "2-buffer")]
     TwoBuffer,
@@ -136,6 +148,10 @@ impl Class {
             Class::Failed => "F",
             Class::Undecided => "undecided",
             Class::OneBuffer => "1-buffer",
+            Class::Mix15 => "1:1.5",
+            Class::Mix15Uniform => "1:1.5 as one size",
+            Class::Mix2 => "1:2",
+            Class::Mix2Uniform => "1:2 as one size",
             Class::TwoBuffer => "2-buffer",
             Class::Other => "other",
         }

@@ -349,6 +349,12 @@ impl Space {
         self.polygon_span(self.disc_radius).1 + ROUNDING_STEPS * self.grid.step()
     }
 
+    /// [`Space::blocking_reach`] of a disc of radius `radius` (at most the
+    /// largest).
+    pub(crate) fn blocking_reach_of(&self, radius: f64) -> f64 {
+        self.polygon_span((self.radius + radius) + self.pad).1 + ROUNDING_STEPS * self.grid.step()
+    }
+
     /// Whether the grid point of `p` lies in the conservative free space.
     pub(crate) fn in_free_space(&self, p: Point) -> bool {
         let ip = self.grid.to_int(p);

@@ -3,6 +3,7 @@
 use super::fig4::fig4_figure;
 use super::fig5::fig5_figure;
 use super::fig6::fig6_figure;
+use super::sizes::sizes_figure;
 use super::{BenchOptions, Report, per_density_figure, write_outputs};
 use crate::bench::{BenchError, Row, read_csv};
 use std::path::PathBuf;
@@ -61,6 +62,7 @@ pub fn merge_rows(opts: &BenchOptions, rows: Vec<Row>) -> Result<Report, BenchEr
             fig5_figure(r, &densities, &planners)
         }),
         "fig6" => write_outputs(&name, opts, rows, proofs, |r| fig6_figure(r, &planners)),
+        "sizes" => write_outputs(&name, opts, rows, proofs, |r| sizes_figure(r, &planners)),
         _ => write_outputs(&name, opts, rows, proofs, |r| {
             per_density_figure(&name, r, &planners)
         }),

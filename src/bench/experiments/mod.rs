@@ -5,6 +5,7 @@ mod fig4;
 mod fig5;
 mod fig6;
 mod merge;
+mod sizes;
 mod sweep;
 mod trlb;
 
@@ -12,6 +13,7 @@ pub use fig4::fig4;
 pub use fig5::fig5;
 pub use fig6::fig6;
 pub use merge::{merge, merge_rows, read_rows};
+pub use sizes::sizes;
 pub use sweep::sweep;
 pub use trlb::{DEFAULT_DATASET, check_dataset, trlb};
 

@@ -211,6 +211,9 @@ pub enum BenchCommand {
     Fig6(BenchArgs),
     /// Beyond the paper: lazy and informed at density 0.3 with n = 30 and 50 (or as given).
     Sweep(BenchArgs),
+    /// Beyond the paper: discs of two sizes (1 : 1.5 and 1 : 2, half each) beside the
+    /// same tables with discs of one size, densities 0.2 and 0.3, n = 10 to 50.
+    Sizes(BenchArgs),
     /// The public TRLB disc arrangements (arc-l/TRLB, folder
     /// disk_experiments/arrangements): lazy and dfs-dp per density and n.
     Trlb {

@@ -390,6 +390,7 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
         BenchCommand::Fig5(a) => (bench_options("fig5", a)?, Box::new(experiments::fig5)),
         BenchCommand::Fig6(a) => (bench_options("fig6", a)?, Box::new(experiments::fig6)),
         BenchCommand::Sweep(a) => (bench_options("sweep", a)?, Box::new(experiments::sweep)),
+        BenchCommand::Sizes(a) => (bench_options("sizes", a)?, Box::new(experiments::sizes)),
         BenchCommand::Trlb { args, dataset } => {
             let opts = bench_options("trlb", args)?;
             experiments::check_dataset(&dataset).map_err(bad)?;

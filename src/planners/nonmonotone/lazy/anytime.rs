@@ -464,6 +464,22 @@ impl<'c> Anytime<'c> {
                 Err(why) => self.failures.push(why),
             }
             let Some(best) = self.best_len() else {
+                // No run reached the goals yet: on instances small enough,
+                // the exhaustive search over the candidates may (once, with
+                // its first budget), as for fewer actions below.
+                if !exhaustive_tried
+                    && self.runs >= FIRST_RUNS
+                    && self.cfg.exhaustive_nodes > 0
+                    && moving <= self.cfg.exhaustive_objects
+                {
+                    exhaustive_tried = true;
+                    let unsolved = moving + self.cfg.exhaustive_extra as usize + 1;
+                    let found = self.exhaustive(unsolved, moving, self.cfg.exhaustive_nodes);
+                    if found && self.best.is_some() {
+                        break Stop::OptimalAmongCandidates;
+                    }
+                    self.optimal = false;
+                }
                 continue;
             };
             if bound == usize::MAX {

@@ -54,8 +54,9 @@ impl Run<'_> {
     /// when that is clear of the path, else to the best spot reachable now;
     /// `false` (nothing changed) when neither works.
     pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
-        let space = self.w.graph.space();
-        let keep = space.blocking_reach();
+        // `o`'s path must stay out of the polygon `b`'s disc has in `o`'s layer.
+        let space = self.w.graph.layer_of(self.at[o]);
+        let keep = space.blocking_reach_of(space.radii[b]);
         let gb = self.goals[b];
         if gb != self.at[b]
             && point_polyline_distance(space.centres[gb], path) > keep
