@@ -239,3 +239,35 @@ fn every_planner_on_tables_of_two_sizes_gives_checked_plans_and_none_beats_optim
     // Not a test of nothing: most tables have a proven optimum to compare with.
     assert!(proved >= 6, "optimal solved {proved} of 8");
 }
+
+/// A large disc and two small ones filling a box exactly: the large one
+/// touches three walls and both small ones, which touch each other and the
+/// box's other walls.
+fn packed_box(goals: &str) -> Instance {
+    let x = 1.0 + std::f64::consts::SQRT_2;
+    Instance::from_json(&format!(
+        r#"{{"workspace": {{"width": {w}, "height": 2}}, "radii": [1.0, 0.5, 0.5],
+            "starts": [[1, 1], [{x}, 0.5], [{x}, 1.5]], "goals": {goals}}}"#,
+        w = x + 0.5
+    ))
+    .unwrap()
+}
+
+#[test]
+fn discs_of_two_sizes_packed_in_a_box_are_proved_locked() {
+    let x = 1.0 + std::f64::consts::SQRT_2;
+    let swap = packed_box(&format!("[[1, 1], [{x}, 1.5], [{x}, 0.5]]"));
+    for planner in ["dfs-dp", "lazy", "optimal"] {
+        let plan = run(&swap, planner, &budget());
+        assert_eq!(plan.status, Status::Infeasible, "{planner}");
+        assert_eq!(
+            plan.stats.culprits.as_deref(),
+            Some(&[1, 2][..]),
+            "{planner}"
+        );
+    }
+    // Nothing to move: solved with no action.
+    let stay = packed_box(&format!("[[1, 1], [{x}, 0.5], [{x}, 1.5]]"));
+    let plan = run(&stay, "lazy", &budget());
+    assert_eq!((plan.status, plan.actions.len()), (Status::Solved, 0));
+}

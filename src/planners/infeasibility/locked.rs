@@ -12,11 +12,13 @@
 //!   of half-side `RATTLE`);
 //! - a neighbour `j` of `L` at distance `D` (unit direction `u` from `o`) keeps
 //!   `o`'s displacement `x` in the half-plane
-//!   `u.x <= h_j(u) + (D^2 - 4r'^2 + |x - y|^2) / (2D)`, where `h_j` is the
-//!   support function of `P_j` and `|x - y|^2 <= 8 RATTLE^2` (both displacements
-//!   lie in the square); a wall edge whose foot stays inside the edge keeps it
-//!   on its side (`-n.x <= h - r'`), a corner of the walls at distance `D`
-//!   gives `u.x <= (D^2 - r'^2 + 2 RATTLE^2) / (2D)`;
+//!   `u.x <= h_j(u) + (D^2 - s^2 + |x - y|^2) / (2D)`, where `s = 2r'` (for
+//!   discs of radii `r_o` and `r_j`, `s = (r_o + r_j) (1 - CONTACT_TOLERANCE)`),
+//!   `h_j` is the support function of `P_j` and `|x - y|^2 <= 8 RATTLE^2`
+//!   (both displacements lie in the square); a wall edge whose foot stays
+//!   inside the edge keeps it on its side (`-n.x <= h - r'`, `r'` the disc's
+//!   own), a corner of the walls at distance `D` gives
+//!   `u.x <= (D^2 - r'^2 + 2 RATTLE^2) / (2D)`;
 //! - the polygons are clipped again from these half-planes until they stop
 //!   shrinking (each round's polygon lies in the last one's: the supports only
 //!   decrease).
@@ -70,21 +72,18 @@ struct Contact {
 /// The objects of `inst` that can never leave their starts.
 pub(crate) fn locked(inst: &Instance) -> Locked {
     let n = inst.n();
-    if !inst.radii.is_empty() {
-        // The contacts below are those of equal discs: with discs of
-        // several sizes nothing is claimed locked (no proof, never a false
-        // one).
-        return Locked {
-            objects: Vec::new(),
-            reach: Vec::new(),
-        };
-    }
+    // `inst.radius` is the largest radius: the rattle and the rounding
+    // allowance are taken on it.
     let r = inst.radius;
-    let rp = r * (1.0 - CONTACT_TOLERANCE);
+    let shrunk = |o: usize| inst.radius_of(o) * (1.0 - CONTACT_TOLERANCE);
+    let rp: Vec<f64> = (0..n).map(shrunk).collect();
     let rho = RATTLE * r;
     let safety = SAFETY * r;
-    let walls = wall_contacts(inst, rp, rho, safety);
-    let pairs = close_pairs(&inst.starts, 2.0 * rp + 4.0 * rho);
+    let walls = wall_contacts(inst, &rp, rho, safety);
+    let pairs = close_pairs(
+        &inst.starts,
+        2.0 * r * (1.0 - CONTACT_TOLERANCE) + 4.0 * rho,
+    );
     let mut alive = vec![true; n];
     loop {
         let contacts: Vec<Vec<Contact>> = (0..n)
@@ -94,14 +93,15 @@ pub(crate) fn locked(inst: &Instance) -> Locked {
                 }
                 let mut c = walls[o].clone();
                 for &j in &pairs[o] {
-                    if alive[j] {
-                        let w = inst.starts[j].minus(inst.starts[o]);
-                        let d = w.norm();
+                    let w = inst.starts[j].minus(inst.starts[o]);
+                    let d = w.norm();
+                    // The pair's contact distance, `2r'` for equal discs.
+                    let s = (inst.radius_of(o) + inst.radius_of(j)) * (1.0 - CONTACT_TOLERANCE);
+                    if alive[j] && d < s + 4.0 * rho {
                         c.push(Contact {
                             dir: w.scale(1.0 / d),
                             of: Some(j),
-                            constant: (d * d - 4.0 * rp * rp + 8.0 * rho * rho) / (2.0 * d)
-                                + safety,
+                            constant: (d * d - s * s + 8.0 * rho * rho) / (2.0 * d) + safety,
                         });
                     }
                 }
@@ -239,12 +239,13 @@ fn close_pairs(starts: &[Point], reach: f64) -> Vec<Vec<usize>> {
 /// The fixed half-planes the walls and obstacles give each object: an edge
 /// whose foot stays inside it for every displacement in the square, and the
 /// corners near the disc.
-fn wall_contacts(inst: &Instance, rp: f64, rho: f64, safety: f64) -> Vec<Vec<Contact>> {
+fn wall_contacts(inst: &Instance, rps: &[f64], rho: f64, safety: f64) -> Vec<Vec<Contact>> {
     let mut rings = vec![inst.workspace.ring()];
     rings.extend(inst.obstacles.iter().cloned());
     inst.starts
         .iter()
-        .map(|&s| {
+        .zip(rps)
+        .map(|(&s, &rp)| {
             let mut out = Vec::new();
             for ring in &rings {
                 for (a, b) in ring_edges(ring) {
