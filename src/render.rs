@@ -541,7 +541,9 @@ fn regions_layer(g: &RegionGraph, f: &Frame) -> Group {
     let mut layer = Group::new()
         .set("class", "regions")
         .set("fill-rule", "evenodd");
-    for (i, r) in g.regions.iter().enumerate() {
+    // With discs of several sizes, the regions of the first layer (the
+    // largest discs'): the others cover the same plane again.
+    for (i, r) in g.regions.iter().enumerate().filter(|(_, r)| r.layer == 0) {
         let mut h: u64 = 0xcbf29ce484222325;
         for &w in r.interference.words() {
             h = (h ^ w).wrapping_mul(0x100000001b3);

@@ -158,22 +158,46 @@ impl RegionGraph {
     /// pieces) with adjacency found by geometry: the reference that
     /// [`RegionGraph::build`]'s one sweep is tested against, and slower.
     pub fn build_by_splits(inst: &Instance, settings: RegionSettings) -> Self {
-        Self::by_splits(&Space::new(inst, settings))
+        let centres = inst.positions();
+        let radii = super::position_radii(inst, centres.len());
+        Self::by_splits_layers(super::layers(
+            inst,
+            &centres,
+            &radii,
+            settings,
+            super::Bound::Inner,
+        ))
     }
 
     /// [`RegionGraph::build_by_splits`] on a prepared [`Space`].
+    #[cfg(test)]
     pub(crate) fn by_splits(space: &Space) -> Self {
-        let regions = super::decompose::decompose_by_splits(space, &()).expect("never interrupted");
-        let ids: Vec<RegionId> = (0..regions.len() as RegionId).collect();
+        Self::by_splits_layers(vec![space.clone()])
+    }
+
+    /// [`RegionGraph::build_by_splits`] on prepared layers, each split on its own.
+    fn by_splits_layers(mut layers: Vec<Space>) -> Self {
+        let mut regions = Vec::new();
+        for (k, space) in layers.iter_mut().enumerate() {
+            space.layer = k;
+            regions.extend(
+                super::decompose::decompose_by_splits(space, &()).expect("never interrupted"),
+            );
+        }
         let mut adjacency = vec![Vec::new(); regions.len()];
-        for (a, b) in adjacent_pairs(space, &regions, &ids, |_, _| true) {
-            adjacency[a as usize].push(b);
-            adjacency[b as usize].push(a);
+        for (k, space) in layers.iter().enumerate() {
+            let ids: Vec<RegionId> = (0..regions.len() as RegionId)
+                .filter(|&r| regions[r as usize].layer == k)
+                .collect();
+            for (a, b) in adjacent_pairs(space, &regions, &ids, |_, _| true) {
+                adjacency[a as usize].push(b);
+                adjacency[b as usize].push(a);
+            }
         }
         for v in &mut adjacency {
             v.sort_unstable();
         }
-        Self::from_parts(vec![space.clone()], regions, adjacency)
+        Self::from_parts(layers, regions, adjacency)
     }
 
     /// Adds a position at `centre` (e.g. a buffer spot a planner chose) and
@@ -183,7 +207,8 @@ impl RegionGraph {
     /// start (up to slivers below the minimum area and region order).
     ///
     /// A region that the disc cuts into slivers only keeps its id with no shape
-    /// and no neighbour.
+    /// and no neighbour. The position holds a disc of the instance's radius
+    /// (the largest, with discs of several sizes).
     ///
     /// # Complexity
     /// One boolean operation per region whose bounding box meets the disc's,

@@ -168,6 +168,7 @@ pub(crate) struct Space {
 impl Space {
     /// Builds the conservative geometry for the instance's positions, for
     /// a moving disc of the instance's [`Instance::radius`].
+    #[cfg(test)]
     pub(crate) fn new(inst: &Instance, settings: RegionSettings) -> Self {
         Self::with_positions(inst, &inst.positions(), settings)
     }
@@ -175,6 +176,7 @@ impl Space {
     /// Same as [`Space::new`] for an explicit list of position centres
     /// (the instance's own followed by planner-chosen buffers), every
     /// buffer a disc of the instance's radius.
+    #[cfg(test)]
     pub(crate) fn with_positions(
         inst: &Instance,
         centres: &[Point],
@@ -187,6 +189,7 @@ impl Space {
     /// [`Space::with_positions`]; [`Bound::Outer`] uses polygons inscribed in
     /// the discs and a free space that contains the true one, and the
     /// positions' centres as their anchors.
+    #[cfg(test)]
     pub(crate) fn bounded(
         inst: &Instance,
         centres: &[Point],

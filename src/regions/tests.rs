@@ -458,3 +458,79 @@ fn inner_walks_are_outer_walks_and_the_true_free_space_lies_between() {
     // Both answers occur, so both assertions above were put to the test.
     assert!(outer_no > 0, "{outer_no}");
 }
+
+#[test]
+fn discs_of_two_sizes_get_a_layer_each_built_either_way_and_grown_spot_by_spot() {
+    use rearrange::regions::{Bound, layers, position_radii};
+    let mut rng = ChaCha8Rng::seed_from_u64(29);
+    for seed in 0..3 {
+        let inst = generate(&GenerateSpec {
+            objects: 8,
+            density: 0.25,
+            seed,
+            workspace_width: None,
+            sizes: vec![(1.0, 0.5), (1.6, 0.5)],
+        })
+        .unwrap();
+        let mut g = RegionGraph::build(&inst, RegionSettings::default());
+        assert_eq!(g.layers.len(), 2);
+        assert!(g.regions.iter().any(|r| r.layer == 1));
+        // No edge joins two layers, and each position lies in its own.
+        for (a, nbs) in g.adjacency.iter().enumerate() {
+            assert!(
+                nbs.iter()
+                    .all(|&b| g.regions[b as usize].layer == g.regions[a].layer)
+            );
+        }
+        for p in 0..2 * inst.n() {
+            let r = g.position_region[p].expect("every start and goal is free");
+            assert_eq!(
+                g.layers[g.regions[r as usize].layer].radius,
+                inst.radius_of(p % inst.n())
+            );
+        }
+        let literal = RegionGraph::build_by_splits(&inst, RegionSettings::default());
+        assert_eq!(signature(&g), signature(&literal), "{}", inst.to_json());
+        // Spots of both sizes added one by one give the graph built with them.
+        let (lo, hi) = bbox(&inst.workspace.ring());
+        let mut spots: Vec<(Point, f64)> = Vec::new();
+        while spots.len() < 4 {
+            let k = spots.len() % 2;
+            let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            if g.layers[k].in_free_space(p) {
+                spots.push((p, g.layers[k].radius));
+            }
+        }
+        for &(p, r) in &spots {
+            g.add_position_touching(p, r);
+        }
+        let mut centres = inst.positions();
+        let mut radii = position_radii(&inst, centres.len());
+        for &(p, r) in &spots {
+            centres.push(p);
+            radii.push(r);
+        }
+        let whole = RegionGraph::build_layers(
+            layers(
+                &inst,
+                &centres,
+                &radii,
+                RegionSettings::default(),
+                Bound::Inner,
+            ),
+            &(),
+        )
+        .unwrap();
+        assert_eq!(signature(&g), signature(&whole), "{}", inst.to_json());
+        let n = inst.n();
+        for o in 0..n {
+            let forbidden: PosSet = (0..centres.len())
+                .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
+                .collect();
+            assert_eq!(
+                g.walk(o, n + o, &forbidden).is_some(),
+                whole.walk(o, n + o, &forbidden).is_some()
+            );
+        }
+    }
+}
