@@ -271,3 +271,47 @@ fn discs_of_two_sizes_packed_in_a_box_are_proved_locked() {
     let plan = run(&stay, "lazy", &budget());
     assert_eq!((plan.status, plan.actions.len()), (Status::Solved, 0));
 }
+
+/// The fields `docs/instance.schema.json` declares are the fields the loader
+/// reads: every field of the fixtures (and of a two-size instance) is
+/// declared, the required ones are present, and a field the schema does not
+/// declare is rejected by the loader.
+#[test]
+fn the_instance_schema_declares_what_the_loader_reads() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("docs/instance.schema.json")).unwrap())
+            .unwrap();
+    let declared: Vec<&str> = schema["properties"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    let required: Vec<&str> = schema["required"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    let mut files: Vec<String> = std::fs::read_dir(root.join("tests/data"))
+        .unwrap()
+        .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
+        .collect();
+    files.push(pocket_swap().to_json());
+    files.push(gate(false).to_json());
+    for text in &files {
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        assert!(keys.iter().all(|k| declared.contains(k)), "{keys:?} vs {declared:?}");
+        assert!(required.iter().all(|k| keys.contains(k)), "{keys:?}");
+        assert!(keys.contains(&"radius") || keys.contains(&"radii"));
+    }
+    let two_sizes = gate(false).to_json();
+    for field in declared.iter().filter(|f| two_sizes.contains(&format!("\"{f}\""))) {
+        // Each declared field is known to the loader: a misspelt one is not.
+        let text = two_sizes.replacen(&format!("\"{field}\""), "\"bogus\"", 1);
+        let e = Instance::from_json(&text).unwrap_err().to_string();
+        assert!(e.contains("bogus") || e.contains(field), "{field}: {e}");
+    }
+}

@@ -24,6 +24,18 @@ class InvalidPlanError(ValueError):
 class Instance:
     """A rearrangement instance, validated on creation."""
 
+    def __init__(
+        self,
+        workspace: Mapping[str, Any],
+        starts: Any,
+        goals: Any,
+        radius: Optional[float] = None,
+        radii: Optional[Any] = None,
+        obstacles: Optional[Any] = None,
+        buffers: Optional[Any] = None,
+    ) -> None:
+        """An instance from its fields, as in the JSON format (radius, or radii per object)."""
+
     @staticmethod
     def from_json(text: str) -> "Instance":
         """An instance from its JSON text."""

@@ -93,6 +93,42 @@ struct Instance {
 
 #[pymethods]
 impl Instance {
+    /// An instance from its fields, as in the JSON format: `workspace` a dict
+    /// (`width` and `height`, or `polygon`), points as lists or numpy arrays,
+    /// and `radius` or `radii` (one radius per object, for discs of
+    /// different sizes).
+    #[new]
+    #[pyo3(signature = (workspace, starts, goals, radius = None, radii = None, obstacles = None, buffers = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        workspace: &Bound<'_, PyAny>,
+        starts: &Bound<'_, PyAny>,
+        goals: &Bound<'_, PyAny>,
+        radius: Option<f64>,
+        radii: Option<&Bound<'_, PyAny>>,
+        obstacles: Option<&Bound<'_, PyAny>>,
+        buffers: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let d = PyDict::new(py);
+        d.set_item("workspace", workspace)?;
+        d.set_item("starts", starts)?;
+        d.set_item("goals", goals)?;
+        if let Some(r) = radius {
+            d.set_item("radius", r)?;
+        }
+        for (key, value) in [
+            ("radii", radii),
+            ("obstacles", obstacles),
+            ("buffers", buffers),
+        ] {
+            if let Some(v) = value {
+                d.set_item(key, v)?;
+            }
+        }
+        Self::from_dict(py, &d)
+    }
+
     /// An instance from its JSON text (the format of `docs/FORMAT.md`).
     #[staticmethod]
     fn from_json(text: &str) -> PyResult<Self> {

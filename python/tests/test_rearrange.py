@@ -194,6 +194,24 @@ def test_discs_of_two_sizes_from_a_dict_and_from_the_generator():
     plan = rearrange.solve(inst, time_limit=30)
     assert plan.status == "solved" and len(plan.actions) == 2
     rearrange.check(inst, plan)
+    same = rearrange.Instance(
+        workspace={"width": 12, "height": 9},
+        obstacles=[
+            [[5.5, 0], [6.5, 0], [6.5, 2.4], [5.5, 2.4]],
+            [[5.5, 3.6], [6.5, 3.6], [6.5, 6.6], [5.5, 6.6]],
+        ],
+        radii=[0.5, 1.0],
+        starts=np.array([[2, 3], [2, 1.2]]),
+        goals=[[10, 3], [10, 1.2]],
+    )
+    assert same.to_json() == inst.to_json()
+    with pytest.raises(rearrange.InstanceError, match="1 radii for 2 objects"):
+        rearrange.Instance(
+            workspace={"width": 12, "height": 9},
+            radii=[1.0],
+            starts=[[2, 3], [6, 3]],
+            goals=[[10, 3], [6, 6]],
+        )
     mixed = rearrange.generate(10, 0.25, seed=3, sizes=[1, 1.5], mix=[0.5, 0.5])
     assert sorted(set(mixed.radii.tolist())) == [1.0, 1.5]
     assert abs(mixed.density - 0.25) < 1e-9
