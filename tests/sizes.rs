@@ -279,9 +279,10 @@ fn discs_of_two_sizes_packed_in_a_box_are_proved_locked() {
 #[test]
 fn the_instance_schema_declares_what_the_loader_reads() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let schema: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(root.join("docs/instance.schema.json")).unwrap())
-            .unwrap();
+    let schema: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("docs/instance.schema.json")).unwrap(),
+    )
+    .unwrap();
     let declared: Vec<&str> = schema["properties"]
         .as_object()
         .unwrap()
@@ -303,15 +304,67 @@ fn the_instance_schema_declares_what_the_loader_reads() {
     for text in &files {
         let v: serde_json::Value = serde_json::from_str(text).unwrap();
         let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
-        assert!(keys.iter().all(|k| declared.contains(k)), "{keys:?} vs {declared:?}");
+        assert!(
+            keys.iter().all(|k| declared.contains(k)),
+            "{keys:?} vs {declared:?}"
+        );
         assert!(required.iter().all(|k| keys.contains(k)), "{keys:?}");
         assert!(keys.contains(&"radius") || keys.contains(&"radii"));
     }
     let two_sizes = gate(false).to_json();
-    for field in declared.iter().filter(|f| two_sizes.contains(&format!("\"{f}\""))) {
+    for field in declared
+        .iter()
+        .filter(|f| two_sizes.contains(&format!("\"{f}\"")))
+    {
         // Each declared field is known to the loader: a misspelt one is not.
         let text = two_sizes.replacen(&format!("\"{field}\""), "\"bogus\"", 1);
         let e = Instance::from_json(&text).unwrap_err().to_string();
         assert!(e.contains("bogus") || e.contains(field), "{field}: {e}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 6,
+        ..proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// Random sizes: plans of the complete and the searching planners pass
+    /// the checker and the replay, the complete monotone planner's answer is
+    /// consistent with the plans found, and nothing beats `optimal`.
+    #[test]
+    fn random_sizes_give_checked_plans_that_never_beat_optimal(
+        seed in 0u64..10_000,
+        big in 1.2f64..2.5,
+        share in 0.2f64..0.8,
+        n in 3usize..7,
+        density in 0.12f64..0.3,
+    ) {
+        let spec = GenerateSpec {
+            objects: n,
+            density,
+            seed,
+            workspace_width: None,
+            sizes: vec![(1.0, share), (big, 1.0 - share)],
+        };
+        let Ok(inst) = generate(&spec) else { return Ok(()) };
+        let optimal = run(&inst, "optimal", &budget());
+        let limits = Limits::with_time(Some(20.0));
+        for planner in ["dfs-dp", "lazy", "informed", "supernode-rrt"] {
+            let plan = run(&inst, planner, &limits);
+            if plan.status == Status::Solved && optimal.status == Status::Solved {
+                proptest::prop_assert!(plan.actions.len() >= optimal.actions.len(), "{planner}");
+            }
+            if planner == "dfs-dp" && optimal.status == Status::Solved {
+                // A monotone plan exists exactly when the optimum moves each
+                // object at most once.
+                let moving = (0..n).filter(|&i| inst.starts[i] != inst.goals[i]).count();
+                proptest::prop_assert_eq!(
+                    plan.status == Status::Solved,
+                    optimal.actions.len() == moving,
+                    "dfs-dp {:?}, optimum {} for {} moving", plan.status, optimal.actions.len(), moving
+                );
+            }
+        }
     }
 }

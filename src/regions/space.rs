@@ -175,7 +175,7 @@ impl Space {
 
     /// Same as [`Space::new`] for an explicit list of position centres
     /// (the instance's own followed by planner-chosen buffers), every
-    /// buffer a disc of the instance's radius.
+    /// buffer a disc of the smallest object's radius (see [`position_radii`]).
     #[cfg(test)]
     pub(crate) fn with_positions(
         inst: &Instance,

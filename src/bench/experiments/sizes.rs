@@ -90,8 +90,9 @@ pub fn sizes(opts: &BenchOptions) -> Result<Report, BenchError> {
     })
 }
 
-/// For each density, the solved share and the mean gap to the in-plane
-/// bound against the number of objects: a line per mix and planner.
+/// For each density, the mean gap to the in-plane bound and the median time
+/// of the whole run against the number of objects: a line per mix (and
+/// planner, when there are several). The table has the solved shares.
 pub(crate) fn sizes_figure(rows: &[crate::bench::Row], planners: &[String]) -> String {
     let cells = summarise(rows);
     let mut densities: Vec<String> = cells.keys().map(|k| k.0.clone()).collect();
@@ -107,7 +108,11 @@ pub(crate) fn sizes_figure(rows: &[crate::bench::Row], planners: &[String]) -> S
             .iter()
             .flat_map(|p| classes.iter().map(move |&c| (p, c)))
             .map(|(p, c)| Series {
-                name: format!("{p}, {}", c.as_str()),
+                name: if planners.len() == 1 {
+                    c.as_str().to_string()
+                } else {
+                    format!("{p}, {}", c.as_str())
+                },
                 points: cells
                     .iter()
                     .filter(|((dd, _, cc, pp), _)| dd == d && *cc == c && pp == p)
@@ -120,17 +125,17 @@ pub(crate) fn sizes_figure(rows: &[crate::bench::Row], planners: &[String]) -> S
     let mut charts = Vec::new();
     for d in &densities {
         charts.push(Chart::by_objects(
-            format!("solved share, density {d}"),
-            "solved",
-            series(d, &|c| c.solved as f64 / c.runs as f64),
-            false,
-        ));
-        charts.push(Chart::by_objects(
             format!("mean gap to the in-plane bound, density {d}"),
             "actions",
             series(d, &|c| c.mean_plane_gap),
             false,
         ));
+        charts.push(Chart::by_objects(
+            format!("median time of the whole run, density {d}"),
+            "seconds",
+            series(d, &|c| c.median_s),
+            true,
+        ));
     }
-    figure("Discs of two sizes and of one", &charts, 2)
+    figure("Discs of two sizes beside one size", &charts, 2)
 }
