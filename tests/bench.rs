@@ -64,7 +64,8 @@ fn shards_merge_back_into_the_whole_run() {
         experiments::sweep(&opts).unwrap();
         files.push(parts.join(format!("sweep.shard{k}of2.csv")));
     }
-    let merged = experiments::merge(&tiny(dir("merged")), &files).unwrap();
+    let rows = experiments::read_rows(&files).unwrap();
+    let merged = experiments::merge_rows(&tiny(dir("merged")), rows).unwrap();
     assert_eq!(key(&merged.rows), key(&whole.rows));
     assert!(merged.table.contains("| informed |"));
 }

@@ -27,17 +27,9 @@ pub fn read_rows(files: &[PathBuf]) -> Result<Vec<Row>, BenchError> {
     Ok(rows)
 }
 
-/// Merges the CSV files of a sharded run into one set of outputs (CSV, table,
-/// figure) named after their experiment.
-///
-/// # Errors
-/// Unreadable files, files of different experiments, I/O errors.
-pub fn merge(opts: &BenchOptions, files: &[PathBuf]) -> Result<Report, BenchError> {
-    let rows = read_rows(files)?;
-    merge_rows(opts, rows)
-}
-
-/// Writes the outputs of rows already read (see [`read_rows`]).
+/// Writes the outputs of rows already read (see [`read_rows`]): the CSV files
+/// of a sharded run merged into one set of outputs (CSV, table, figure) named
+/// after their experiment.
 ///
 /// # Errors
 /// I/O errors.

@@ -12,7 +12,7 @@ mod trlb;
 pub use fig4::fig4;
 pub use fig5::fig5;
 pub use fig6::fig6;
-pub use merge::{merge, merge_rows, read_rows};
+pub use merge::{merge_rows, read_rows};
 pub use sizes::sizes;
 pub use sweep::sweep;
 pub use trlb::{DEFAULT_DATASET, check_dataset, trlb};
