@@ -265,11 +265,17 @@ impl Instance {
     }
 
     fn __repr__(&self) -> String {
+        let inst = &self.inner;
+        let size = if inst.radii.is_empty() {
+            format!("radius {}", inst.radius)
+        } else {
+            let smallest = inst.radii.iter().copied().fold(f64::INFINITY, f64::min);
+            format!("radii {smallest} to {}", inst.radius)
+        };
         format!(
-            "Instance({} objects, radius {}, density {:.3})",
-            self.inner.n(),
-            self.inner.radius,
-            self.inner.density()
+            "Instance({} objects, {size}, density {:.3})",
+            inst.n(),
+            inst.density()
         )
     }
 }

@@ -191,6 +191,7 @@ def test_discs_of_two_sizes_from_a_dict_and_from_the_generator():
     )
     assert inst.radius == 1.0
     assert inst.radii.dtype == np.float64 and inst.radii.tolist() == [0.5, 1.0]
+    assert "radii 0.5 to 1" in repr(inst)
     plan = rearrange.solve(inst, time_limit=30)
     assert plan.status == "solved" and len(plan.actions) == 2
     rearrange.check(inst, plan)
