@@ -68,11 +68,11 @@ fn solve(inst: &Instance, planner: &str, limits: &Limits) -> Plan {
 fn replays(inst: &Instance, plan: &Plan) -> bool {
     let mut at = inst.starts.clone();
     for a in &plan.actions {
-        let others: Vec<Point> = (0..at.len())
+        let others: Vec<(usize, Point)> = (0..at.len())
             .filter(|&j| j != a.object)
-            .map(|j| at[j])
+            .map(|j| (j, at[j]))
             .collect();
-        if !common::path_is_clear(inst, &a.path, &others) {
+        if !common::move_is_clear(inst, a.object, &a.path, &others) {
             return false;
         }
         at[a.object] = *a.path.last().unwrap();

@@ -12,44 +12,28 @@ use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status, check};
 use rearrange::planners::{self, Context, Limits};
 
-/// The radius of object `i`.
-fn radius(inst: &Instance, i: usize) -> f64 {
-    inst.radii.get(i).copied().unwrap_or(inst.radius)
-}
-
-/// Replays `plan` by the rule of the instance format, independently of the
-/// crate's checker: every segment of object `o`'s path keeps `r_o` from the
-/// walls and obstacles and `r_o + r_j` from every other disc `j` where it
-/// stands (a hair of rounding allowed).
+/// Replays `plan` by the rule of the instance format with the tests' own
+/// geometry (`common::move_is_clear`), independently of the crate's checker:
+/// every move of object `o` keeps `r_o` from the walls and obstacles and
+/// `r_o + r_j` from every other disc `j` where it stands, and every object
+/// ends at its goal.
 fn replays(inst: &Instance, plan: &Plan) -> Result<(), String> {
-    let ring = inst.workspace.ring();
     let mut at = inst.starts.clone();
     for (k, act) in plan.actions.iter().enumerate() {
         let o = act.object;
-        let r = radius(inst, o);
-        let tol = 1e-9 * r;
-        for w in act.path.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let walls = std::iter::once(&ring).chain(&inst.obstacles);
-            for wall in walls {
-                for (c, d) in common::edges(wall) {
-                    if common::segment_segment_distance(a, b, c, d) < r - tol {
-                        return Err(format!("action {k}: object {o} within {r} of a wall"));
-                    }
-                }
-            }
-            for (j, &q) in at.iter().enumerate() {
-                let reach = r + radius(inst, j);
-                if j != o && common::point_segment_distance(q, a, b) < reach - tol {
-                    return Err(format!(
-                        "action {k}: object {o} within {reach} of object {j}"
-                    ));
-                }
-            }
+        let others: Vec<(usize, Point)> = (0..at.len())
+            .filter(|&j| j != o)
+            .map(|j| (j, at[j]))
+            .collect();
+        if !common::move_is_clear(inst, o, &act.path, &others) {
+            return Err(format!("action {k}: object {o} comes too close"));
         }
         at[o] = *act.path.last().unwrap();
     }
-    Ok(())
+    match (0..at.len()).find(|&i| common::distance(at[i], inst.goals[i]) > 1e-9 * inst.radius) {
+        Some(i) => Err(format!("object {i} does not end at its goal")),
+        None => Ok(()),
+    }
 }
 
 fn run(inst: &Instance, planner: &str, limits: &Limits) -> Plan {

@@ -130,10 +130,39 @@ pub fn clearance(inst: &Instance, p: Point, others: &[Point]) -> f64 {
     c
 }
 
+/// The radius of object `i`: its own with `radii`, else the instance's.
+pub fn radius_of(inst: &Instance, i: usize) -> f64 {
+    inst.radii.get(i).copied().unwrap_or(inst.radius)
+}
+
 /// Whether a polyline keeps `2r` from `others` and `r` from walls, exactly, with
-/// no tolerance at all except at the two end points (which are positions of the instance).
+/// no tolerance at all except at the two end points (which are positions of the
+/// instance): [`move_is_clear`] for discs of one radius.
 pub fn path_is_clear(inst: &Instance, path: &[Point], others: &[Point]) -> bool {
     let r = inst.radius;
+    let others: Vec<(Point, f64)> = others.iter().map(|&q| (q, 2.0 * r)).collect();
+    clear_of(inst, r, path, &others)
+}
+
+/// Whether a polyline of object `object`'s centre keeps its radius `r_o` from
+/// the walls and `r_o + r_j` from each other object `j` at its centre in
+/// `others` (discs of any sizes), exactly, as [`path_is_clear`] does.
+pub fn move_is_clear(
+    inst: &Instance,
+    object: usize,
+    path: &[Point],
+    others: &[(usize, Point)],
+) -> bool {
+    let r = radius_of(inst, object);
+    let others: Vec<(Point, f64)> = others
+        .iter()
+        .map(|&(j, q)| (q, r + radius_of(inst, j)))
+        .collect();
+    clear_of(inst, r, path, &others)
+}
+
+/// The rule of both: `r` from the walls, each other disc's `reach` from its centre.
+fn clear_of(inst: &Instance, r: f64, path: &[Point], others: &[(Point, f64)]) -> bool {
     let ring = inst.workspace.ring();
     for w in path.windows(2) {
         let (a, b) = (w[0], w[1]);
@@ -154,8 +183,8 @@ pub fn path_is_clear(inst: &Instance, path: &[Point], others: &[Point]) -> bool 
                 return false;
             }
         }
-        for q in others {
-            if point_segment_distance(*q, a, b) < 2.0 * r - tol {
+        for &(q, reach) in others {
+            if point_segment_distance(q, a, b) < reach - tol {
                 return false;
             }
         }
