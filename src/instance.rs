@@ -368,6 +368,12 @@ impl Instance {
         };
         let (radius, radii) = match (raw.radius, raw.radii) {
             (None, None) => return Err(InstanceError::Json("missing field `radius`".into())),
+            (None, Some(radii)) if radii.is_empty() => {
+                return Err(InstanceError::Json(
+                    "`radii` is empty and `radius` is missing: give `radius`, or one radius per object"
+                        .into(),
+                ));
+            }
             (Some(r), None) => (r, Vec::new()),
             (given, Some(radii)) => {
                 if let Some(r) = given {
@@ -756,6 +762,9 @@ mod tests {
         );
         assert!(err(&two.replace("[1, 0.5]", "[1]")).contains("1 radii for 2 objects"));
         assert!(err(&two.replace("[1, 0.5]", "[1, -0.5]")).contains("radii[1] must be positive"));
+        let empty =
+            r#"{"workspace": {"width": 4, "height": 4}, "radii": [], "starts": [], "goals": []}"#;
+        assert!(err(empty).contains("`radii` is empty"), "{}", err(empty));
         // Each disc fits by its own radius: the small one may stand 0.5 from a wall.
         let wall = two.replace("[5, 6]]", "[9.5, 6]]");
         assert!(Instance::from_json(&wall).is_ok());
