@@ -115,7 +115,7 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
                 "workspace width must be positive, got {w}"
             )));
         }
-        None if relative.is_some() => ((unit_area * pi / spec.density).sqrt(), 1.0),
+        None if relative.is_some() && n > 0 => ((unit_area * pi / spec.density).sqrt(), 1.0),
         None => ((n.max(1) as f64 * pi / spec.density).sqrt(), 1.0),
     };
     let radii: Vec<f64> = match &relative {
@@ -270,6 +270,11 @@ fn relative_radii(spec: &GenerateSpec) -> Result<Option<Vec<f64>>, GenerateError
     if total <= 0.0 {
         return Err(GenerateError::BadSpec("the mix's shares sum to 0".into()));
     }
+    if !total.is_finite() {
+        return Err(GenerateError::BadSpec(format!(
+            "the mix's shares sum to {total}, which floating point cannot divide"
+        )));
+    }
     // Largest remainders: each size its share of the objects, rounded so
     // that the counts sum to the number of objects.
     let n = spec.objects;
@@ -358,6 +363,39 @@ mod tests {
         assert!((a.density() - 0.3).abs() < 1e-9);
         let b = generate(&GenerateSpec { seed: 4, ..spec }).unwrap();
         assert_ne!(a, b);
+    }
+
+    #[test]
+    fn sizes_follow_their_shares_and_the_density_counts_true_areas() {
+        let spec = |objects: usize, sizes: Vec<(f64, f64)>| GenerateSpec {
+            objects,
+            density: 0.25,
+            seed: 3,
+            workspace_width: None,
+            sizes,
+        };
+        let inst = generate(&spec(5, vec![(1.0, 0.5), (1.5, 0.5)])).unwrap();
+        assert_eq!(inst.radii, vec![1.0, 1.0, 1.0, 1.5, 1.5]);
+        assert!((inst.density() - 0.25).abs() < 1e-12);
+        inst.validate().unwrap();
+        let wide = generate(&GenerateSpec {
+            workspace_width: Some(40.0),
+            ..spec(6, vec![(1.0, 1.0), (2.0, 2.0)])
+        })
+        .unwrap();
+        assert_eq!(wide.radii[1] * 2.0, wide.radii[5]);
+        assert!((wide.density() - 0.25).abs() < 1e-12);
+        // No objects: an empty square as without sizes, a valid instance.
+        let empty = generate(&spec(0, vec![(1.0, 1.0), (2.0, 1.0)])).unwrap();
+        empty.validate().unwrap();
+        assert_eq!(empty, generate(&spec(0, Vec::new())).unwrap());
+        for bad in [
+            vec![(1.0, 0.0), (2.0, 0.0)],
+            vec![(1.0, 1.0), (2.0, 1e308), (3.0, 1e308)],
+        ] {
+            let e = generate(&spec(4, bad)).unwrap_err().to_string();
+            assert!(e.contains("the mix's shares sum to"), "{e}");
+        }
     }
 
     #[test]
