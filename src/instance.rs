@@ -379,9 +379,7 @@ impl Instance {
                 if let Some(r) = given {
                     finite_positive("radius", r)?;
                 }
-                for (i, &r) in radii.iter().enumerate() {
-                    finite_positive(&format!("radii[{i}]"), r)?;
-                }
+                // `validate` checks each of `radii` before this largest.
                 let largest = radii.iter().copied().fold(0.0, f64::max);
                 (largest, radii)
             }
@@ -505,6 +503,11 @@ impl Instance {
     /// # Errors
     /// The first defect found, naming the object, field or position at fault.
     pub fn validate(&self) -> Result<(), InstanceError> {
+        // Each radius before the largest: a bad one is named, not the
+        // largest it spoiled.
+        for (i, &r) in self.radii.iter().enumerate() {
+            finite_positive(&format!("radii[{i}]"), r)?;
+        }
         finite_positive("radius", self.radius)?;
         match &self.workspace {
             Workspace::Rect { width, height } => {
@@ -527,9 +530,6 @@ impl Instance {
                 radii: self.radii.len(),
                 objects: self.starts.len(),
             });
-        }
-        for (i, &r) in self.radii.iter().enumerate() {
-            finite_positive(&format!("radii[{i}]"), r)?;
         }
         let lists = [
             (PositionKind::Start, &self.starts),

@@ -18,7 +18,7 @@ use super::monotone;
 use crate::geometry::Point;
 use crate::geometry::overlay::shape_contains;
 use crate::instance::{Instance, Workspace};
-use crate::regions::{Bound, RegionSettings, Space};
+use crate::regions::{Bound, RegionSettings};
 pub(crate) use locked::{Locked, locked};
 
 /// A proof that an instance has no plan.
@@ -112,11 +112,7 @@ fn unreachable(inst: &Instance, settings: &RegionSettings) -> Option<Infeasible>
     };
     // The free space of each size of disc: a smaller disc passes where a
     // larger one cannot.
-    let spaces: Vec<Space> = inst
-        .object_radii()
-        .into_iter()
-        .map(|r| Space::layer(inst, &[], &[], r, settings, Bound::Outer))
-        .collect();
+    let spaces = crate::regions::layers(inst, &[], &[], settings, Bound::Outer);
     let part = |i: usize, p: Point| {
         let space = spaces
             .iter()
