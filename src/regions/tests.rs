@@ -361,18 +361,31 @@ fn positions_added_one_by_one_give_the_graph_built_with_them() {
         assert_eq!(signature(&g), signature(&whole), "{}", inst.to_json());
         // Walks agree too, with the new positions occupied or not.
         let n = inst.n();
-        for _ in 0..5 {
-            let o = rng.random_range(0..n);
-            let forbidden: PosSet = (0..centres.len())
-                .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
-                .collect();
-            assert_eq!(
-                g.walk(o, n + o, &forbidden).is_some(),
-                whole.walk(o, n + o, &forbidden).is_some()
-            );
-        }
+        let objects: Vec<usize> = (0..5).map(|_| rng.random_range(0..n)).collect();
+        assert_same_walks(&g, &whole, n, &objects, &mut rng);
     }
     assert!(added >= 40);
+}
+
+/// That `a` and `b` (graphs of the same positions, `n` objects) have a walk
+/// home for each of `objects` alike, with random other positions occupied.
+fn assert_same_walks(
+    a: &RegionGraph,
+    b: &RegionGraph,
+    n: usize,
+    objects: &[usize],
+    rng: &mut ChaCha8Rng,
+) {
+    let positions = a.space().num_positions();
+    for &o in objects {
+        let forbidden: PosSet = (0..positions)
+            .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
+            .collect();
+        assert_eq!(
+            a.walk(o, n + o, &forbidden).is_some(),
+            b.walk(o, n + o, &forbidden).is_some()
+        );
+    }
 }
 
 /// Asks to stop after a given number of checks: a deadline that passes in the
@@ -523,14 +536,7 @@ fn discs_of_two_sizes_get_a_layer_each_built_either_way_and_grown_spot_by_spot()
         .unwrap();
         assert_eq!(signature(&g), signature(&whole), "{}", inst.to_json());
         let n = inst.n();
-        for o in 0..n {
-            let forbidden: PosSet = (0..centres.len())
-                .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
-                .collect();
-            assert_eq!(
-                g.walk(o, n + o, &forbidden).is_some(),
-                whole.walk(o, n + o, &forbidden).is_some()
-            );
-        }
+        let objects: Vec<usize> = (0..n).collect();
+        assert_same_walks(&g, &whole, n, &objects, &mut rng);
     }
 }
