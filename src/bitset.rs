@@ -144,6 +144,23 @@ impl BitSet {
         s
     }
 
+    /// The elements of `self` not in `other`, in increasing order, without
+    /// building the set.
+    pub(crate) fn iter_minus<'a>(&'a self, other: &'a Self) -> impl Iterator<Item = usize> + 'a {
+        self.0.iter().enumerate().flat_map(move |(w, &word)| {
+            let mut bits = word & !other.0.get(w).copied().unwrap_or(0);
+            std::iter::from_fn(move || {
+                if bits == 0 {
+                    None
+                } else {
+                    let t = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    Some(w * 64 + t)
+                }
+            })
+        })
+    }
+
     /// The elements in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.0.iter().enumerate().flat_map(|(w, &word)| {

@@ -605,8 +605,15 @@ impl Instance {
 
 /// Whether discs of radii `ra` at `a` and `rb` at `b` collide (centres closer
 /// than `ra + rb`, touching allowed).
+#[inline]
 pub(crate) fn discs_overlap(a: Point, ra: f64, b: Point, rb: f64) -> bool {
-    a.dist(b) < (ra + rb) * (1.0 - CONTACT_TOLERANCE)
+    let reach = (ra + rb) * (1.0 - CONTACT_TOLERANCE);
+    // The distance is at least either coordinate's difference: most pairs of
+    // a planner's tests are far apart, and this spares their square root.
+    if (a.x - b.x).abs() >= reach || (a.y - b.y).abs() >= reach {
+        return false;
+    }
+    a.dist(b) < reach
 }
 
 /// The first pair `(i, j)`, `i < j`, of colliding discs (disc `i` of radius

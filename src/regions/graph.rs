@@ -510,13 +510,13 @@ impl RegionGraph {
         // many regions.
         const STEP: u64 = 1;
         const UNIT: u64 = 1 << 24;
-        let set_weight = |set: &PosSet| set.iter().map(weight).sum::<u64>() * UNIT;
         self.cheapest_walk(from, to, forbidden, |r, nb| {
             let entered = &self.regions[nb as usize].interference;
             match r {
-                None => set_weight(entered),
+                None => entered.iter().map(weight).sum::<u64>() * UNIT,
                 Some(r) => {
-                    STEP + set_weight(&entered.difference(&self.regions[r as usize].interference))
+                    let left = &self.regions[r as usize].interference;
+                    STEP + entered.iter_minus(left).map(weight).sum::<u64>() * UNIT
                 }
             }
         })

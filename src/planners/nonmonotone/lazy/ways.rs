@@ -12,7 +12,7 @@
 use crate::bitset::PosSet;
 use crate::instance::{PositionId, goal_object};
 use crate::regions::{RegionGraph, RegionId};
-use rustc_hash::{FxHashMap, FxHashSet};
+use rustc_hash::FxHashSet;
 
 /// Weight of one action in a way's position weights: a finer unit than the
 /// action, so that a free goal can cost less than any object.
@@ -55,16 +55,18 @@ pub(super) fn find_way(
     o: usize,
 ) -> Option<Way> {
     let n = at.len();
-    let mut holder: FxHashMap<PositionId, usize> = FxHashMap::default();
+    // The object standing on each position (`usize::MAX`: none).
+    let mut holder = vec![usize::MAX; graph.space().num_positions()];
     for (j, &p) in at.iter().enumerate() {
-        holder.insert(p, j);
+        holder[p] = j;
     }
+    let held_by = |q: PositionId| Some(holder[q]).filter(|&j| j != usize::MAX);
     let free_goal_of_other =
         |q: PositionId| goal_object(n, q).is_some_and(|j| j != o && at[j] != q);
     let weight = |q: PositionId| -> u64 {
-        match holder.get(&q) {
-            Some(&j) if j == o => 0,
-            Some(&j) if at[j] == goals[j] => AT_GOAL_WEIGHT,
+        match held_by(q) {
+            Some(j) if j == o => 0,
+            Some(j) if at[j] == goals[j] => AT_GOAL_WEIGHT,
             Some(_) => PENDING_WEIGHT,
             None if free_goal_of_other(q) => FREE_GOAL_WEIGHT,
             None => 0,
@@ -74,7 +76,7 @@ pub(super) fn find_way(
     let blockers: Vec<usize> = w
         .interference
         .iter()
-        .filter_map(|q| holder.get(&q).copied())
+        .filter_map(held_by)
         .filter(|&j| j != o)
         .collect();
     let cost = blockers
