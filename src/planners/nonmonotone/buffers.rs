@@ -7,6 +7,7 @@
 //! of the start and goal decomposition (pockets, dead ends and corners a
 //! sample may miss), the least constrained regions first.
 
+use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::instance::{Instance, PositionId, discs_overlap, first_buffer_id, goal_id, goal_ids};
 use crate::planners::dictionary::PathDictionary;
@@ -212,6 +213,10 @@ pub struct BufferedGraph {
     pub buffers: Vec<PositionId>,
     /// For each position id, whether a disc there overlaps no start or goal.
     pub clean: Vec<bool>,
+    /// For each position id, the positions (itself included) whose disc
+    /// overlaps the disc there: while an object stands on one of them, no
+    /// other object can be put there.
+    overlapping: Vec<PosSet>,
 }
 
 impl BufferedGraph {
@@ -260,8 +265,7 @@ impl BufferedGraph {
         let layers =
             crate::regions::layers(inst, &centres, &radii, region, crate::regions::Bound::Inner);
         let graph = RegionGraph::build_layers(layers, interrupt)?;
-        let n = inst.n();
-        let sg = first_buffer_id(n);
+        let sg = first_buffer_id(inst.n());
         let clean = (0..centres.len())
             .map(|p| {
                 !(0..sg).any(|q| {
@@ -270,13 +274,23 @@ impl BufferedGraph {
                 })
             })
             .collect();
-        let buffers = (first_buffer_id(n)..centres.len())
+        let buffers = (sg..centres.len())
             .filter(|&b| graph.position_region[b].is_some())
+            .collect();
+        let overlapping = (0..centres.len())
+            .map(|p| {
+                (0..centres.len())
+                    .filter(|&q| {
+                        q == p || discs_overlap(centres[q], radii[q], centres[p], radii[p])
+                    })
+                    .collect()
+            })
             .collect();
         Some(BufferedGraph {
             graph,
             buffers,
             clean,
+            overlapping,
         })
     }
 
@@ -365,14 +379,15 @@ impl BufferedGraph {
     /// Whether position `p` holds a disc of `o`'s size and is neither held by
     /// an object other than `o` in `at` nor overlapping one that is.
     fn free_for(&self, at: &[PositionId], o: usize, p: PositionId) -> bool {
+        // An object stands only on positions of its own size, so the radius
+        // of position `q` is that of the object there.
         let space = self.graph.space();
-        let r = space.radii[o];
-        space.radii[p] == r
-            && !at.iter().enumerate().any(|(j, &q)| {
-                j != o
-                    && (q == p
-                        || discs_overlap(space.centres[q], space.radii[j], space.centres[p], r))
-            })
+        let near = &self.overlapping[p];
+        space.radii[p] == space.radii[o]
+            && !at
+                .iter()
+                .enumerate()
+                .any(|(j, &q)| j != o && near.contains(q))
     }
 }
 
