@@ -90,6 +90,9 @@ pub(crate) fn split_region(r: &Region, p: usize, space: &Space) -> Split {
     if !r.bbox_meets(lo, hi) {
         return Split::Outside;
     }
+    if let Some(split) = plain_split(r, disc, lo, hi) {
+        return split;
+    }
     let (inside, outside) = overlay::split(&r.shape, disc);
     if inside.is_empty() {
         return Split::Outside;
@@ -110,6 +113,60 @@ pub(crate) fn split_region(r: &Region, p: usize, space: &Space) -> Split {
     );
     pieces.retain(|x| x.area >= min_area);
     Split::Pieces(pieces)
+}
+
+/// The split of region `r` by the convex polygon `disc` (bounding box
+/// `lo..hi`) when it is decided without a boolean operation, exactly:
+/// [`Split::Inside`] when every vertex of the region's outer ring lies in the
+/// closed polygon (which is convex, so it holds the whole ring), and
+/// [`Split::Outside`] when no edge of the region comes within the circle
+/// round the polygon and a vertex of the polygon lies outside the region (the
+/// polygon, meeting no edge, is then outside altogether). `None`: the
+/// boolean operation decides.
+fn plain_split(
+    r: &Region,
+    disc: &[IntPoint<i32>],
+    lo: IntPoint<i32>,
+    hi: IntPoint<i32>,
+) -> Option<Split> {
+    // A region cut to slivers keeps its id with no shape: the boolean
+    // operation finds nothing inside it.
+    let outer = r.shape.first()?;
+    let ccw = overlay::ring_area2(disc) > 0;
+    let k = disc.len();
+    let in_disc = |v: &IntPoint<i32>| {
+        (0..k).all(|i| {
+            let (a, b) = (disc[i], disc[(i + 1) % k]);
+            let cross = (b.x as i64 - a.x as i64) * (v.y as i64 - a.y as i64)
+                - (b.y as i64 - a.y as i64) * (v.x as i64 - a.x as i64);
+            if ccw { cross >= 0 } else { cross <= 0 }
+        })
+    };
+    if outer.iter().all(in_disc) {
+        return Some(Split::Inside);
+    }
+    let (cx, cy) = (
+        0.5 * (lo.x as f64 + hi.x as f64),
+        0.5 * (lo.y as f64 + hi.y as f64),
+    );
+    // Every point of the polygon is within `reach` of the centre, with a
+    // margin for the rounding of these floating-point distances.
+    let reach = disc
+        .iter()
+        .map(|v| (v.x as f64 - cx).hypot(v.y as f64 - cy))
+        .fold(0.0, f64::max)
+        + 4.0;
+    let c = crate::geometry::Point::new(cx, cy);
+    let far = r.shape.iter().all(|ring| {
+        let n = ring.len();
+        (0..n).all(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            let pa = crate::geometry::Point::new(a.x as f64, a.y as f64);
+            let pb = crate::geometry::Point::new(b.x as f64, b.y as f64);
+            crate::geometry::point_segment_distance(c, pa, pb) > reach
+        })
+    });
+    (far && !overlay::shape_contains(&r.shape, disc[0])).then_some(Split::Outside)
 }
 
 /// Alg. 1 as the paper writes it: every region split by the disc of every
@@ -446,4 +503,57 @@ fn inside_convex3(ring: &[IntPoint<i32>], s: (i64, i64)) -> bool {
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{GenerateSpec, generate};
+
+    /// Where the plain test decides, the boolean operation agrees: on every
+    /// region of generated tables, against the disc of every position.
+    #[test]
+    fn the_plain_split_agrees_with_the_boolean_operation() {
+        let (mut decided, mut inside, mut outside) = (0, 0, 0);
+        for (k, (n, d)) in [(8, 0.2), (12, 0.3), (20, 0.35)].into_iter().enumerate() {
+            let inst = generate(&GenerateSpec {
+                objects: n,
+                density: d,
+                seed: 7 + k as u64,
+                workspace_width: None,
+                sizes: Vec::new(),
+            })
+            .unwrap();
+            let space = Space::new(&inst, Default::default());
+            let regions = decompose(&space, &()).unwrap();
+            for r in &regions {
+                for disc in &space.discs {
+                    let (lo, hi) = overlay::ring_bbox(disc);
+                    if !r.bbox_meets(lo, hi) {
+                        continue;
+                    }
+                    let Some(split) = plain_split(r, disc, lo, hi) else {
+                        continue;
+                    };
+                    decided += 1;
+                    let (ins, outs) = overlay::split(&r.shape, disc);
+                    match split {
+                        Split::Inside => {
+                            inside += 1;
+                            assert!(outs.is_empty() && ins.len() == 1);
+                        }
+                        Split::Outside => {
+                            outside += 1;
+                            assert!(ins.is_empty());
+                        }
+                        Split::Pieces(_) => unreachable!(),
+                    }
+                }
+            }
+        }
+        assert!(
+            inside > 50 && outside > 50,
+            "{decided}: {inside} in, {outside} out"
+        );
+    }
 }
