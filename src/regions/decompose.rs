@@ -132,9 +132,39 @@ fn plain_split(
     // A region cut to slivers keeps its id with no shape: the boolean
     // operation finds nothing inside it.
     let outer = r.shape.first()?;
-    let ccw = overlay::ring_area2(disc) > 0;
     let k = disc.len();
+    let (cx, cy) = (
+        0.5 * (lo.x as f64 + hi.x as f64),
+        0.5 * (lo.y as f64 + hi.y as f64),
+    );
+    // The polygon lies within `far_r` of its centre and, convex round it,
+    // holds the disc of radius `near_r` (the least distance to the lines of
+    // its edges); four grid steps spare for the rounding of these
+    // floating-point distances.
+    let (mut out_sq, mut in_sq) = (0.0f64, f64::INFINITY);
+    for i in 0..k {
+        let (a, b) = (disc[i], disc[(i + 1) % k]);
+        let (ax, ay) = (a.x as f64 - cx, a.y as f64 - cy);
+        out_sq = out_sq.max(ax * ax + ay * ay);
+        let (ex, ey) = (b.x as f64 - a.x as f64, b.y as f64 - a.y as f64);
+        let len_sq = ex * ex + ey * ey;
+        if len_sq > 0.0 {
+            let cross = ey * ax - ex * ay;
+            in_sq = in_sq.min(cross * cross / len_sq);
+        }
+    }
+    let far_r = out_sq.sqrt() + 4.0;
+    let near_r = in_sq.sqrt() - 4.0;
+    let ccw = overlay::ring_area2(disc) > 0;
     let in_disc = |v: &IntPoint<i32>| {
+        let (dx, dy) = (v.x as f64 - cx, v.y as f64 - cy);
+        let d_sq = dx * dx + dy * dy;
+        if near_r > 0.0 && d_sq < near_r * near_r {
+            return true;
+        }
+        if d_sq > far_r * far_r {
+            return false;
+        }
         (0..k).all(|i| {
             let (a, b) = (disc[i], disc[(i + 1) % k]);
             let cross = (b.x as i64 - a.x as i64) * (v.y as i64 - a.y as i64)
@@ -145,25 +175,15 @@ fn plain_split(
     if outer.iter().all(in_disc) {
         return Some(Split::Inside);
     }
-    let (cx, cy) = (
-        0.5 * (lo.x as f64 + hi.x as f64),
-        0.5 * (lo.y as f64 + hi.y as f64),
-    );
-    // Every point of the polygon is within `reach` of the centre, with a
-    // margin for the rounding of these floating-point distances.
-    let reach = disc
-        .iter()
-        .map(|v| (v.x as f64 - cx).hypot(v.y as f64 - cy))
-        .fold(0.0, f64::max)
-        + 4.0;
     let c = crate::geometry::Point::new(cx, cy);
+    let far_sq = far_r * far_r;
     let far = r.shape.iter().all(|ring| {
         let n = ring.len();
         (0..n).all(|i| {
             let (a, b) = (ring[i], ring[(i + 1) % n]);
             let pa = crate::geometry::Point::new(a.x as f64, a.y as f64);
             let pb = crate::geometry::Point::new(b.x as f64, b.y as f64);
-            crate::geometry::point_segment_distance(c, pa, pb) > reach
+            crate::geometry::point_segment_distance_sq(c, pa, pb) > far_sq
         })
     });
     (far && !overlay::shape_contains(&r.shape, disc[0])).then_some(Split::Outside)
