@@ -137,10 +137,11 @@ fn plain_split(
         0.5 * (lo.x as f64 + hi.x as f64),
         0.5 * (lo.y as f64 + hi.y as f64),
     );
-    // The polygon lies within `far_r` of its centre and, convex round it,
-    // holds the disc of radius `near_r` (the least distance to the lines of
-    // its edges); four grid steps spare for the rounding of these
-    // floating-point distances.
+    // The polygon is a disc's: regular round its centre, the middle of its
+    // bounding box (up to the grid's rounding). It lies within `far_r` of
+    // that centre and, convex round it, holds the disc of radius `near_r`
+    // (the least distance to the lines of its edges); four grid steps spare
+    // for the rounding of these floating-point distances.
     let (mut out_sq, mut in_sq) = (0.0f64, f64::INFINITY);
     for i in 0..k {
         let (a, b) = (disc[i], disc[(i + 1) % k]);
