@@ -19,6 +19,20 @@ pub const INLINE_WORDS: usize = 4;
 #[derive(Clone, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct BitSet(SmallVec<[u64; INLINE_WORDS]>);
 
+/// The elements whose bits are set in `bits`, word `w` of a set, in
+/// increasing order.
+fn word_elements(w: usize, mut bits: u64) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        if bits == 0 {
+            None
+        } else {
+            let t = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            Some(w * 64 + t)
+        }
+    })
+}
+
 /// A set of positions (starts, goals, buffers).
 pub type PosSet = BitSet;
 /// A set of objects.
@@ -148,33 +162,16 @@ impl BitSet {
     /// building the set.
     pub(crate) fn iter_minus<'a>(&'a self, other: &'a Self) -> impl Iterator<Item = usize> + 'a {
         self.0.iter().enumerate().flat_map(move |(w, &word)| {
-            let mut bits = word & !other.0.get(w).copied().unwrap_or(0);
-            std::iter::from_fn(move || {
-                if bits == 0 {
-                    None
-                } else {
-                    let t = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    Some(w * 64 + t)
-                }
-            })
+            word_elements(w, word & !other.0.get(w).copied().unwrap_or(0))
         })
     }
 
     /// The elements in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
-        self.0.iter().enumerate().flat_map(|(w, &word)| {
-            let mut bits = word;
-            std::iter::from_fn(move || {
-                if bits == 0 {
-                    None
-                } else {
-                    let t = bits.trailing_zeros() as usize;
-                    bits &= bits - 1;
-                    Some(w * 64 + t)
-                }
-            })
-        })
+        self.0
+            .iter()
+            .enumerate()
+            .flat_map(|(w, &word)| word_elements(w, word))
     }
 
     /// The largest element, if any.
