@@ -406,6 +406,12 @@ impl RegionGraph {
         to: PositionId,
         forbidden: &PosSet,
     ) -> Option<Walk> {
+        // Most walks a search asks for do not exist: a flood from both ends,
+        // which stops when the smaller side is exhausted, says so for less
+        // than the cheapest walk's search through the whole component.
+        if !self.connected(from, to, forbidden) {
+            return None;
+        }
         // The cost of entering a region = 1 + size of its interference set.
         self.cheapest_walk(from, to, forbidden, |_, nb| {
             1 + self.regions[nb as usize].interference.len() as u64
@@ -623,8 +629,12 @@ impl RegionGraph {
         label
     }
 
-    /// Whether any walk joins the regions of `from` and `to` avoiding `forbidden`
-    /// (breadth-first, cheaper than [`RegionGraph::walk`]).
+    /// Whether some walk joins the regions of positions `from` and `to`
+    /// through regions that overlap no `forbidden` position: two floods, one
+    /// from each end, grown a region at a time in turn, until they meet (yes)
+    /// or one of them has nothing left to grow into (no): cheaper than
+    /// [`RegionGraph::walk`], and when one end is shut in, than a flood from the
+    /// other end.
     pub(crate) fn connected(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> bool {
         let (Some(s), Some(t)) = (self.position_region[from], self.position_region[to]) else {
             return false;
@@ -633,21 +643,33 @@ impl RegionGraph {
         if !allowed(s) || !allowed(t) {
             return false;
         }
-        let mut seen = vec![false; self.regions.len()];
-        let mut queue = VecDeque::from([s]);
-        seen[s as usize] = true;
-        while let Some(r) = queue.pop_front() {
-            if r == t {
-                return true;
-            }
+        if s == t {
+            return true;
+        }
+        // Per region: 0 unseen, 1 reached from `s`, 2 from `t`, 3 not allowed.
+        let mut mark = vec![0u8; self.regions.len()];
+        mark[s as usize] = 1;
+        mark[t as usize] = 2;
+        let mut queues = [VecDeque::from([s]), VecDeque::from([t])];
+        let mut side = 0;
+        loop {
+            let own = side as u8 + 1;
+            let Some(r) = queues[side].pop_front() else {
+                return false;
+            };
             for &nb in &self.adjacency[r as usize] {
-                if !seen[nb as usize] && allowed(nb) {
-                    seen[nb as usize] = true;
-                    queue.push_back(nb);
+                match mark[nb as usize] {
+                    0 if allowed(nb) => {
+                        mark[nb as usize] = own;
+                        queues[side].push_back(nb);
+                    }
+                    0 => mark[nb as usize] = 3,
+                    m if m == 3 - own => return true,
+                    _ => {}
                 }
             }
+            side = 1 - side;
         }
-        false
     }
 }
 
