@@ -150,8 +150,8 @@ impl PathDictionary {
             return None;
         }
         self.searches += 1;
-        match graph.walk(from, to, forbidden) {
-            Some(w) => {
+        match graph.walk_or_separation(from, to, forbidden) {
+            Ok(w) => {
                 let found = Found {
                     set: w.interference,
                     positions: graph.space().num_positions(),
@@ -164,14 +164,19 @@ impl PathDictionary {
                 });
                 Some(s)
             }
-            None => {
-                if let Some(log) = &mut self.log {
-                    log.push((from as u32, to as u32, forbidden.clone()));
-                }
+            Err(apart) => {
+                // A recording keeps the set searched as it is: its facts are
+                // checked again on another decomposition, where the part that
+                // separates here may not separate.
+                let failed = match &mut self.log {
+                    Some(log) => {
+                        log.push((from as u32, to as u32, forbidden.clone()));
+                        forbidden.clone()
+                    }
+                    None => apart,
+                };
                 // A superset of a failing forbidden set fails too; keep only minimal ones.
-                keep_minimal(&mut e.failed, forbidden.clone(), |new, old| {
-                    new.is_subset(old)
-                });
+                keep_minimal(&mut e.failed, failed, |new, old| new.is_subset(old));
                 None
             }
         }

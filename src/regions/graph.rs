@@ -406,16 +406,28 @@ impl RegionGraph {
         to: PositionId,
         forbidden: &PosSet,
     ) -> Option<Walk> {
+        self.walk_or_separation(from, to, forbidden).ok()
+    }
+
+    /// [`RegionGraph::walk`], or when there is none, a part of `forbidden`
+    /// that alone keeps `from` and `to` apart (see [`RegionGraph::separation`]).
+    pub(crate) fn walk_or_separation(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Result<Walk, PosSet> {
         // Most walks a search asks for do not exist: a flood from both ends,
         // which stops when the smaller side is exhausted, says so for less
         // than the cheapest walk's search through the whole component.
-        if !self.connected(from, to, forbidden) {
-            return None;
+        if let Some(apart) = self.separation(from, to, forbidden) {
+            return Err(apart);
         }
         // The cost of entering a region = 1 + size of its interference set.
         self.cheapest_walk(from, to, forbidden, |_, nb| {
             1 + self.regions[nb as usize].interference.len() as u64
         })
+        .ok_or_else(|| forbidden.clone())
     }
 
     /// Dijkstra from the region of `from` to the region of `to` through regions
@@ -630,41 +642,77 @@ impl RegionGraph {
     }
 
     /// Whether some walk joins the regions of positions `from` and `to`
-    /// through regions that overlap no `forbidden` position: two floods, one
-    /// from each end, grown a region at a time in turn, until they meet (yes)
-    /// or one of them has nothing left to grow into (no): cheaper than
-    /// [`RegionGraph::walk`], and when one end is shut in, than a flood from the
-    /// other end.
+    /// through regions that overlap no `forbidden` position (see
+    /// [`RegionGraph::separation`]).
     pub(crate) fn connected(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> bool {
+        self.separation(from, to, forbidden).is_none()
+    }
+
+    /// `None` when some walk joins the regions of positions `from` and `to`
+    /// through regions that overlap no `forbidden` position; otherwise a part
+    /// of `forbidden` that keeps them apart by itself, so that every superset
+    /// of it does too: for each region next to the shut-in side, one forbidden
+    /// position it overlaps (the region stays closed while that position is
+    /// forbidden, and the side cannot grow past it).
+    ///
+    /// Two floods, one from each end, grow a region at a time in turn until
+    /// they meet (a walk) or one has nothing left to grow into: cheaper than
+    /// [`RegionGraph::walk`], and when one end is shut in, than a flood from
+    /// the other end.
+    pub(crate) fn separation(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Option<PosSet> {
         let (Some(s), Some(t)) = (self.position_region[from], self.position_region[to]) else {
-            return false;
+            return Some(PosSet::new());
         };
-        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(forbidden);
-        if !allowed(s) || !allowed(t) {
-            return false;
+        let interference = |r: RegionId| &self.regions[r as usize].interference;
+        // One forbidden position of each closed region, the lowest not yet taken.
+        let apart = |closed: &[RegionId]| {
+            let mut set = PosSet::new();
+            for &r in closed {
+                if !interference(r).intersects(&set)
+                    && let Some(q) = interference(r).iter().find(|&q| forbidden.contains(q))
+                {
+                    set.insert(q);
+                }
+            }
+            set
+        };
+        for end in [s, t] {
+            if interference(end).intersects(forbidden) {
+                return Some(apart(&[end]));
+            }
         }
         if s == t {
-            return true;
+            return None;
         }
-        // Per region: 0 unseen, 1 reached from `s`, 2 from `t`, 3 not allowed.
+        // Per region: 0 unseen, 1 reached from `s`, 2 from `t`, 3 closed.
         let mut mark = vec![0u8; self.regions.len()];
         mark[s as usize] = 1;
         mark[t as usize] = 2;
         let mut queues = [VecDeque::from([s]), VecDeque::from([t])];
+        // The closed regions each side has met.
+        let mut closed: [Vec<RegionId>; 2] = Default::default();
         let mut side = 0;
         loop {
             let own = side as u8 + 1;
             let Some(r) = queues[side].pop_front() else {
-                return false;
+                return Some(apart(&closed[side]));
             };
             for &nb in &self.adjacency[r as usize] {
                 match mark[nb as usize] {
-                    0 if allowed(nb) => {
+                    0 if !interference(nb).intersects(forbidden) => {
                         mark[nb as usize] = own;
                         queues[side].push_back(nb);
                     }
-                    0 => mark[nb as usize] = 3,
-                    m if m == 3 - own => return true,
+                    0 | 3 => {
+                        mark[nb as usize] = 3;
+                        closed[side].push(nb);
+                    }
+                    m if m == 3 - own => return None,
                     _ => {}
                 }
             }

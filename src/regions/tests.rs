@@ -190,6 +190,40 @@ fn walks_exist_exactly_when_a_flood_fill_joins() {
 }
 
 #[test]
+fn a_separation_keeps_the_ends_apart_by_itself_and_in_every_superset() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut apart = 0;
+    for inst in random_instances().iter().take(9) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let n = inst.n();
+        for _ in 0..12 {
+            let o = rng.random_range(0..n);
+            let forbidden: PosSet = (0..n)
+                .filter(|&j| j != o)
+                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
+                .collect();
+            let Some(part) = g.separation(o, n + o, &forbidden) else {
+                assert!(g.walk(o, n + o, &forbidden).is_some());
+                continue;
+            };
+            apart += 1;
+            assert!(
+                part.is_subset(&forbidden),
+                "{part:?} not within {forbidden:?}"
+            );
+            assert!(g.walk(o, n + o, &forbidden).is_none());
+            assert!(
+                !g.connected(o, n + o, &part),
+                "{part:?} alone does not separate"
+            );
+            let more = part.with(rng.random_range(0..2 * n));
+            assert!(!g.connected(o, n + o, &more), "{more:?} does not separate");
+        }
+    }
+    assert!(apart > 5, "only {apart} separated pairs");
+}
+
+#[test]
 fn hand_made_connectivity() {
     // Corridor: object 0 cannot pass object 1, but can reach its goal once 1 is gone.
     let c = fixture("corridor.json");
