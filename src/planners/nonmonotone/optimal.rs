@@ -8,8 +8,12 @@
 //! goal costs two (it must come back). The search deepens `k = 0, 1, 2, ...`
 //! (iterative deepening A* with that admissible bound): within a budget it
 //! tries goal moves first, then parking moves, and remembers for each
-//! arrangement the largest budget with which it was proved to fail. Cuts, each
-//! a proof on the search's own graph (so the optimum over its moves stays):
+//! arrangement the largest budget with which it was proved to fail. Each
+//! budget's search restarts after a share of nodes that grows along Luby's
+//! sequence, trying the objects in another (seeded) order; the memo keeps what
+//! every restart proved, so the budget's search stays complete, and a plan that
+//! one order reaches late another often reaches soon. Cuts, each a proof on the
+//! search's own graph (so the optimum over its moves stays):
 //!
 //! - *the in-plane bound, per arrangement*: the disjoint cycles of waiting
 //!   among the objects away from home (`i` waits for `j` when `j` stands on a
@@ -85,6 +89,35 @@ const CLOCK_STRIDE: u64 = 64;
 /// steeply with the budget, and arrangements with more left are few.
 const DETOUR_BUDGET: u32 = 2;
 
+/// Nodes of a restart's unit share (see [`luby`]).
+const RESTART_NODES: u64 = 2_000;
+
+/// Luby's sequence 1, 1, 2, 1, 1, 2, 4, 1, ... (`i` from 1): restarts whose
+/// shares follow it lose at most a logarithmic factor against the best fixed
+/// share.
+fn luby(i: u32) -> u64 {
+    let mut i = u64::from(i);
+    loop {
+        let mut k = 1;
+        while (1u64 << k) - 1 < i {
+            k += 1;
+        }
+        if i == (1u64 << k) - 1 {
+            return 1 << (k - 1);
+        }
+        i -= (1u64 << (k - 1)) - 1;
+    }
+}
+
+/// A fixed pseudo-random key of object `o` for the order of restart `seed`.
+fn mix(seed: u64, o: usize) -> u64 {
+    let mut x =
+        seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ (o as u64).wrapping_add(0xD1B5_4A32_D192_ED03);
+    x ^= x >> 31;
+    x = x.wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    x ^ (x >> 29)
+}
+
 enum Step {
     Found,
     Failed,
@@ -136,6 +169,10 @@ struct Search<'p, 'a> {
     /// deepening, with only the precedence analysis of DFS_DP at no budget,
     /// is what the tests compare the cut search with).
     pruned: bool,
+    /// The current restart's order of the objects (`None`: by index).
+    shuffle: Option<u64>,
+    /// Nodes after which the current restart gives up.
+    stop_at: u64,
 }
 
 /// The positions of `prob`'s graph whose disc overlaps each object's goal
@@ -233,10 +270,13 @@ impl Search<'_, '_> {
                 return Step::Stopped;
             }
         }
-        if self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
+        if self.nodes > self.stop_at || self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
             return Step::Stopped;
         }
-        let pending = self.prob.pending(at);
+        let mut pending = self.prob.pending(at);
+        if let Some(seed) = self.shuffle {
+            pending.sort_by_key(|&o| mix(seed, o));
+        }
         if pending.is_empty() {
             return Step::Found;
         }
@@ -253,7 +293,7 @@ impl Search<'_, '_> {
         // object off its goal (two extra). With no budget left, only the moves
         // the precedence analysis leaves first: every other pending object
         // must wait for one of them.
-        let homeward = if budget == 0 {
+        let mut homeward = if budget == 0 {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
             match precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
@@ -267,6 +307,9 @@ impl Search<'_, '_> {
         } else {
             pending.clone()
         };
+        if let Some(seed) = self.shuffle {
+            homeward.sort_by_key(|&o| mix(seed, o));
+        }
         for &o in &homeward {
             let g = self.prob.goals[o];
             if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, g, budget) {
@@ -315,7 +358,11 @@ impl Search<'_, '_> {
             }
         }
         if budget >= 2 {
-            for o in self.prob.at_goal(at) {
+            let mut at_goal = self.prob.at_goal(at);
+            if let Some(seed) = self.shuffle {
+                at_goal.sort_by_key(|&o| mix(seed, o));
+            }
+            for o in at_goal {
                 if tight && !needed.stepping_aside.contains(o) {
                     continue;
                 }
@@ -548,20 +595,42 @@ fn deepen_with(
         nodes: 0,
         blocks,
         pruned,
+        shuffle: None,
+        stop_at: u64::MAX,
     };
     let mut result = Deepening::NoneWithin;
-    for extra in from_extra.max(s.memo.proved)..=max_extra {
-        let mut at = s.prob.start();
-        match s.run(&mut at, extra) {
-            Step::Found => {
-                let moves = std::mem::take(&mut s.path);
-                result = Deepening::Found { extra, moves };
-                break;
-            }
-            Step::Failed => s.memo.proved = s.memo.proved.max(extra + 1),
-            Step::Stopped => {
-                result = Deepening::Stopped;
-                break;
+    'levels: for extra in from_extra.max(s.memo.proved)..=max_extra {
+        // Restarts (with the cuts): each gives up after its share of nodes
+        // (Luby's sequence) and the next tries the objects in another order;
+        // what a restart proved stays in the memo, so the level's proof goes
+        // on. A plan is often found far sooner in another order.
+        for restart in 0u32.. {
+            s.shuffle = (restart > 0).then_some(u64::from(restart));
+            s.stop_at = if pruned {
+                s.nodes.saturating_add(RESTART_NODES * luby(restart + 1))
+            } else {
+                u64::MAX
+            };
+            let mut at = s.prob.start();
+            match s.run(&mut at, extra) {
+                Step::Found => {
+                    let moves = std::mem::take(&mut s.path);
+                    result = Deepening::Found { extra, moves };
+                    break 'levels;
+                }
+                Step::Failed => {
+                    s.memo.proved = s.memo.proved.max(extra + 1);
+                    continue 'levels;
+                }
+                // The restart's share is spent, not the search's.
+                Step::Stopped
+                    if s.nodes > s.stop_at
+                        && !s.limits.expired()
+                        && s.limits.max_nodes.is_none_or(|m| s.nodes <= m) => {}
+                Step::Stopped => {
+                    result = Deepening::Stopped;
+                    break 'levels;
+                }
             }
         }
     }
@@ -622,6 +691,12 @@ mod tests {
                     .collect()
             })
             .collect()
+    }
+
+    #[test]
+    fn restart_shares_follow_lubys_sequence() {
+        let seq: Vec<u64> = (1..=15).map(luby).collect();
+        assert_eq!(seq, [1, 1, 2, 1, 1, 2, 4, 1, 1, 2, 1, 1, 2, 4, 8]);
     }
 
     #[test]

@@ -7,8 +7,10 @@
 //! instances with at most [`Lazy::exhaustive_objects`] objects away from their
 //! goals, the exhaustive search of `optimal` over the candidate positions of
 //! [`Lazy::buffers`] looks for a plan with fewer extra actions (a capped
-//! attempt); on instances with at most [`Lazy::final_exhaustive_objects`] such
-//! objects it runs again with a larger budget when the runs stop. The loop
+//! attempt, descending: first one action fewer than the best plan, then fewer
+//! than the plan it found); on instances with at most
+//! [`Lazy::final_exhaustive_objects`] such objects it may go on with more
+//! nodes when the runs stop. The loop
 //! stops at the lower bound (the plan is then optimal), when the exhaustive
 //! search proves that no plan with fewer actions exists among its candidates,
 //! after [`Lazy::patience`] runs without a better plan, after [`Lazy::runs`]
@@ -531,17 +533,12 @@ impl<'c> Anytime<'c> {
             }
         };
         self.stop = Some(stop);
-        // On small instances the exhaustive search goes on, with more nodes,
-        // when only its last level (one action fewer than the best plan) is
-        // left to search: a search still proving lower levels is far from a
-        // better plan.
+        // On small instances the exhaustive search goes on with more nodes,
+        // from what it proved (its memo).
         if let Some(best) = self.best_len()
             && matches!(stop, Stop::Patience | Stop::Runs)
             && self.cfg.final_exhaustive_nodes > 0
             && moving <= self.cfg.final_exhaustive_objects
-            && (self.buffered.is_none()
-                || self.memo.proved() as usize + 1
-                    >= (best - moving).min(self.cfg.exhaustive_extra as usize + 1))
         {
             self.stop = Some(
                 if self.exhaustive(best, moving, self.cfg.final_exhaustive_nodes) {
@@ -568,8 +565,7 @@ impl<'c> Anytime<'c> {
         let Some(bg) = self.ctx.buffered(self.cfg.buffers, &limits) else {
             return false;
         };
-        let extra = (best - moving) as u32;
-        let cap = extra.saturating_sub(1).min(self.cfg.exhaustive_extra);
+        let mut extra = (best - moving) as u32;
         // What an earlier search proved holds on the same graph only.
         if !self.buffered.as_ref().is_some_and(|g| Rc::ptr_eq(g, &bg)) {
             self.memo = optimal::Memo::default();
@@ -578,26 +574,43 @@ impl<'c> Anytime<'c> {
         let mut prob = Problem::new(self.ctx, &bg);
         // Plans with fewer extra actions than the in-plane bound's do not exist.
         let bound = self.ctx.plane_bound();
-        let from = ((bound.actions - bound.moving) as u32).min(cap + 1);
-        let (result, used) =
-            optimal::deepen_resuming(&mut prob, &mut self.memo, from, cap, &limits);
-        self.nodes += used;
-        self.ctx.progress.set_nodes(self.nodes);
-        self.optimal = match result {
-            // Iterative deepening: the first plan found has the fewest extra actions.
-            Deepening::Found { moves, .. } => {
-                match realize_moves(&bg.graph, prob.start(), &moves) {
-                    Ok(actions) if actions.len() < best => {
-                        self.offer(Found { actions });
-                        true
-                    }
-                    _ => false,
-                }
+        let floor = (bound.actions - bound.moving) as u32;
+        let mut used = 0;
+        // Descending: each search looks for a plan with fewer extra actions
+        // than the best one at that one level (a search with a budget of `k`
+        // extra actions finds any plan with at most `k`), then below the plan
+        // it found. A failure there proves the best optimal, without the lower
+        // levels an ascending deepening proves first, which cost most of its
+        // nodes on these tables.
+        self.optimal = loop {
+            let cap = extra.saturating_sub(1).min(self.cfg.exhaustive_extra);
+            if extra <= floor || self.memo.proved() > cap {
+                break self.memo.proved() >= extra || extra <= floor;
             }
-            // No plan with at most `cap` extra actions: the best is optimal
-            // when that was one fewer than its own.
-            Deepening::NoneWithin => cap + 1 == extra,
-            Deepening::Stopped => false,
+            let limits = self
+                .limits
+                .after(self.nodes)
+                .capped(nodes.saturating_sub(used));
+            let (result, spent) =
+                optimal::deepen_resuming(&mut prob, &mut self.memo, cap, cap, &limits);
+            used += spent;
+            self.nodes += spent;
+            self.ctx.progress.set_nodes(self.nodes);
+            match result {
+                Deepening::Found { moves, .. } => {
+                    match realize_moves(&bg.graph, prob.start(), &moves) {
+                        Ok(actions) if actions.len() < moving + extra as usize => {
+                            extra = (actions.len() - moving) as u32;
+                            self.offer(Found { actions });
+                        }
+                        _ => break false,
+                    }
+                }
+                // No plan with at most `cap` extra actions: the best is optimal
+                // when that was one fewer than its own.
+                Deepening::NoneWithin => break cap + 1 == extra,
+                Deepening::Stopped => break false,
+            }
         };
         self.optimal
     }

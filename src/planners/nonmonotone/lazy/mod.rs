@@ -70,12 +70,16 @@ pub struct Lazy {
     /// exhaustive search looks for: its cost grows steeply with them.
     pub exhaustive_extra: u32,
     /// On instances with at most this many objects away from their goals, the
-    /// exhaustive search goes on once the runs stop, from where the first
-    /// attempt stopped (what it proved is kept), with
-    /// [`Lazy::final_exhaustive_nodes`] more nodes: the plan is then optimal
-    /// among the candidate positions whenever that search ends within them.
+    /// exhaustive search goes on once the runs stop, from what the first
+    /// attempt proved, with [`Lazy::final_exhaustive_nodes`] more nodes (and
+    /// with all that is left when asked to keep improving): the plan is then
+    /// optimal among the candidate positions whenever that search ends within
+    /// them.
     pub final_exhaustive_objects: usize,
-    /// Nodes of that last exhaustive search, beyond the first attempt's.
+    /// Nodes of that last exhaustive search, beyond the first attempt's (0:
+    /// none). None by default: the first attempt searches the level below the
+    /// best plan directly, and on the public 20-object tables more nodes there
+    /// found no better plan.
     pub final_exhaustive_nodes: u64,
     /// Steps taken back in all when a run finds no option (a depth-first
     /// search over the options of each step).
@@ -109,7 +113,7 @@ impl Default for Lazy {
             exhaustive_objects: 24,
             exhaustive_extra: 6,
             final_exhaustive_objects: 20,
-            final_exhaustive_nodes: 100_000,
+            final_exhaustive_nodes: 0,
             backtracks: 64,
             noise: 1.5,
             lookahead: 3,
