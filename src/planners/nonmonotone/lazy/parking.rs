@@ -26,6 +26,12 @@ const WAY_PENALTY: f64 = 3.0;
 const TRAVEL_PENALTY: f64 = 0.05;
 /// Spots tried when an object can only be parked on another's path.
 const RELAXED_TRIES: usize = 3;
+/// Times an object may leave its goal in one run: two objects whose ways
+/// cross each other's goals can otherwise take turns at putting each other
+/// aside, each time on a new spot, until the run's action cap (seen on
+/// 200-object tables, hundreds of times in one run); the runs that reach the
+/// goals on the public tables take an object off its goal at most three times.
+const GOAL_LEAVES: usize = 4;
 
 /// An interior point of each region, by region id and area (a region that a
 /// new spot cuts changes its area, and its point is found again).
@@ -41,6 +47,19 @@ impl SpotCache {
 }
 
 impl Run<'_> {
+    /// Whether `b` may be moved now: not when it stands at its goal and has
+    /// left it [`GOAL_LEAVES`] times in this run already.
+    fn may_leave(&self, b: usize) -> bool {
+        let goal = self.goals[b];
+        self.at[b] != goal
+            || self
+                .moves
+                .iter()
+                .filter(|m| m.object == b && m.from == goal)
+                .count()
+                < GOAL_LEAVES
+    }
+
     /// Adds a position at `spot` to the graph; the ways through the regions
     /// its disc covers are found again.
     fn add_spot(&mut self, b: usize, spot: Point) -> PositionId {
@@ -52,8 +71,12 @@ impl Run<'_> {
 
     /// Moves `b` out of the way of `path` (the path `o` will take): to its goal
     /// when that is clear of the path, else to the best spot reachable now;
-    /// `false` (nothing changed) when neither works.
+    /// `false` (nothing changed) when neither works, or when `b` may not leave
+    /// its goal again.
     pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
+        if !self.may_leave(b) {
+            return false;
+        }
         // `o`'s path must stay out of the polygon `b`'s disc has in `o`'s layer.
         let space = self.w.graph.layer_of(self.at[o]);
         let keep = space.blocking_reach_of(space.radii[b]);
@@ -80,6 +103,9 @@ impl Run<'_> {
     /// `o`'s way no longer crosses `b`; `false` (nothing changed) when no spot
     /// among the best few does.
     pub(super) fn park_off_way(&mut self, b: usize, o: usize) -> bool {
+        if !self.may_leave(b) {
+            return false;
+        }
         for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
             let p = self.add_spot(b, spot);
             if !self.can_move(b, p) {
@@ -217,5 +243,47 @@ mod tests {
             spots[first_bad.unwrap()..].iter().all(|&x| covers_goal(x)),
             "{spots:?}"
         );
+    }
+
+    #[test]
+    fn an_object_leaves_its_goal_a_bounded_number_of_times_in_a_run() {
+        // Object 1's goal lies on object 0's way across the room.
+        let inst = Instance::from_json(
+            &serde_json::json!({
+                "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+                "starts": [[2.0, 6.0], [6.0, 10.5]],
+                "goals": [[10.0, 6.0], [6.0, 6.0]]})
+            .to_string(),
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let mut w = World::new(&g);
+        let cfg = Lazy::default();
+        let limits = Limits::default();
+        let goals: Vec<_> = inst.goal_ids().collect();
+        let style = Style {
+            noise: 0.0,
+            lookahead: 1,
+            seed: 0,
+        };
+        let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals.clone(), style, &limits);
+        let path = [inst.starts[0], inst.goals[0]];
+        run.apply(1, goals[1]);
+        let mut last = 0;
+        for _ in 0..super::GOAL_LEAVES {
+            last = run.moves.len();
+            assert!(run.park(1, 0, &path), "object 1 can be parked off the way");
+            assert_ne!(run.at[1], goals[1]);
+            run.apply(1, goals[1]);
+        }
+        // One leave too many: refused, nothing changed.
+        let before = run.moves.len();
+        assert!(!run.park(1, 0, &path));
+        assert!(!run.park_off_way(1, 0));
+        assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
+        // Taking the last leave back allows it again.
+        run.undo_to(last);
+        assert_eq!(run.at[1], goals[1]);
+        assert!(run.park(1, 0, &path));
     }
 }
