@@ -161,28 +161,40 @@ fn check_connectivity(
     walk
 }
 
-#[test]
-fn walks_exist_exactly_when_a_flood_fill_joins() {
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let mut yes = 0;
-    let mut no = 0;
+/// Calls `f` for `per` random moves on each of nine random instances: the
+/// instance, its graph, an object and the positions of the others, each at a
+/// random end of its move; and the generator, for more choices.
+fn for_random_moves(
+    seed: u64,
+    per: usize,
+    mut f: impl FnMut(&Instance, &RegionGraph, usize, PosSet, &mut ChaCha8Rng),
+) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for inst in random_instances().iter().take(9) {
         let g = RegionGraph::build(inst, RegionSettings::default());
         let n = inst.n();
-        for _ in 0..6 {
+        for _ in 0..per {
             let o = rng.random_range(0..n);
-            // Other objects at random ends of their move.
             let forbidden: PosSet = (0..n)
                 .filter(|&j| j != o)
                 .map(|j| if rng.random_bool(0.5) { j } else { n + j })
                 .collect();
-            if check_connectivity(inst, &g, o, n + o, forbidden) {
-                yes += 1;
-            } else {
-                no += 1;
-            }
+            f(inst, &g, o, forbidden, &mut rng);
         }
     }
+}
+
+#[test]
+fn walks_exist_exactly_when_a_flood_fill_joins() {
+    let mut yes = 0;
+    let mut no = 0;
+    for_random_moves(11, 6, |inst, g, o, forbidden, _| {
+        if check_connectivity(inst, g, o, inst.n() + o, forbidden) {
+            yes += 1;
+        } else {
+            no += 1;
+        }
+    });
     assert!(
         yes > 5 && no > 5,
         "both outcomes should occur: {yes} yes, {no} no"
@@ -191,35 +203,26 @@ fn walks_exist_exactly_when_a_flood_fill_joins() {
 
 #[test]
 fn a_separation_keeps_the_ends_apart_by_itself_and_in_every_superset() {
-    let mut rng = ChaCha8Rng::seed_from_u64(12);
     let mut apart = 0;
-    for inst in random_instances().iter().take(9) {
-        let g = RegionGraph::build(inst, RegionSettings::default());
-        let n = inst.n();
-        for _ in 0..12 {
-            let o = rng.random_range(0..n);
-            let forbidden: PosSet = (0..n)
-                .filter(|&j| j != o)
-                .map(|j| if rng.random_bool(0.5) { j } else { n + j })
-                .collect();
-            let Some(part) = g.separation(o, n + o, &forbidden) else {
-                assert!(g.walk(o, n + o, &forbidden).is_some());
-                continue;
-            };
-            apart += 1;
-            assert!(
-                part.is_subset(&forbidden),
-                "{part:?} not within {forbidden:?}"
-            );
-            assert!(g.walk(o, n + o, &forbidden).is_none());
-            assert!(
-                !g.connected(o, n + o, &part),
-                "{part:?} alone does not separate"
-            );
-            let more = part.with(rng.random_range(0..2 * n));
-            assert!(!g.connected(o, n + o, &more), "{more:?} does not separate");
-        }
-    }
+    for_random_moves(12, 12, |inst, g, o, forbidden, rng| {
+        let goal = inst.n() + o;
+        let Some(part) = g.separation(o, goal, &forbidden) else {
+            assert!(g.walk(o, goal, &forbidden).is_some());
+            return;
+        };
+        apart += 1;
+        assert!(
+            part.is_subset(&forbidden),
+            "{part:?} not within {forbidden:?}"
+        );
+        assert!(g.walk(o, goal, &forbidden).is_none());
+        assert!(
+            !g.connected(o, goal, &part),
+            "{part:?} alone does not separate"
+        );
+        let more = part.with(rng.random_range(0..2 * inst.n()));
+        assert!(!g.connected(o, goal, &more), "{more:?} does not separate");
+    });
     assert!(apart > 5, "only {apart} separated pairs");
 }
 

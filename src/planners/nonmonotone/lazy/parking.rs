@@ -204,9 +204,25 @@ impl Run<'_> {
 mod tests {
     use super::super::Lazy;
     use super::super::run::{Run, Style, World};
-    use crate::instance::{Instance, discs_overlap};
+    use crate::instance::{Instance, PositionId, discs_overlap};
     use crate::planners::Limits;
     use crate::regions::{RegionGraph, RegionSettings};
+
+    /// What a run on `inst` needs: its world, the default settings, no limits
+    /// and the goals' positions.
+    fn setup(inst: &Instance) -> (World, Lazy, Limits, Vec<PositionId>) {
+        let g = RegionGraph::build(inst, RegionSettings::default());
+        let goals = inst.goal_ids().collect();
+        (World::new(&g), Lazy::default(), Limits::default(), goals)
+    }
+
+    fn greedy() -> Style {
+        Style {
+            noise: 0.0,
+            lookahead: 1,
+            seed: 0,
+        }
+    }
 
     #[test]
     fn a_spot_that_covers_no_goal_comes_before_one_that_does() {
@@ -220,17 +236,8 @@ mod tests {
             .to_string(),
         )
         .unwrap();
-        let g = RegionGraph::build(&inst, RegionSettings::default());
-        let mut w = World::new(&g);
-        let cfg = Lazy::default();
-        let limits = Limits::default();
-        let goals = inst.goal_ids().collect();
-        let style = Style {
-            noise: 0.0,
-            lookahead: 1,
-            seed: 0,
-        };
-        let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, style, &limits);
+        let (mut w, cfg, limits, goals) = setup(&inst);
+        let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, greedy(), &limits);
         run.refresh_ways();
         let spots = run.ranked_spots(1, 0, &[], 0.0, 50);
         assert!(!spots.is_empty());
@@ -256,17 +263,8 @@ mod tests {
             .to_string(),
         )
         .unwrap();
-        let g = RegionGraph::build(&inst, RegionSettings::default());
-        let mut w = World::new(&g);
-        let cfg = Lazy::default();
-        let limits = Limits::default();
-        let goals: Vec<_> = inst.goal_ids().collect();
-        let style = Style {
-            noise: 0.0,
-            lookahead: 1,
-            seed: 0,
-        };
-        let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals.clone(), style, &limits);
+        let (mut w, cfg, limits, goals) = setup(&inst);
+        let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals.clone(), greedy(), &limits);
         let path = [inst.starts[0], inst.goals[0]];
         run.apply(1, goals[1]);
         let mut last = 0;
