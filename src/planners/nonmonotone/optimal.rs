@@ -258,6 +258,14 @@ fn find_cycle(alive: &[usize], waits: &impl Fn(usize, usize) -> bool) -> Option<
 }
 
 impl Search<'_, '_> {
+    /// `objects` in the current restart's order (as they are in the first).
+    fn in_restart_order(&self, mut objects: Vec<usize>) -> Vec<usize> {
+        if let Some(seed) = self.shuffle {
+            objects.sort_by_key(|&o| mix(seed, o));
+        }
+        objects
+    }
+
     fn run(&mut self, at: &mut Vec<PositionId>, budget: u32) -> Step {
         let key: Key = at.iter().map(|&p| p as u32).collect();
         if self.memo.failed.get(&key).is_some_and(|&b| b >= budget) {
@@ -273,10 +281,7 @@ impl Search<'_, '_> {
         if self.nodes > self.stop_at || self.limits.max_nodes.is_some_and(|m| self.nodes > m) {
             return Step::Stopped;
         }
-        let mut pending = self.prob.pending(at);
-        if let Some(seed) = self.shuffle {
-            pending.sort_by_key(|&o| mix(seed, o));
-        }
+        let pending = self.in_restart_order(self.prob.pending(at));
         if pending.is_empty() {
             return Step::Found;
         }
@@ -293,7 +298,7 @@ impl Search<'_, '_> {
         // object off its goal (two extra). With no budget left, only the moves
         // the precedence analysis leaves first: every other pending object
         // must wait for one of them.
-        let mut homeward = if budget == 0 {
+        let homeward = if budget == 0 {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
             match precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
@@ -302,14 +307,13 @@ impl Search<'_, '_> {
                     return Step::Failed;
                 }
                 Some(_) if !self.pruned => pending.clone(),
-                Some(first) => first.iter().map(|&k| sched.moves[k].object).collect(),
+                Some(first) => {
+                    self.in_restart_order(first.iter().map(|&k| sched.moves[k].object).collect())
+                }
             }
         } else {
             pending.clone()
         };
-        if let Some(seed) = self.shuffle {
-            homeward.sort_by_key(|&o| mix(seed, o));
-        }
         for &o in &homeward {
             let g = self.prob.goals[o];
             if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, g, budget) {
@@ -358,11 +362,7 @@ impl Search<'_, '_> {
             }
         }
         if budget >= 2 {
-            let mut at_goal = self.prob.at_goal(at);
-            if let Some(seed) = self.shuffle {
-                at_goal.sort_by_key(|&o| mix(seed, o));
-            }
-            for o in at_goal {
+            for o in self.in_restart_order(self.prob.at_goal(at)) {
                 if tight && !needed.stepping_aside.contains(o) {
                     continue;
                 }

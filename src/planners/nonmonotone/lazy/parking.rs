@@ -203,40 +203,21 @@ impl Run<'_> {
 #[cfg(test)]
 mod tests {
     use super::super::Lazy;
-    use super::super::run::{Run, Style, World};
-    use crate::instance::{Instance, PositionId, discs_overlap};
+    use super::super::run::Run;
+    use super::super::run::tests::{greedy, world};
+    use crate::instance::discs_overlap;
     use crate::planners::Limits;
-    use crate::regions::{RegionGraph, RegionSettings};
-
-    /// What a run on `inst` needs: its world, the default settings, no limits
-    /// and the goals' positions.
-    fn setup(inst: &Instance) -> (World, Lazy, Limits, Vec<PositionId>) {
-        let g = RegionGraph::build(inst, RegionSettings::default());
-        let goals = inst.goal_ids().collect();
-        (World::new(&g), Lazy::default(), Limits::default(), goals)
-    }
-
-    fn greedy() -> Style {
-        Style {
-            noise: 0.0,
-            lookahead: 1,
-            seed: 0,
-        }
-    }
 
     #[test]
     fn a_spot_that_covers_no_goal_comes_before_one_that_does() {
         // Object 1 stands in the middle of a room, object 0 is the mover;
         // spots in the lower left corner cover object 2's goal.
-        let inst = Instance::from_json(
-            &serde_json::json!({
-                "radius": 1.0, "workspace": {"width": 12.0, "height": 5.0},
-                "starts": [[1.5, 2.5], [6.0, 2.5], [10.5, 1.2]],
-                "goals": [[10.5, 3.8], [3.5, 3.8], [1.2, 1.2]]})
-            .to_string(),
-        )
-        .unwrap();
-        let (mut w, cfg, limits, goals) = setup(&inst);
+        let (inst, mut w) = world(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 5.0},
+            "starts": [[1.5, 2.5], [6.0, 2.5], [10.5, 1.2]],
+            "goals": [[10.5, 3.8], [3.5, 3.8], [1.2, 1.2]]}));
+        let (cfg, limits) = (Lazy::default(), Limits::default());
+        let goals = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, greedy(), &limits);
         run.refresh_ways();
         let spots = run.ranked_spots(1, 0, &[], 0.0, 50);
@@ -255,15 +236,12 @@ mod tests {
     #[test]
     fn an_object_leaves_its_goal_a_bounded_number_of_times_in_a_run() {
         // Object 1's goal lies on object 0's way across the room.
-        let inst = Instance::from_json(
-            &serde_json::json!({
-                "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
-                "starts": [[2.0, 6.0], [6.0, 10.5]],
-                "goals": [[10.0, 6.0], [6.0, 6.0]]})
-            .to_string(),
-        )
-        .unwrap();
-        let (mut w, cfg, limits, goals) = setup(&inst);
+        let (inst, mut w) = world(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+            "starts": [[2.0, 6.0], [6.0, 10.5]],
+            "goals": [[10.0, 6.0], [6.0, 6.0]]}));
+        let (cfg, limits) = (Lazy::default(), Limits::default());
+        let goals: Vec<_> = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals.clone(), greedy(), &limits);
         let path = [inst.starts[0], inst.goals[0]];
         run.apply(1, goals[1]);

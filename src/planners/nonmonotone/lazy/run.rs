@@ -516,18 +516,22 @@ impl<'w> Run<'w> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::instance::Instance;
     use crate::regions::RegionSettings;
 
-    fn world(json: serde_json::Value) -> (Instance, World) {
+    /// An instance from its JSON, and a world on its region graph.
+    pub(in crate::planners::nonmonotone::lazy) fn world(
+        json: serde_json::Value,
+    ) -> (Instance, World) {
         let inst = Instance::from_json(&json.to_string()).unwrap();
         let g = RegionGraph::build(&inst, RegionSettings::default());
         (inst, World::new(&g))
     }
 
-    fn greedy() -> Style {
+    /// The first run's style: no noise, no lookahead.
+    pub(in crate::planners::nonmonotone::lazy) fn greedy() -> Style {
         Style {
             noise: 0.0,
             lookahead: 1,
