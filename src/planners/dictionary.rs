@@ -125,6 +125,8 @@ impl PathDictionary {
     }
 
     /// The interference set of some walk from `from` to `to` avoiding `forbidden`.
+    /// It speaks of the positions up to the newest one in `forbidden`: a
+    /// position added to the graph later may lie across the walk.
     pub fn walk_set(
         &mut self,
         graph: &RegionGraph,
@@ -132,8 +134,35 @@ impl PathDictionary {
         to: PositionId,
         forbidden: &PosSet,
     ) -> Option<PosSet> {
-        let e = self.entries.entry((from as u32, to as u32)).or_default();
         let newest = forbidden.last().map_or(0, |m| m + 1);
+        self.walk_set_since(graph, from, to, forbidden, newest)
+    }
+
+    /// As [`PathDictionary::walk_set`], but the set speaks of every position
+    /// the graph has now: a position outside it lies across no region of the
+    /// walk, so the walk also avoids `forbidden` with that position added.
+    pub fn whole_walk_set(
+        &mut self,
+        graph: &RegionGraph,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Option<PosSet> {
+        let newest = graph.space().num_positions();
+        self.walk_set_since(graph, from, to, forbidden, newest)
+    }
+
+    /// A walk set that speaks of the positions below `newest` (at least those
+    /// of `forbidden`).
+    fn walk_set_since(
+        &mut self,
+        graph: &RegionGraph,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        newest: usize,
+    ) -> Option<PosSet> {
+        let e = self.entries.entry((from as u32, to as u32)).or_default();
         if let Some(i) = e
             .found
             .iter()

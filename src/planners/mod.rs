@@ -29,7 +29,9 @@ mod solve;
 
 pub use context::Context;
 pub use limits::{Limits, StopGuard, stop_when};
-pub(crate) use moves::{held_by_others, realize_moves, straight_plan};
+pub(crate) use moves::{
+    PathCache, held_by_others, realize_moves, realize_moves_with, straight_plan,
+};
 pub use progress::Progress;
 pub use solve::{monotone_decision, solve};
 

@@ -2,9 +2,11 @@
 //! actions made from them.
 
 use crate::bitset::PosSet;
+use crate::geometry::Point;
 use crate::instance::{Instance, PositionId};
 use crate::plan::{Action, segment_fault};
 use crate::regions::{RealizeError, RegionGraph, realize};
+use rustc_hash::FxHashMap;
 
 /// The positions held in arrangement `at` by every object but `o`: what `o`'s
 /// walks must avoid.
@@ -25,12 +27,56 @@ pub(crate) fn held_by_others(at: &[PositionId], o: usize) -> PosSet {
 /// The first move for which no exact path is found.
 pub(crate) fn realize_moves(
     graph: &RegionGraph,
+    at: Vec<PositionId>,
+    moves: &[(usize, PositionId)],
+) -> Result<Vec<Action>, RealizeError> {
+    realize_moves_with(graph, at, moves, &mut PathCache::default())
+}
+
+/// Exact paths found for moves, by (from, to) position, for
+/// [`realize_moves_with`] to try again on plans over the same graph.
+#[derive(Clone, Default)]
+pub(crate) struct PathCache(FxHashMap<(PositionId, PositionId), Vec<Point>>);
+
+/// [`realize_moves`] that first tries, for a move with no straight path, the
+/// path `cache` holds for its ends: it is kept when each of its segments passes
+/// the exact test against the discs where they are now (the test of straight
+/// moves), and found afresh otherwise. Plans that differ in a few moves, as an
+/// improving search makes them, then pay for those moves only.
+///
+/// # Errors
+/// The first move for which no exact path is found.
+pub(crate) fn realize_moves_with(
+    graph: &RegionGraph,
     mut at: Vec<PositionId>,
     moves: &[(usize, PositionId)],
+    cache: &mut PathCache,
 ) -> Result<Vec<Action>, RealizeError> {
     let mut actions = Vec::with_capacity(moves.len());
     for &(o, to) in moves {
-        let path = realize(graph, at[o], to, &held_by_others(&at, o))?;
+        let from = at[o];
+        let occupied = held_by_others(&at, o);
+        let space = graph.layer_of(from);
+        let (src, dst) = (space.centres[from], space.centres[to]);
+        let others = || occupied.iter().map(|q| space.disc_at(q));
+        let straight = from == to || src == dst || space.segment_clear(src, dst, others());
+        let kept = cache.0.get(&(from, to)).filter(|path| {
+            !straight
+                && path
+                    .windows(2)
+                    .all(|leg| space.segment_clear(leg[0], leg[1], others()))
+        });
+        let path = match kept {
+            _ if straight => vec![src, dst],
+            Some(path) => path.clone(),
+            None => {
+                let path = realize(graph, from, to, &occupied)?;
+                if path.len() > 2 {
+                    cache.0.insert((from, to), path.clone());
+                }
+                path
+            }
+        };
         actions.push(Action { object: o, path });
         at[o] = to;
     }
@@ -87,4 +133,63 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
         }
     }
     Some(actions)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::regions::RegionSettings;
+
+    /// Whether every segment of `actions` passes the checker's test, the
+    /// others standing where the actions before put them.
+    fn exact(inst: &Instance, actions: &[Action]) -> bool {
+        let ring = inst.workspace.ring();
+        let mut at = inst.starts.clone();
+        actions.iter().all(|act| {
+            let o = act.object;
+            let ok =
+                act.path.windows(2).enumerate().all(|(s, leg)| {
+                    segment_fault(inst, &ring, &at, o, s, leg[0], leg[1]).is_none()
+                });
+            at[o] = *act.path.last().unwrap();
+            ok
+        })
+    }
+
+    /// Object 0 goes round object 1, which stands on the straight line. The
+    /// path found for that is tried again on later plans: kept while it stays
+    /// clear, found afresh once object 2 parks on it.
+    #[test]
+    fn a_cached_path_is_kept_only_while_it_stays_clear() {
+        let inst = Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 10, "height": 7},
+                "starts": [[2, 3.5], [5, 3.5], [8.9, 5.9]],
+                "goals": [[8, 3.5], [5, 3.5], [8.9, 5.9]],
+                "buffers": [[5, 5.8], [5, 1.2]]}"#,
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let (start, goal, above, below) = (vec![0, 1, 2], 3, 6, 7);
+        let mut cache = PathCache::default();
+        let round = realize_moves_with(&g, start.clone(), &[(0, goal)], &mut cache).unwrap();
+        assert!(exact(&inst, &round));
+        let path = round[0].path.clone();
+        assert!(path.len() > 2, "no straight path: {path:?}");
+        // With object 2 parked on the side the path does not take: the same
+        // path, from the cache.
+        let went_above = path.iter().any(|p| p.y > 3.5 + 1.0);
+        let (off, on) = if went_above {
+            (below, above)
+        } else {
+            (above, below)
+        };
+        let kept =
+            realize_moves_with(&g, start.clone(), &[(2, off), (0, goal)], &mut cache).unwrap();
+        assert_eq!(kept[1].path, path);
+        assert!(exact(&inst, &kept));
+        // Object 2 parked on that side: a new path, exact too.
+        let moved = realize_moves_with(&g, start, &[(2, on), (0, goal)], &mut cache).unwrap();
+        assert_ne!(moved[1].path, path);
+        assert!(exact(&inst, &moved));
+    }
 }

@@ -609,38 +609,6 @@ impl RegionGraph {
         out
     }
 
-    /// The connected parts of the regions that overlap no `forbidden`
-    /// position: a label per region, `u32::MAX` for the regions left out.
-    pub(crate) fn component_labels(&self, forbidden: &PosSet) -> Vec<u32> {
-        self.component_labels_where(|r| !self.regions[r].interference.intersects(forbidden))
-    }
-
-    /// The connected parts of the regions that `allowed` keeps (by region
-    /// index): a label per region, `u32::MAX` for the regions left out.
-    pub(crate) fn component_labels_where(&self, allowed: impl Fn(usize) -> bool) -> Vec<u32> {
-        let mut label = vec![u32::MAX; self.regions.len()];
-        let mut next = 0u32;
-        let mut stack = Vec::new();
-        for s in 0..self.regions.len() {
-            if label[s] != u32::MAX || !allowed(s) {
-                continue;
-            }
-            label[s] = next;
-            stack.push(s);
-            while let Some(r) = stack.pop() {
-                for &nb in &self.adjacency[r] {
-                    let nb = nb as usize;
-                    if label[nb] == u32::MAX && allowed(nb) {
-                        label[nb] = next;
-                        stack.push(nb);
-                    }
-                }
-            }
-            next += 1;
-        }
-        label
-    }
-
     /// Whether some walk joins the regions of positions `from` and `to`
     /// through regions that overlap no `forbidden` position (see
     /// [`RegionGraph::separation`]).

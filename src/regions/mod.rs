@@ -3,6 +3,7 @@
 
 mod decompose;
 mod graph;
+mod parts;
 mod path;
 mod space;
 #[cfg(test)]
@@ -13,5 +14,6 @@ pub use space::RegionSettings;
 
 pub(crate) use decompose::Interrupt;
 pub(crate) use graph::RegionId;
+pub(crate) use parts::Parts;
 pub(crate) use path::{RealizeError, realize, realize_in};
 pub(crate) use space::{Bound, MIN_SIDES, Space, layers, position_radii};

@@ -227,6 +227,44 @@ fn a_separation_keeps_the_ends_apart_by_itself_and_in_every_superset() {
 }
 
 #[test]
+fn parts_share_a_label_exactly_when_their_regions_are_joined() {
+    let (mut joined, mut apart) = (0, 0);
+    for_random_moves(13, 12, |inst, g, o, forbidden, rng| {
+        let open = |r: usize| !g.regions[r].interference.intersects(&forbidden);
+        let mut parts = super::Parts::new(g.regions.len());
+        let region = |p: usize| g.position_region[p].map(|r| r as usize);
+        // The mover's start against its goal and a position drawn at random,
+        // each part labelled when first asked about.
+        let a = region(o).unwrap();
+        let la = parts.label(g, a, open);
+        for q in [inst.n() + o, rng.random_range(0..2 * inst.n())] {
+            let b = region(q).unwrap();
+            match (la, parts.label(g, b, open)) {
+                (Some(la), Some(lb)) => {
+                    let walk = g.connected(o, q, &forbidden);
+                    assert_eq!(la == lb, walk, "{o} -> {q} avoiding {forbidden:?}");
+                    if walk { joined += 1 } else { apart += 1 }
+                }
+                _ => assert!(!open(a) || !open(b)),
+            }
+        }
+        // Every region of a part is open, and its neighbours are closed or
+        // in the same part.
+        for r in 0..g.regions.len() {
+            let Some(l) = parts.of(r) else { continue };
+            assert!(open(r));
+            for &nb in &g.adjacency[r] {
+                assert!(!open(nb as usize) || parts.of(nb as usize) == Some(l));
+            }
+        }
+        assert!(parts.count() <= 3);
+        parts.clear();
+        assert_eq!((parts.count(), parts.of(a)), (0, None));
+    });
+    assert!(joined > 5 && apart > 5, "{joined} joined, {apart} apart");
+}
+
+#[test]
 fn hand_made_connectivity() {
     // Corridor: object 0 cannot pass object 1, but can reach its goal once 1 is gone.
     let c = fixture("corridor.json");

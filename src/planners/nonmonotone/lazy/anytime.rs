@@ -31,7 +31,7 @@ use crate::plan::{Action, Status};
 use crate::planners::nonmonotone::buffers::BufferedGraph;
 use crate::planners::nonmonotone::optimal::{self, Deepening};
 use crate::planners::nonmonotone::{Problem, start_arrangement};
-use crate::planners::{Context, Limits, Outcome, realize_moves, straight_plan};
+use crate::planners::{Context, Limits, Outcome, realize_moves, realize_moves_with, straight_plan};
 use crate::regions::{RealizeError, RegionGraph};
 use rand::seq::{IndexedRandom, SliceRandom};
 use rand::{Rng, SeedableRng};
@@ -354,7 +354,7 @@ impl<'c> Anytime<'c> {
                 moves = plan;
                 continue;
             }
-            match self.realize(&world, &plan) {
+            match self.realize(&mut world, &plan) {
                 Ok(found) => {
                     self.offer(found);
                     moves = plan;
@@ -367,8 +367,8 @@ impl<'c> Anytime<'c> {
     }
 
     /// The plan `moves` of `world` with exact paths, or why there is none.
-    fn realize(&self, world: &World, moves: &Moves) -> Result<Found, Failure> {
-        realize_moves(&world.graph, self.start.clone(), moves)
+    fn realize(&self, world: &mut World, moves: &Moves) -> Result<Found, Failure> {
+        realize_moves_with(&world.graph, self.start.clone(), moves, &mut world.paths)
             .map(|actions| Found { actions })
             .map_err(Failure::NoExactPath)
     }
@@ -446,12 +446,12 @@ impl<'c> Anytime<'c> {
                 Ok((moves, mut world)) => {
                     // The first plan as it comes, for a fast first answer.
                     if self.best.is_none()
-                        && let Ok(found) = self.realize(&world, &moves)
+                        && let Ok(found) = self.realize(&mut world, &moves)
                     {
                         self.offer(found);
                     }
                     let moves = self.improve(&mut world, moves);
-                    match self.realize(&world, &moves) {
+                    match self.realize(&mut world, &moves) {
                         Ok(found) => {
                             let first = self.best_plan.is_none();
                             if self.offer(found) || first {

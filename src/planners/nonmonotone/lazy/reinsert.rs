@@ -17,7 +17,7 @@
 use crate::bitset::PosSet;
 use crate::instance::PositionId;
 use crate::planners::dictionary::PathDictionary;
-use crate::regions::RegionGraph;
+use crate::regions::{Parts, RegionGraph};
 
 /// An object's moves in a plan: (object, target position), in order.
 pub(super) type Moves = Vec<(usize, PositionId)>;
@@ -106,8 +106,7 @@ pub(super) fn plan_around(
         |c: u32, p: PositionId| (c as usize).saturating_add(usize::from(p != goal)) < fewer_than;
     // How many held positions cover each region, kept from one time to the
     // next (one object moves between them): a region is free when none does,
-    // which gives the same parts as `component_labels(&held[t])` without a
-    // set intersection per region and time.
+    // without a set intersection per region and time.
     let mut covers: Vec<Vec<u32>> = vec![Vec::new(); positions];
     for (r, region) in graph.regions.iter().enumerate() {
         for q in region.interference.iter() {
@@ -115,12 +114,17 @@ pub(super) fn plan_around(
         }
     }
     let mut covered = vec![0u32; graph.regions.len()];
+    let mut parts = Parts::new(graph.regions.len());
     for q in held[0].iter() {
         for &r in &covers[q] {
             covered[r as usize] += 1;
         }
     }
+    // The cheapest state found in each part at the current time.
+    let mut low: Vec<u32> = Vec::new();
     for t in 0..=times {
+        parts.clear();
+        low.clear();
         if t > 0 {
             for q in held[t - 1].iter().filter(|&q| !held[t].contains(q)) {
                 for &r in &covers[q] {
@@ -132,51 +136,97 @@ pub(super) fn plan_around(
                     covered[r as usize] += 1;
                 }
             }
-        }
-        let part = graph.component_labels_where(|r| covered[r] == 0);
-        debug_assert_eq!(part, graph.component_labels(&held[t]));
-        let part_of = |p: PositionId| {
-            graph.position_region[p]
-                .map(|r| part[r as usize])
-                .filter(|&c| c != UNREACHED)
-        };
-        // The cheapest position of each part, before any move at this time.
-        let mut best: rustc_hash::FxHashMap<u32, (u32, PositionId)> = Default::default();
-        for (p, &c) in cost[t].iter().enumerate() {
-            if c != UNREACHED
-                && let Some(part) = part_of(p)
-            {
-                let e = best.entry(part).or_insert((c, p));
-                if c < e.0 {
-                    *e = (c, p);
+            // Standing through the others' move number `t - 1`, cheapest
+            // states first. A state no cheaper than one more than a state
+            // already kept in its part is passed over: the moves below give
+            // it that cost anyway. Where `b` stands off one walk of the mover,
+            // that walk serves; elsewhere another is looked for.
+            let (mover, to) = (from[t - 1], others[t - 1].1);
+            let moving = held[t - 1].without(mover);
+            let mut across: Option<Option<PosSet>> = None;
+            let mut waiting: Vec<(u32, PositionId)> = cost[t - 1]
+                .iter()
+                .enumerate()
+                .filter(|&(p, &c)| c != UNREACHED && free(t, p))
+                .map(|(p, &c)| (c, p))
+                .collect();
+            waiting.sort_unstable();
+            for (c, p) in waiting {
+                let Some(part) = graph.position_region[p]
+                    .and_then(|r| parts.label(graph, r as usize, |r| covered[r] == 0))
+                else {
+                    continue;
+                };
+                let part = part as usize;
+                if low.len() <= part {
+                    low.resize(part + 1, UNREACHED);
+                }
+                if low[part] != UNREACHED && low[part] < c {
+                    continue;
+                }
+                *work += 1;
+                let clear = p != to
+                    && !moving.contains(to)
+                    && match across
+                        .get_or_insert_with(|| dict.whole_walk_set(graph, mover, to, &moving))
+                    {
+                        Some(set) if !set.contains(p) => true,
+                        _ => dict.reachable(graph, mover, to, &moving.with(p)),
+                    };
+                if clear {
+                    cost[t][p] = c;
+                    how[t][p] = WAITED;
+                    low[part] = low[part].min(c);
                 }
             }
         }
-        for q in 0..positions {
-            *work += 1;
-            let Some((c, p)) = part_of(q).and_then(|c| best.get(&c).copied()) else {
-                continue;
-            };
-            if c + 1 < cost[t][q] && worth(c + 1, q) && free(t, q) {
-                cost[t][q] = c + 1;
-                how[t][q] = p as u32;
-            }
-        }
-        if t == times {
-            break;
-        }
-        // Standing through the others' move number `t`.
-        let to = others[t].1;
-        for p in 0..positions {
-            if cost[t][p] == UNREACHED || !worth(cost[t][p], p) || !free(t + 1, p) {
+        // States that may still move: to the goal when one move more stays
+        // below `fewer_than`, anywhere when two do. With none alive, `b`
+        // cannot reach its goal any more.
+        let (mut alive, mut roams) = (false, false);
+        for (p, &c) in cost[t].iter().enumerate() {
+            if c == UNREACHED {
                 continue;
             }
-            *work += 1;
-            let mut forbidden = held[t].without(from[t]);
-            forbidden.insert(p);
-            if !forbidden.contains(to) && dict.reachable(graph, from[t], to, &forbidden) {
-                cost[t + 1][p] = cost[t][p];
-                how[t + 1][p] = WAITED;
+            alive = true;
+            if worth(c + 1, goal) {
+                if let Some(r) = graph.position_region[p] {
+                    parts.label(graph, r as usize, |r| covered[r] == 0);
+                }
+                roams |= c as usize + 2 < fewer_than;
+            }
+        }
+        if !alive {
+            return None;
+        }
+        // The states move within their parts; when they may only go home,
+        // only while the goal is free.
+        if roams || free(t, goal) {
+            let part_of =
+                |p: PositionId| graph.position_region[p].and_then(|r| parts.of(r as usize));
+            // The cheapest position of each part, before any move at this time.
+            let mut best: Vec<Option<(u32, PositionId)>> = vec![None; parts.count()];
+            for (p, &c) in cost[t].iter().enumerate() {
+                if c != UNREACHED
+                    && worth(c + 1, goal)
+                    && let Some(part) = part_of(p)
+                {
+                    let e = &mut best[part as usize];
+                    if e.is_none_or(|(bc, _)| c < bc) {
+                        *e = Some((c, p));
+                    }
+                }
+            }
+            let targets = if roams { 0..positions } else { goal..goal + 1 };
+            for q in targets {
+                *work += 1;
+                let Some((c, p)) = part_of(q).and_then(|part| best[part as usize]) else {
+                    continue;
+                };
+                if c + 1 < cost[t][q] && worth(c + 1, q) && free(t, q) {
+                    cost[t][q] = c + 1;
+                    how[t][q] = p as u32;
+                }
             }
         }
     }
@@ -249,6 +299,120 @@ mod tests {
             reinsert(&g, &mut dict, &start, &goals, &better, 0, &mut work),
             None
         );
+    }
+
+    /// The fewest moves of `b` around `others`, by the plain sweep: at each
+    /// time every reached position moves to every free position it is joined
+    /// to, and each waits through the next move when the mover's walk avoids
+    /// it; no parts, no pruning.
+    fn fewest_plainly(
+        graph: &RegionGraph,
+        dict: &mut PathDictionary,
+        start: &[PositionId],
+        goals: &[PositionId],
+        others: &[(usize, PositionId)],
+        b: usize,
+    ) -> Option<u32> {
+        let n = graph.space().num_positions();
+        let mut at = start.to_vec();
+        let held = |at: &[PositionId]| crate::planners::held_by_others(at, b);
+        let free = |h: &PosSet, p: PositionId| {
+            !h.contains(p)
+                && graph.position_region[p]
+                    .is_some_and(|r| !graph.regions[r as usize].interference.intersects(h))
+        };
+        let mut cost = vec![None::<u32>; n];
+        if free(&held(&at), start[b]) {
+            cost[start[b]] = Some(0);
+        }
+        for t in 0..=others.len() {
+            let h = held(&at);
+            let before = cost.clone();
+            for p in (0..n).filter(|&p| before[p].is_some()) {
+                for q in (0..n).filter(|&q| q != p && free(&h, q)) {
+                    if graph.connected(p, q, &h) {
+                        let c = before[p].unwrap() + 1;
+                        cost[q] = Some(cost[q].map_or(c, |old| old.min(c)));
+                    }
+                }
+            }
+            let Some(&(o, to)) = others.get(t) else { break };
+            let mut after = at.clone();
+            after[o] = to;
+            let moving = h.without(at[o]);
+            for p in 0..n {
+                let stays = cost[p].is_some()
+                    && p != to
+                    && free(&held(&after), p)
+                    && dict.reachable(graph, at[o], to, &moving.with(p));
+                if !stays {
+                    cost[p] = None;
+                }
+            }
+            at = after;
+        }
+        cost[goals[b]]
+    }
+
+    /// On greedy plans of small random tables, the sweep finds for every
+    /// object as few moves as the plain one, and its plan is valid.
+    #[test]
+    fn the_sweep_finds_the_fewest_moves_of_the_plain_sweep() {
+        use super::super::run::{Run, World, tests::greedy};
+        let mut compared = 0;
+        for seed in 0..6 {
+            let inst = crate::generate::generate(&crate::generate::GenerateSpec {
+                objects: 7,
+                density: 0.3,
+                seed,
+                workspace_width: None,
+                sizes: Vec::new(),
+            })
+            .unwrap();
+            let g = RegionGraph::build(&inst, RegionSettings::default());
+            let start = crate::planners::nonmonotone::start_arrangement(g.space());
+            let goals: Vec<PositionId> = inst.goal_ids().collect();
+            let cfg = crate::planners::nonmonotone::lazy::Lazy::default();
+            let limits = crate::planners::Limits::default();
+            let mut w = World::new(&g);
+            let mut run = Run::new(
+                &mut w,
+                &cfg,
+                start.clone(),
+                goals.clone(),
+                greedy(),
+                &limits,
+            );
+            if run.run().is_err() {
+                continue;
+            }
+            let plan = run.decisions();
+            for b in 0..inst.n() {
+                let others: Moves = plan.iter().copied().filter(|m| m.0 != b).collect();
+                let plain = fewest_plainly(&w.graph, &mut w.dict, &start, &goals, &others, b);
+                let mut work = 0;
+                let swept = plan_around(
+                    &w.graph,
+                    &mut w.dict,
+                    &start,
+                    &goals,
+                    &others,
+                    b,
+                    &[],
+                    10,
+                    &mut work,
+                );
+                let moves = swept
+                    .as_ref()
+                    .map(|p| p.iter().filter(|m| m.0 == b).count() as u32);
+                assert_eq!(moves, plain, "seed {seed}, object {b}");
+                if let Some(p) = swept {
+                    assert!(replay_ok(&w.graph, &mut w.dict, &start, &p), "{p:?}");
+                    compared += 1;
+                }
+            }
+        }
+        assert!(compared > 20, "only {compared} objects compared");
     }
 
     /// In a corridor one disc wide with a pocket, object 1 must wait in the

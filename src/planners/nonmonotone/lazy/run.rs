@@ -19,7 +19,7 @@ use crate::plan::Status;
 use crate::planners::bounds::dependency_graph;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
-use crate::planners::{Limits, held_by_others};
+use crate::planners::{Limits, PathCache, held_by_others};
 use crate::regions::{RegionGraph, realize_in};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -59,6 +59,8 @@ pub(super) struct World {
     pub spots: SpotCache,
     /// Most regions the graph may grow to.
     pub max_regions: usize,
+    /// Exact paths found for the plans made in this world.
+    pub paths: PathCache,
 }
 
 impl World {
@@ -69,6 +71,7 @@ impl World {
             dict: PathDictionary::default(),
             spots: SpotCache::default(),
             max_regions: MAX_GRAPH_GROWTH * base.len() + SPARE_REGIONS,
+            paths: PathCache::default(),
         }
     }
 }
