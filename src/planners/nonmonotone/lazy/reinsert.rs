@@ -340,13 +340,13 @@ mod tests {
             let mut after = at.clone();
             after[o] = to;
             let moving = h.without(at[o]);
-            for p in 0..n {
-                let stays = cost[p].is_some()
+            for (p, c) in cost.iter_mut().enumerate() {
+                let stays = c.is_some()
                     && p != to
                     && free(&held(&after), p)
                     && dict.reachable(graph, at[o], to, &moving.with(p));
                 if !stays {
-                    cost[p] = None;
+                    *c = None;
                 }
             }
             at = after;
