@@ -47,9 +47,13 @@ const MIN_RUN_NODES: u64 = 2_000;
 
 /// Mixed into the solve's seed for the choices of ruin and recreate.
 const RECREATE_STREAM: u64 = 0x5EED_0F7E_C7EA_7E00;
-/// Runs made before ruin and recreate starts: the greedy one and the one with
-/// the lookahead.
+/// Runs made before the exhaustive search starts: the greedy one and the one
+/// with the lookahead.
 const FIRST_RUNS: u32 = 2;
+/// Runs made before ruin and recreate starts: the greedy one. On large tables
+/// the run with the lookahead costs several times the greedy one and gives a
+/// plan no shorter once improved; ruin and recreate gains more in that time.
+const RECREATE_AFTER: u32 = 1;
 /// Moves before and after a pivot's move whose objects are taken out with it.
 const RUIN_WINDOW: usize = 3;
 
@@ -490,9 +494,8 @@ impl<'c> Anytime<'c> {
             if best <= bound {
                 break Stop::LowerBound;
             }
-            // Ruin and recreate on each new best plan, once the greedy run and
-            // the one with the lookahead are made.
-            if fresh && self.runs >= FIRST_RUNS {
+            // Ruin and recreate on each new best plan.
+            if fresh && self.runs >= RECREATE_AFTER {
                 fresh = false;
                 self.recreate(bound);
                 if self.best_len().is_some_and(|b| b <= bound) {

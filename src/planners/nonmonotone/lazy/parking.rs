@@ -24,14 +24,23 @@ const GOAL_PENALTY: f64 = 10.0;
 const WAY_PENALTY: f64 = 3.0;
 /// Score of a spot per radius of travel from where the object stands.
 const TRAVEL_PENALTY: f64 = 0.05;
+/// Score of a spot from which the straight way back to the parked object's
+/// goal crosses the goal of the object it is cleared for: that object stands
+/// there when the parked one comes back, and would have to leave its goal.
+/// Two such objects can otherwise take turns at parking for each other.
+const RETURN_PENALTY: f64 = 10.0;
 /// Spots tried when an object can only be parked on another's path.
 const RELAXED_TRIES: usize = 3;
-/// Times an object may leave its goal in one run: two objects whose ways
-/// cross each other's goals can otherwise take turns at putting each other
-/// aside, each time on a new spot, until the run's action cap (seen on
-/// 200-object tables, hundreds of times in one run); the runs that reach the
-/// goals on the public tables take an object off its goal at most three times.
-const GOAL_LEAVES: usize = 4;
+/// Times an object may leave its goal in one run for the same other object:
+/// two objects whose ways cross each other's goals can otherwise take turns at
+/// putting each other aside, each time on a new spot, until the run's action
+/// cap (seen on 200-object tables, hundreds of times in one run).
+const GOAL_LEAVES_FOR_ONE: usize = 2;
+/// Times an object may leave its goal in one run in all, for whichever
+/// objects. A cap of four in all ended runs on 200-object tables one object
+/// short of the goals: the last object's way crossed the goal of one that had
+/// left it four times for others.
+const GOAL_LEAVES: usize = 12;
 
 /// An interior point of each region, by region id and area (a region that a
 /// new spot cuts changes its area, and its point is found again).
@@ -47,17 +56,24 @@ impl SpotCache {
 }
 
 impl Run<'_> {
-    /// Whether `b` may be moved now: not when it stands at its goal and has
-    /// left it [`GOAL_LEAVES`] times in this run already.
-    fn may_leave(&self, b: usize) -> bool {
+    /// Whether `b` may be moved now out of `o`'s way: not when it stands at
+    /// its goal and has left it [`GOAL_LEAVES_FOR_ONE`] times for `o`, or
+    /// [`GOAL_LEAVES`] times in all, in this run already.
+    fn may_leave(&self, b: usize, o: usize) -> bool {
         let goal = self.goals[b];
-        self.at[b] != goal
-            || self
-                .moves
-                .iter()
-                .filter(|m| m.object == b && m.from == goal)
-                .count()
-                < GOAL_LEAVES
+        if self.at[b] != goal {
+            return true;
+        }
+        let (mut all, mut for_o) = (0, 0);
+        for m in self
+            .moves
+            .iter()
+            .filter(|m| m.object == b && m.from == goal)
+        {
+            all += 1;
+            for_o += usize::from(m.clears == o);
+        }
+        all < GOAL_LEAVES && for_o < GOAL_LEAVES_FOR_ONE
     }
 
     /// Adds a position at `spot` to the graph; the ways through the regions
@@ -74,7 +90,7 @@ impl Run<'_> {
     /// `false` (nothing changed) when neither works, or when `b` may not leave
     /// its goal again.
     pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
-        if !self.may_leave(b) {
+        if !self.may_leave(b, o) {
             return false;
         }
         // `o`'s path must stay out of the polygon `b`'s disc has in `o`'s layer.
@@ -85,7 +101,7 @@ impl Run<'_> {
             && point_polyline_distance(space.centres[gb], path) > keep
             && self.can_move(b, gb)
         {
-            self.apply(b, gb);
+            self.apply_clearing(b, gb, o);
             return true;
         }
         let Some(spot) = self.ranked_spots(b, o, path, keep, 1).pop() else {
@@ -95,7 +111,7 @@ impl Run<'_> {
         if !self.can_move(b, p) {
             return false;
         }
-        self.apply(b, p);
+        self.apply_clearing(b, p, o);
         true
     }
 
@@ -103,7 +119,7 @@ impl Run<'_> {
     /// `o`'s way no longer crosses `b`; `false` (nothing changed) when no spot
     /// among the best few does.
     pub(super) fn park_off_way(&mut self, b: usize, o: usize) -> bool {
-        if !self.may_leave(b) {
+        if !self.may_leave(b, o) {
             return false;
         }
         for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
@@ -112,7 +128,7 @@ impl Run<'_> {
                 continue;
             }
             let mark = self.moves.len();
-            self.apply(b, p);
+            self.apply_clearing(b, p, o);
             let through = super::ways::find_way(&self.w.graph, &self.at, &self.goals, o)
                 .is_some_and(|w| w.blockers.contains(&b));
             if !through {
@@ -157,6 +173,12 @@ impl Run<'_> {
                 }
             }
         }
+        // The goal of the object cleared for, which it holds when `b` comes
+        // back to its own.
+        let (home, cleared) = (
+            layer.centres[self.goals[b]],
+            (o != b).then(|| layer.disc_at(self.goals[o])),
+        );
         let mut scored: Vec<(f64, Point)> = Vec::new();
         for reg in regions {
             let Some(x) = self.w.spots.point(&self.w.graph, reg) else {
@@ -188,7 +210,11 @@ impl Run<'_> {
                 .collect();
             near.sort_unstable();
             near.dedup();
+            let back_blocked = cleared.is_some_and(|(g, rg)| {
+                g != home && point_polyline_distance(g, &[x, home]) < r + rg
+            });
             let score = GOAL_PENALTY * goals_hit as f64
+                + RETURN_PENALTY * f64::from(u8::from(back_blocked))
                 + WAY_PENALTY * near.len() as f64
                 + TRAVEL_PENALTY * here.dist(x) / r
                 + self.jitter();
@@ -205,6 +231,7 @@ mod tests {
     use super::super::Lazy;
     use super::super::run::Run;
     use super::super::run::tests::{greedy, world};
+    use crate::geometry::point_polyline_distance;
     use crate::instance::discs_overlap;
     use crate::planners::Limits;
 
@@ -220,7 +247,14 @@ mod tests {
         let goals = inst.goal_ids().collect();
         let mut run = Run::new(&mut w, &cfg, vec![0, 1, 2], goals, greedy(), &limits);
         run.refresh_ways();
-        let spots = run.ranked_spots(1, 0, &[], 0.0, 50);
+        // Spots from which object 1's way back crosses object 0's goal are
+        // put back for another reason (see the test below): left out here.
+        let behind = |x| point_polyline_distance(inst.goals[0], &[x, inst.goals[1]]) < 2.0;
+        let spots: Vec<_> = run
+            .ranked_spots(1, 0, &[], 0.0, 50)
+            .into_iter()
+            .filter(|&x| !behind(x))
+            .collect();
         assert!(!spots.is_empty());
         let covers_goal = |x| discs_overlap(x, 1.0, inst.goals[2], 1.0);
         // Some spots cover object 2's goal, some do not, and every one that
@@ -234,32 +268,89 @@ mod tests {
     }
 
     #[test]
-    fn an_object_leaves_its_goal_a_bounded_number_of_times_in_a_run() {
-        // Object 1's goal lies on object 0's way across the room.
+    fn a_spot_with_a_clear_way_back_comes_before_one_behind_the_cleared_goal() {
+        // Object 1 stands at its goal on object 0's way, and object 0's goal
+        // lies next to it. Spots to the right of that goal are the nearest
+        // that no other object's way passes near: object 2 crosses the room
+        // from bottom to top just left of object 1.
         let (inst, mut w) = world(serde_json::json!({
-            "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
-            "starts": [[2.0, 6.0], [6.0, 10.5]],
-            "goals": [[10.0, 6.0], [6.0, 6.0]]}));
+            "radius": 1.0, "workspace": {"width": 20.0, "height": 10.0},
+            "starts": [[2.0, 5.0], [8.0, 5.0], [5.5, 1.2]],
+            "goals": [[10.2, 5.0], [8.0, 5.0], [5.5, 8.8]]}));
         let (cfg, limits) = (Lazy::default(), Limits::default());
         let goals: Vec<_> = inst.goal_ids().collect();
-        let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals.clone(), greedy(), &limits);
+        let mut run = Run::new(&mut w, &cfg, vec![0, goals[1], 2], goals, greedy(), &limits);
+        run.refresh_ways();
         let path = [inst.starts[0], inst.goals[0]];
-        run.apply(1, goals[1]);
+        let spots = run.ranked_spots(1, 0, &path, 2.0, 100);
+        let (home, cleared) = (inst.goals[1], inst.goals[0]);
+        let behind = |x| point_polyline_distance(cleared, &[x, home]) < 2.0;
+        // Some spots lie behind object 0's goal, and every one that does comes
+        // after every one that does not.
+        let first_behind = spots.iter().position(|&x| behind(x));
+        assert!(first_behind.is_some_and(|k| k > 0), "{spots:?}");
+        assert!(
+            spots[first_behind.unwrap()..].iter().all(|&x| behind(x)),
+            "{spots:?}"
+        );
+    }
+
+    #[test]
+    fn an_object_leaves_its_goal_a_bounded_number_of_times_in_a_run() {
+        // Object 1's goal lies on object 0's way across the room; objects 2
+        // to 7 stand at their goals along the lower walls.
+        let others = [
+            [1.2, 1.2],
+            [3.4, 1.2],
+            [5.6, 1.2],
+            [7.8, 1.2],
+            [10.0, 1.2],
+            [10.8, 3.4],
+        ];
+        let mut starts = vec![[2.0, 6.0], [6.0, 10.5]];
+        let mut ends = vec![[10.0, 6.0], [6.0, 6.0]];
+        starts.extend(others);
+        ends.extend(others);
+        let (inst, mut w) = world(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+            "starts": starts, "goals": ends}));
+        let (cfg, limits) = (Lazy::default(), Limits::default());
+        let goals: Vec<_> = inst.goal_ids().collect();
+        let mut start: Vec<_> = goals.clone();
+        start[0] = 0;
+        let mut run = Run::new(&mut w, &cfg, start, goals.clone(), greedy(), &limits);
+        let path = [inst.starts[0], inst.goals[0]];
+        // Object 1 leaves its goal, for objects 0, 2, 3, ... in turn, as many
+        // times for each as it may.
         let mut last = 0;
-        for _ in 0..super::GOAL_LEAVES {
+        let clearing: Vec<usize> = [0, 2, 3, 4, 5, 6, 7]
+            .into_iter()
+            .flat_map(|o| std::iter::repeat_n(o, super::GOAL_LEAVES_FOR_ONE))
+            .collect();
+        for (k, &o) in clearing.iter().enumerate() {
+            let before = run.moves.len();
+            if k == super::GOAL_LEAVES {
+                // One leave too many in all: refused, nothing changed.
+                assert!(!run.park(1, o, &path));
+                assert!(!run.park_off_way(1, o));
+                assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
+                break;
+            }
+            if k == super::GOAL_LEAVES_FOR_ONE {
+                // One leave too many for object 0: refused.
+                assert!(!run.park(1, 0, &path));
+                assert!(!run.park_off_way(1, 0));
+                assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
+            }
             last = run.moves.len();
-            assert!(run.park(1, 0, &path), "object 1 can be parked off the way");
+            assert!(run.park(1, o, &path), "leave {k}, for {o}");
             assert_ne!(run.at[1], goals[1]);
             run.apply(1, goals[1]);
         }
-        // One leave too many: refused, nothing changed.
-        let before = run.moves.len();
-        assert!(!run.park(1, 0, &path));
-        assert!(!run.park_off_way(1, 0));
-        assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
+        assert!(clearing.len() > super::GOAL_LEAVES);
         // Taking the last leave back allows it again.
         run.undo_to(last);
         assert_eq!(run.at[1], goals[1]);
-        assert!(run.park(1, 0, &path));
+        assert!(run.park(1, clearing[super::GOAL_LEAVES - 1], &path));
     }
 }

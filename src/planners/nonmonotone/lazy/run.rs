@@ -82,6 +82,9 @@ pub(super) struct Move {
     pub object: usize,
     pub from: PositionId,
     pub to: PositionId,
+    /// The object whose way the move clears (`object` itself when it is not
+    /// a parking move).
+    pub clears: usize,
 }
 
 /// Why a run ended without a plan.
@@ -196,6 +199,12 @@ impl<'w> Run<'w> {
 
     /// Moves `o` to `to` (the caller checked that it can).
     pub fn apply(&mut self, o: usize, to: PositionId) {
+        self.apply_clearing(o, to, o);
+    }
+
+    /// Moves `o` to `to` out of the way of object `clears` (the caller checked
+    /// that it can).
+    pub fn apply_clearing(&mut self, o: usize, to: PositionId, clears: usize) {
         self.nodes += 1;
         let from = self.at[o];
         self.ways.moved(o, from, to);
@@ -203,6 +212,7 @@ impl<'w> Run<'w> {
             object: o,
             from,
             to,
+            clears,
         });
         self.at[o] = to;
     }
