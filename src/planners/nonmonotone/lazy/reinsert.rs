@@ -94,6 +94,15 @@ pub(super) fn plan_around(
     // `t` moves; how[t][p]: where that last move came from (or WAITED).
     let mut cost = vec![vec![UNREACHED; positions]; times + 1];
     let mut how = vec![vec![UNREACHED; positions]; times + 1];
+    // passed[t][p]: the state at `p` could have waited from time `t - 1` and
+    // was passed over; its check is made only if the plan comes through it.
+    let mut passed = vec![vec![false; positions]; times + 1];
+    // Whether `b` standing at `p` keeps out of the way of the others' move
+    // number `t`: some walk of the mover avoids `p` and what the others hold.
+    let stays = |dict: &mut PathDictionary, t: usize, p: PositionId, moving: &PosSet| {
+        let to = others[t].1;
+        p != to && !moving.contains(to) && dict.reachable(graph, from[t], to, &moving.with(p))
+    };
     let (first, goal) = (start[b], goals[b]);
     if !free(0, first) {
         return None;
@@ -139,8 +148,11 @@ pub(super) fn plan_around(
             // Standing through the others' move number `t - 1`, cheapest
             // states first. A state no cheaper than one more than a state
             // already kept in its part is passed over: the moves below give
-            // it that cost anyway. Where `b` stands off one walk of the mover,
-            // that walk serves; elsewhere another is looked for.
+            // it that cost anyway (and when the plan comes through it, the
+            // walk back checks whether it could have waited, so that the
+            // plan is the one a check of every state gives). Where `b` stands
+            // off one walk of the mover, that walk serves; elsewhere another
+            // is looked for.
             let (mover, to) = (from[t - 1], others[t - 1].1);
             let moving = held[t - 1].without(mover);
             let mut across: Option<Option<PosSet>> = None;
@@ -162,17 +174,16 @@ pub(super) fn plan_around(
                     low.resize(part + 1, UNREACHED);
                 }
                 if low[part] != UNREACHED && low[part] < c {
+                    passed[t][p] = true;
                     continue;
                 }
                 *work += 1;
-                let clear = p != to
-                    && !moving.contains(to)
-                    && match across
-                        .get_or_insert_with(|| dict.whole_walk_set(graph, mover, to, &moving))
-                    {
-                        Some(set) if !set.contains(p) => true,
-                        _ => dict.reachable(graph, mover, to, &moving.with(p)),
-                    };
+                let clear = match across
+                    .get_or_insert_with(|| dict.whole_walk_set(graph, mover, to, &moving))
+                {
+                    Some(set) if !set.contains(p) => p != to && !moving.contains(to),
+                    _ => stays(dict, t - 1, p, &moving),
+                };
                 if clear {
                     cost[t][p] = c;
                     how[t][p] = WAITED;
@@ -241,6 +252,13 @@ pub(super) fn plan_around(
         match how[t][p] {
             WAITED if t == 0 => break,
             WAITED => t -= 1,
+            // Waiting is preferred to a move of the same cost at this time.
+            _ if passed[t][p]
+                && cost[t - 1][p] == cost[t][p]
+                && stays(dict, t - 1, p, &held[t - 1].without(from[t - 1])) =>
+            {
+                t -= 1
+            }
             q => {
                 mine.push((t, p));
                 p = q as usize;
