@@ -376,20 +376,10 @@ mod tests {
     /// object as few moves as the plain one, and its plan is valid.
     #[test]
     fn the_sweep_finds_the_fewest_moves_of_the_plain_sweep() {
-        use super::super::run::{Run, World, tests::greedy};
+        use super::super::run::{Run, World, tests::generated, tests::greedy};
         let mut compared = 0;
         for seed in 0..6 {
-            let inst = crate::generate::generate(&crate::generate::GenerateSpec {
-                objects: 7,
-                density: 0.3,
-                seed,
-                workspace_width: None,
-                sizes: Vec::new(),
-            })
-            .unwrap();
-            let g = RegionGraph::build(&inst, RegionSettings::default());
-            let start = crate::planners::nonmonotone::start_arrangement(g.space());
-            let goals: Vec<PositionId> = inst.goal_ids().collect();
+            let (g, start, goals) = generated(7, 0.3, seed);
             let cfg = crate::planners::nonmonotone::lazy::Lazy::default();
             let limits = crate::planners::Limits::default();
             let mut w = World::new(&g);
@@ -405,7 +395,7 @@ mod tests {
                 continue;
             }
             let plan = run.decisions();
-            for b in 0..inst.n() {
+            for b in 0..goals.len() {
                 let others: Moves = plan.iter().copied().filter(|m| m.0 != b).collect();
                 let plain = fewest_plainly(&w.graph, &mut w.dict, &start, &goals, &others, b);
                 let mut work = 0;

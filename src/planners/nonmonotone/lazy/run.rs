@@ -543,6 +543,26 @@ pub(super) mod tests {
         (inst, World::new(&g))
     }
 
+    /// A generated table of `objects` discs of one size at `density`, its
+    /// region graph, and its start and goal arrangements.
+    pub(in crate::planners::nonmonotone::lazy) fn generated(
+        objects: usize,
+        density: f64,
+        seed: u64,
+    ) -> (RegionGraph, Vec<PositionId>, Vec<PositionId>) {
+        let inst = crate::generate::generate(&crate::generate::GenerateSpec {
+            objects,
+            density,
+            seed,
+            workspace_width: None,
+            sizes: Vec::new(),
+        })
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let start = crate::planners::nonmonotone::start_arrangement(g.space());
+        (g, start, inst.goal_ids().collect())
+    }
+
     /// The first run's style: no noise, no lookahead.
     pub(in crate::planners::nonmonotone::lazy) fn greedy() -> Style {
         Style {
@@ -583,17 +603,7 @@ pub(super) mod tests {
     /// with them it takes the previous step's next option and reaches the goals.
     #[test]
     fn a_run_takes_the_next_option_when_a_step_has_none() {
-        let inst = crate::generate::generate(&crate::generate::GenerateSpec {
-            objects: 5,
-            density: 0.35,
-            seed: 3,
-            workspace_width: None,
-            sizes: Vec::new(),
-        })
-        .unwrap();
-        let g = RegionGraph::build(&inst, RegionSettings::default());
-        let start = crate::planners::nonmonotone::start_arrangement(g.space());
-        let goals: Vec<PositionId> = inst.goal_ids().collect();
+        let (g, start, goals) = generated(5, 0.35, 3);
         let limits = no_limits();
         let outcome = |backtracks: u32| {
             let cfg = Lazy {
