@@ -50,10 +50,13 @@ const RECREATE_STREAM: u64 = 0x5EED_0F7E_C7EA_7E00;
 /// Runs made before the exhaustive search starts: the greedy one and the one
 /// with the lookahead.
 const FIRST_RUNS: u32 = 2;
-/// Runs made before ruin and recreate starts: the greedy one. On large tables
-/// the run with the lookahead costs several times the greedy one and gives a
-/// plan no shorter once improved; ruin and recreate gains more in that time.
-const RECREATE_AFTER: u32 = 1;
+/// Objects away from their goals from which ruin and recreate starts right
+/// after the greedy run instead of after [`FIRST_RUNS`] runs. On the public
+/// 200-object tables the run with the lookahead took 16 s for a plan no shorter
+/// once improved, and ruin and recreate gains more in that time (mean gap 46.6
+/// against 50.8); on 50-object tables the lookahead's plan is the better start
+/// (generated tables: 14.6 against 15.9).
+const RECREATE_EARLY_OBJECTS: usize = 120;
 /// Moves before and after a pivot's move whose objects are taken out with it.
 const RUIN_WINDOW: usize = 3;
 
@@ -494,8 +497,14 @@ impl<'c> Anytime<'c> {
             if best <= bound {
                 break Stop::LowerBound;
             }
-            // Ruin and recreate on each new best plan.
-            if fresh && self.runs >= RECREATE_AFTER {
+            // Ruin and recreate on each new best plan, once the first runs
+            // are made (on large tables, the greedy one only).
+            let recreate_after = if moving >= RECREATE_EARLY_OBJECTS {
+                1
+            } else {
+                FIRST_RUNS
+            };
+            if fresh && self.runs >= recreate_after {
                 fresh = false;
                 self.recreate(bound);
                 if self.best_len().is_some_and(|b| b <= bound) {
