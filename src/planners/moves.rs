@@ -5,7 +5,7 @@ use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::instance::{Instance, PositionId};
 use crate::plan::{Action, segment_fault};
-use crate::regions::{RealizeError, RegionGraph, realize};
+use crate::regions::{RealizeError, RegionGraph, realize_trying};
 use rustc_hash::FxHashMap;
 
 /// The positions held in arrangement `at` by every object but `o`: what `o`'s
@@ -55,28 +55,11 @@ pub(crate) fn realize_moves_with(
     let mut actions = Vec::with_capacity(moves.len());
     for &(o, to) in moves {
         let from = at[o];
-        let occupied = held_by_others(&at, o);
-        let space = graph.layer_of(from);
-        let (src, dst) = (space.centres[from], space.centres[to]);
-        let others = || occupied.iter().map(|q| space.disc_at(q));
-        let straight = from == to || src == dst || space.segment_clear(src, dst, others());
-        let kept = cache.0.get(&(from, to)).filter(|path| {
-            !straight
-                && path
-                    .windows(2)
-                    .all(|leg| space.segment_clear(leg[0], leg[1], others()))
-        });
-        let path = match kept {
-            _ if straight => vec![src, dst],
-            Some(path) => path.clone(),
-            None => {
-                let path = realize(graph, from, to, &occupied)?;
-                if path.len() > 2 {
-                    cache.0.insert((from, to), path.clone());
-                }
-                path
-            }
-        };
+        let kept = cache.0.get(&(from, to)).map(Vec::as_slice);
+        let path = realize_trying(graph, from, to, &held_by_others(&at, o), kept)?;
+        if path.len() > 2 && kept != Some(path.as_slice()) {
+            cache.0.insert((from, to), path.clone());
+        }
         actions.push(Action { object: o, path });
         at[o] = to;
     }

@@ -15,5 +15,5 @@ pub use space::RegionSettings;
 pub(crate) use decompose::Interrupt;
 pub(crate) use graph::RegionId;
 pub(crate) use parts::Parts;
-pub(crate) use path::{RealizeError, realize, realize_in};
+pub(crate) use path::{RealizeError, realize, realize_in, realize_trying};
 pub(crate) use space::{Bound, MIN_SIDES, Space, layers, position_radii};

@@ -52,6 +52,23 @@ pub(crate) fn realize(
     to: PositionId,
     occupied: &PosSet,
 ) -> Result<Vec<Point>, RealizeError> {
+    realize_trying(graph, from, to, occupied, None)
+}
+
+/// [`realize`] that, when the straight segment is not clear, first tries
+/// `kept` (a polyline from `from` to `to` found before, for other discs): it
+/// is returned when each of its segments passes the exact test of the straight
+/// segment against the discs in `occupied`.
+///
+/// # Errors
+/// As [`realize`].
+pub(crate) fn realize_trying(
+    graph: &RegionGraph,
+    from: PositionId,
+    to: PositionId,
+    occupied: &PosSet,
+    kept: Option<&[Point]>,
+) -> Result<Vec<Point>, RealizeError> {
     let space = graph.layer_of(from);
     let (src, dst) = (space.centres[from], space.centres[to]);
     if from == to || src == dst {
@@ -60,6 +77,12 @@ pub(crate) fn realize(
     let others: Vec<(Point, f64)> = occupied.iter().map(|q| space.disc_at(q)).collect();
     if space.segment_clear(src, dst, others.iter().copied()) {
         return Ok(vec![src, dst]);
+    }
+    if let Some(path) = kept.filter(|path| {
+        path.windows(2)
+            .all(|leg| space.segment_clear(leg[0], leg[1], others.iter().copied()))
+    }) {
+        return Ok(path.to_vec());
     }
     if let Some(path) = detour(space, src, dst, &others) {
         return Ok(path);

@@ -435,6 +435,11 @@ impl<'c> Anytime<'c> {
                 .zip(&self.goals)
                 .filter(|(a, g)| a == g)
                 .count();
+        let recreate_after = if moving >= RECREATE_EARLY_OBJECTS {
+            1
+        } else {
+            FIRST_RUNS
+        };
         let keep_improving = self.limits.keep_improving;
         let (mut exhaustive_tried, mut final_tried) = (false, false);
         let (mut stale, mut fresh) = (0u32, false);
@@ -499,11 +504,6 @@ impl<'c> Anytime<'c> {
             }
             // Ruin and recreate on each new best plan, once the first runs
             // are made (on large tables, the greedy one only).
-            let recreate_after = if moving >= RECREATE_EARLY_OBJECTS {
-                1
-            } else {
-                FIRST_RUNS
-            };
             if fresh && self.runs >= recreate_after {
                 fresh = false;
                 self.recreate(bound);
