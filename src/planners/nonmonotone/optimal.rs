@@ -32,6 +32,11 @@
 //!   `precedence::detours`): no other object parks. With one left and no such
 //!   object, the arrangement is cut.
 //!
+//! A guide (plans found before, by `lazy`) may order the parking
+//! moves: its objects and spots first, the restarts shuffling only the objects
+//! it ranks equal. Only the order changes, so the search stays complete; a
+//! better plan is often a few changes away from a good one.
+//!
 //! The first plan found is optimal among the candidates; `exhausted` once the
 //! budget passes `max_extra`.
 
@@ -173,6 +178,26 @@ struct Search<'p, 'a> {
     shuffle: Option<u64>,
     /// Nodes after which the current restart gives up.
     stop_at: u64,
+    /// The order plans found before suggest for parking moves.
+    guide: Option<&'p Guide>,
+}
+
+/// What a plan found before suggests to the exhaustive search: which objects
+/// to try first for parking, and on which positions. It changes only the
+/// order in which parking moves are tried, never which are.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Guide {
+    /// Per object, how strongly it is suggested as one that parks (higher:
+    /// tried earlier; objects beyond the vector score 0).
+    pub parks: Vec<u32>,
+    /// Positions suggested as parking spots, tried before the others.
+    pub spots: PosSet,
+}
+
+impl Guide {
+    fn parks(&self, o: usize) -> u32 {
+        self.parks.get(o).copied().unwrap_or(0)
+    }
 }
 
 /// The positions of `prob`'s graph whose disc overlaps each object's goal
@@ -350,11 +375,20 @@ impl Search<'_, '_> {
             }
         }
         if budget >= 1 {
-            for &o in &pending {
+            let guide = self.guide;
+            let mut parkers = pending.clone();
+            if let Some(g) = guide {
+                parkers.sort_by_key(|&o| std::cmp::Reverse(g.parks(o)));
+            }
+            for &o in &parkers {
                 if may_park.as_ref().is_some_and(|m| !m.contains(o)) {
                     continue;
                 }
-                for p in self.prob.bg.all_candidates(at, &self.prob.goals, o) {
+                let mut spots = self.prob.bg.all_candidates(at, &self.prob.goals, o);
+                if let Some(g) = guide {
+                    spots.sort_by_key(|&p| !g.spots.contains(p));
+                }
+                for p in spots {
                     if let s @ (Step::Found | Step::Stopped) = self.try_move(at, o, p, budget - 1) {
                         return s;
                     }
@@ -538,6 +572,7 @@ pub(crate) fn deepen(
         max_extra,
         limits,
         true,
+        None,
     )
 }
 
@@ -566,15 +601,17 @@ impl Memo {
 }
 
 /// [`deepen`], resuming from what `memo` holds (which must come from
-/// deepenings over `prob`'s graph) and adding to it.
+/// deepenings over `prob`'s graph) and adding to it, with the parking moves
+/// in the order `guide` suggests.
 pub(crate) fn deepen_resuming(
     prob: &mut Problem,
     memo: &mut Memo,
     from_extra: u32,
     max_extra: u32,
     limits: &Limits,
+    guide: Option<&Guide>,
 ) -> (Deepening, u64) {
-    deepen_with(prob, memo, from_extra, max_extra, limits, true)
+    deepen_with(prob, memo, from_extra, max_extra, limits, true, guide)
 }
 
 /// [`deepen_resuming`], with the cuts or without them.
@@ -585,6 +622,7 @@ fn deepen_with(
     max_extra: u32,
     limits: &Limits,
     pruned: bool,
+    guide: Option<&Guide>,
 ) -> (Deepening, u64) {
     let blocks = goal_blockers(prob);
     let mut s = Search {
@@ -597,6 +635,7 @@ fn deepen_with(
         pruned,
         shuffle: None,
         stop_at: u64::MAX,
+        guide,
     };
     let mut result = Deepening::NoneWithin;
     'levels: for extra in from_extra.max(s.memo.proved)..=max_extra {
@@ -649,7 +688,7 @@ mod tests {
 
         /// The cuts never change the fewest extra actions, and the plan the
         /// cut search finds is one: on small dense tables that no monotone
-        /// plan solves, against the plain deepening.
+        /// plan solves, against the plain deepening. Nor does a guide.
         #[test]
         fn the_cuts_keep_the_optimum(
             (n, seed, density) in (3usize..8, 0u64..1_000_000, 0.3f64..0.45)
@@ -662,10 +701,29 @@ mod tests {
             let limits = Limits { max_nodes: Some(100_000), ..Limits::with_time(None) };
             let bg = ctx.buffered(Optimal::default().buffers, &limits).unwrap();
             let mut cut = Problem::new(&ctx, &bg);
-            let (with_cuts, _) = deepen_with(&mut cut, &mut Memo::default(), 0, 3, &limits, true);
+            let (with_cuts, _) = deepen_with(&mut cut, &mut Memo::default(), 0, 3, &limits, true, None);
             let mut plain = Problem::new(&ctx, &bg);
             let (without, _) =
-                deepen_with(&mut plain, &mut Memo::default(), 0, 3, &limits, false);
+                deepen_with(&mut plain, &mut Memo::default(), 0, 3, &limits, false, None);
+            // A guide (here an arbitrary one) changes the order of the moves
+            // only: the same fewest extra actions.
+            let guide = Guide {
+                parks: (0..n).map(|o| (mix(seed, o) % 4) as u32).collect(),
+                spots: (0..bg.graph.space().num_positions())
+                    .filter(|&p| mix(seed ^ 1, p).is_multiple_of(3))
+                    .collect(),
+            };
+            let mut guided = Problem::new(&ctx, &bg);
+            let (with_guide, _) =
+                deepen_with(&mut guided, &mut Memo::default(), 0, 3, &limits, true, Some(&guide));
+            match (&with_cuts, &with_guide) {
+                (Deepening::Stopped, _) | (_, Deepening::Stopped) => {}
+                (Deepening::Found { extra: a, .. }, Deepening::Found { extra: b, moves }) => {
+                    prop_assert_eq!(a, b);
+                    prop_assert!(realize_moves(&bg.graph, guided.start(), moves).is_ok());
+                }
+                (a, b) => prop_assert_eq!(a, b),
+            }
             match (&with_cuts, &without) {
                 (Deepening::Stopped, _) | (_, Deepening::Stopped) => {}
                 (Deepening::Found { extra: a, moves }, Deepening::Found { extra: b, .. }) => {

@@ -23,6 +23,7 @@
 //! stopped it.
 
 use super::Lazy;
+use super::guide::{Parkers, detouring};
 use super::reinsert::{Moves, plan_around, reinsert};
 use super::run::{Run, Stuck, Style, World};
 use super::shorten::{replay_ok, shorten};
@@ -143,6 +144,9 @@ pub(super) struct Anytime<'c> {
     /// What the exhaustive searches proved so far, on [`Anytime::buffered`]:
     /// the next one resumes from there.
     memo: optimal::Memo,
+    /// The objects that park in the plans of the best length, for the
+    /// exhaustive search's guide.
+    parkers: Parkers,
 }
 
 impl<'c> Anytime<'c> {
@@ -171,6 +175,7 @@ impl<'c> Anytime<'c> {
             stop: None,
             buffered: None,
             memo: optimal::Memo::default(),
+            parkers: Parkers::default(),
         })
     }
 
@@ -231,13 +236,7 @@ impl<'c> Anytime<'c> {
     /// node per move of the others.
     fn improve(&mut self, world: &mut World, mut moves: Moves) -> Moves {
         loop {
-            let mut count = vec![0usize; self.goals.len()];
-            for &(o, _) in &moves {
-                count[o] += 1;
-            }
-            let mut objects: Vec<usize> = (0..count.len())
-                .filter(|&o| count[o] >= 2 || (count[o] == 1 && self.start[o] == self.goals[o]))
-                .collect();
+            let (count, mut objects) = self.detouring(&moves);
             objects.sort_by_key(|&o| (std::cmp::Reverse(count[o]), o));
             let mut gained = false;
             for b in objects {
@@ -285,13 +284,7 @@ impl<'c> Anytime<'c> {
             if self.limit_reached().is_some() {
                 break;
             }
-            let mut count = vec![0usize; self.goals.len()];
-            for &(o, _) in &moves {
-                count[o] += 1;
-            }
-            let pivots: Vec<usize> = (0..count.len())
-                .filter(|&o| count[o] >= 2 || (count[o] == 1 && self.start[o] == self.goals[o]))
-                .collect();
+            let (count, pivots) = self.detouring(&moves);
             let Some(&pivot) = pivots.choose(&mut rng) else {
                 break;
             };
@@ -358,12 +351,14 @@ impl<'c> Anytime<'c> {
             }
             if plan.len() == moves.len() {
                 fails += 1;
+                self.count_parkers(&plan, false);
                 moves = plan;
                 continue;
             }
             match self.realize(&mut world, &plan) {
                 Ok(found) => {
                     self.offer(found);
+                    self.count_parkers(&plan, true);
                     moves = plan;
                     fails = 0;
                 }
@@ -371,6 +366,19 @@ impl<'c> Anytime<'c> {
             }
         }
         self.best_plan = Some((moves, world));
+    }
+
+    /// How many times each object moves in `moves`, and the objects that move
+    /// more than they must (see [`detouring`]).
+    fn detouring(&self, moves: &Moves) -> (Vec<usize>, Vec<usize>) {
+        detouring(moves.iter().map(|m| m.0), &self.start, &self.goals)
+    }
+
+    /// Counts the objects that park in `moves`, a plan of the best length
+    /// (`shorter`: shorter than the plans counted before).
+    fn count_parkers(&mut self, moves: &Moves, shorter: bool) {
+        let (_, objects) = self.detouring(moves);
+        self.parkers.count(&objects, self.goals.len(), shorter);
     }
 
     /// The plan `moves` of `world` with exact paths, or why there is none.
@@ -466,7 +474,12 @@ impl<'c> Anytime<'c> {
                     match self.realize(&mut world, &moves) {
                         Ok(found) => {
                             let first = self.best_plan.is_none();
-                            if self.offer(found) || first {
+                            let len = found.actions.len();
+                            let better = self.offer(found);
+                            if better || self.best_len() == Some(len) {
+                                self.count_parkers(&moves, better || first);
+                            }
+                            if better || first {
                                 stale = 0;
                                 fresh = true;
                                 self.best_plan = Some((moves, world));
@@ -584,6 +597,7 @@ impl<'c> Anytime<'c> {
         }
         self.buffered = Some(bg.clone());
         let mut prob = Problem::new(self.ctx, &bg);
+        let mut guide = self.guide(&bg);
         // Plans with fewer extra actions than the in-plane bound's do not exist.
         let bound = self.ctx.plane_bound();
         let floor = (bound.actions - bound.moving) as u32;
@@ -603,8 +617,14 @@ impl<'c> Anytime<'c> {
                 .limits
                 .after(self.nodes)
                 .capped(nodes.saturating_sub(used));
-            let (result, spent) =
-                optimal::deepen_resuming(&mut prob, &mut self.memo, cap, cap, &limits);
+            let (result, spent) = optimal::deepen_resuming(
+                &mut prob,
+                &mut self.memo,
+                cap,
+                cap,
+                &limits,
+                guide.as_ref(),
+            );
             used += spent;
             self.nodes += spent;
             self.ctx.progress.set_nodes(self.nodes);
@@ -614,6 +634,8 @@ impl<'c> Anytime<'c> {
                         Ok(actions) if actions.len() < moving + extra as usize => {
                             extra = (actions.len() - moving) as u32;
                             self.offer(Found { actions });
+                            self.count_parkers(&moves, true);
+                            guide = self.guide(&bg);
                         }
                         _ => break false,
                     }
@@ -625,6 +647,13 @@ impl<'c> Anytime<'c> {
             }
         };
         self.optimal
+    }
+
+    /// The guide of the exhaustive search on `bg` from the best plan and the
+    /// plans of its length.
+    fn guide(&self, bg: &BufferedGraph) -> Option<optimal::Guide> {
+        let best = self.best.as_ref()?;
+        Some(self.parkers.guide(&bg.graph, &best.actions))
     }
 
     /// The solve's outcome.

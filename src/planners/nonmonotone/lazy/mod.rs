@@ -35,6 +35,7 @@
 //! [`RegionGraph::add_position`]: crate::regions::RegionGraph::add_position
 
 mod anytime;
+mod guide;
 mod parking;
 mod reinsert;
 mod run;
