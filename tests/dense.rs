@@ -315,3 +315,16 @@ fn on_small_tables_lazy_reaches_the_optimum() {
         Some(&serde_json::Value::Bool(true))
     );
 }
+
+#[test]
+fn a_table_packed_near_its_limit_is_solved_through_the_lattice() {
+    // TRLB D = 0.5, n = 10, pair (0, 1): ten discs where a staggered lattice
+    // holds twelve. No run of lazy and no exhaustive search over the
+    // candidate spots reaches the goals; the lattice plan does.
+    let Some(inst) = trlb_pair("0.5", 10, 0, 1) else {
+        return;
+    };
+    let plan = run(&inst, "lazy", budget(3_000_000));
+    assert_eq!(plan.status, Status::Solved, "{:?}", plan.stats);
+    assert!(plan.actions.len() >= lower_bound(&inst).actions);
+}

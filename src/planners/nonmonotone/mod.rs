@@ -24,6 +24,7 @@
 pub(crate) mod buffers;
 pub(crate) mod edfs_dp;
 pub mod informed;
+pub(crate) mod lattice;
 pub mod lazy;
 pub mod optimal;
 pub mod rrt;

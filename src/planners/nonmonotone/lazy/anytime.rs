@@ -30,6 +30,7 @@ use super::shorten::{replay_ok, shorten};
 use crate::instance::PositionId;
 use crate::plan::{Action, Status};
 use crate::planners::nonmonotone::buffers::BufferedGraph;
+use crate::planners::nonmonotone::lattice;
 use crate::planners::nonmonotone::optimal::{self, Deepening};
 use crate::planners::nonmonotone::{Problem, start_arrangement};
 use crate::planners::{Context, Limits, Outcome, realize_moves, realize_moves_with, straight_plan};
@@ -147,6 +148,9 @@ pub(super) struct Anytime<'c> {
     /// The objects that park in the plans of the best length, for the
     /// exhaustive search's guide.
     parkers: Parkers,
+    /// Whether the best plan is the lattice's and no run has reached the
+    /// goals.
+    from_lattice: bool,
 }
 
 impl<'c> Anytime<'c> {
@@ -176,6 +180,7 @@ impl<'c> Anytime<'c> {
             buffered: None,
             memo: optimal::Memo::default(),
             parkers: Parkers::default(),
+            from_lattice: false,
         })
     }
 
@@ -398,6 +403,7 @@ impl<'c> Anytime<'c> {
             return false;
         }
         let elapsed = self.started.elapsed().as_secs_f64();
+        self.from_lattice = false;
         self.ctx.progress.offer_plan(found.actions.len());
         self.first_plan_s.get_or_insert(elapsed);
         self.final_plan_s = Some(elapsed);
@@ -450,6 +456,7 @@ impl<'c> Anytime<'c> {
         };
         let keep_improving = self.limits.keep_improving;
         let (mut exhaustive_tried, mut final_tried) = (false, false);
+        let mut lattice_tried = false;
         let (mut stale, mut fresh) = (0u32, false);
         let stop = loop {
             if let Some(stop) = self.limit_reached() {
@@ -473,6 +480,7 @@ impl<'c> Anytime<'c> {
                     let moves = self.improve(&mut world, moves);
                     match self.realize(&mut world, &moves) {
                         Ok(found) => {
+                            self.from_lattice = false;
                             let first = self.best_plan.is_none();
                             let len = found.actions.len();
                             let better = self.offer(found);
@@ -490,10 +498,26 @@ impl<'c> Anytime<'c> {
                 }
                 Err(why) => self.failures.push(why),
             }
-            let Some(best) = self.best_len() else {
-                // No run reached the goals yet: on instances small enough,
-                // the exhaustive search over the candidates may (once, with
-                // its first budget), as for fewer actions below.
+            let best = self.best_len().filter(|_| !self.from_lattice);
+            let Some(best) = best else {
+                // No run reached the goals yet. On a table packed near its
+                // limit, the lattice plan (once): a first plan, kept only for
+                // want of a better one (the loop goes on as before it). On
+                // instances small enough, the exhaustive search over the
+                // candidates may (once, with its first budget), as for fewer
+                // actions below; a proof that none of them has a plan within
+                // its extra actions says nothing of the lattice's.
+                if !lattice_tried && self.runs >= FIRST_RUNS && self.cfg.lattice_nodes > 0 {
+                    lattice_tried = true;
+                    let limits = self.limits.after(self.nodes);
+                    let (actions, spent) =
+                        lattice::plan(self.ctx.instance, &limits, self.cfg.lattice_nodes);
+                    self.nodes += spent;
+                    self.ctx.progress.set_nodes(self.nodes);
+                    if let Some(actions) = actions {
+                        self.from_lattice = self.offer(Found { actions });
+                    }
+                }
                 if !exhaustive_tried
                     && self.runs >= FIRST_RUNS
                     && self.cfg.exhaustive_nodes > 0
@@ -502,7 +526,7 @@ impl<'c> Anytime<'c> {
                     exhaustive_tried = true;
                     let unsolved = moving + self.cfg.exhaustive_extra as usize + 1;
                     let found = self.exhaustive(unsolved, moving, self.cfg.exhaustive_nodes);
-                    if found && self.best.is_some() {
+                    if found && self.best.is_some() && !self.from_lattice {
                         break Stop::OptimalAmongCandidates;
                     }
                     self.optimal = false;
@@ -650,9 +674,10 @@ impl<'c> Anytime<'c> {
     }
 
     /// The guide of the exhaustive search on `bg` from the best plan and the
-    /// plans of its length.
+    /// plans of its length (none from the lattice's plan, whose moves are of
+    /// another kind).
     fn guide(&self, bg: &BufferedGraph) -> Option<optimal::Guide> {
-        let best = self.best.as_ref()?;
+        let best = self.best.as_ref().filter(|_| !self.from_lattice)?;
         Some(self.parkers.guide(&bg.graph, &best.actions))
     }
 
@@ -682,6 +707,7 @@ impl<'c> Anytime<'c> {
         out.stats.first_plan_s = self.first_plan_s;
         out.stats.final_plan_s = self.final_plan_s;
         out.stat("runs", self.runs)
+            .stat("lattice_plan", self.from_lattice)
             .stat("optimal_among_candidates", self.optimal)
             .stat("stopped", stop.as_str())
             .nodes(self.nodes)

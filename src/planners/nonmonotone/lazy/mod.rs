@@ -101,6 +101,9 @@ pub struct Lazy {
     pub recreate_patience: u32,
     /// The candidate positions of the exhaustive search (those of `optimal`).
     pub buffers: BufferSettings,
+    /// States the lattice plan's puzzle search may expand, tried once when
+    /// no run and no exhaustive search has reached the goals (0: never).
+    pub lattice_nodes: u64,
 }
 
 impl Default for Lazy {
@@ -123,6 +126,7 @@ impl Default for Lazy {
             recreate_patience: 300,
             buffers: BufferSettings::with_free_space(optimal::FREE_SPACE_SPOTS)
                 .with_lazy_runs(optimal::LAZY_RUNS),
+            lattice_nodes: 400_000,
         }
     }
 }

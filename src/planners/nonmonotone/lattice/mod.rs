@@ -1,0 +1,488 @@
+//! Plans for packed tables through a lattice of slots: every disc is first
+//! slid onto a slot of a staggered lattice that fills the table, the discs
+//! then move from slot to slot like the pieces of a sliding puzzle until each
+//! stands on the slot it took from its goal, and the last part replays, in
+//! reverse, the moves that bring the goal arrangement onto the lattice.
+//!
+//! On a table packed near its limit (public TRLB tables of density 0.5: ten
+//! discs where a staggered lattice holds twelve), each disc moves only within
+//! a small pocket, and the planners that choose spots on the region graph find
+//! no plan. The lattice turns the table into a graph of slots with a few holes:
+//! a disc slides from its slot along empty slots, and a slide between two
+//! slots is blocked only by discs on the slots next to its segment. On that
+//! graph a best-first search over which disc stands on which slot finds the
+//! puzzle's moves.
+//!
+//! *Entry* (arrangement to lattice) is greedy: of the discs not on a slot, the
+//! one with a free slot its pocket reaches (see [`grid`]) nearest to it goes
+//! there, until all are on slots; when that gets stuck, a few seeded tries draw
+//! the disc that moves at random. Moves are reversible (the same path, the
+//! others where they were), so the goal arrangement's entry, reversed, is the
+//! plan's exit. The lattices tried are staggered rows and columns of every
+//! shape that holds the discs with at least [`HOLES`] slots to spare, roomiest
+//! first.
+//!
+//! The plans are long (entry and exit move every disc) and not minimal: this is
+//! for tables where no other planner finds one. Every plan is replayed by the
+//! checker before it is returned; uniform discs only.
+
+mod grid;
+
+use crate::geometry::{Point, point_segment_distance};
+use crate::instance::Instance;
+use crate::plan::{Action, Plan, Status, check, segment_fault};
+use crate::planners::Limits;
+use grid::Grid;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rustc_hash::FxHashSet;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Empty slots a lattice must have beyond one per disc: with a single hole a
+/// sliding puzzle reaches only some of the permutations (half of them on a
+/// bipartite graph), and every disc next to the hole must wait for it.
+const HOLES: usize = 2;
+/// Largest number of rows or columns of a lattice tried.
+const MAX_SIDE: usize = 24;
+/// Lattices tried, roomiest first.
+const LATTICES: usize = 8;
+/// Weight of the puzzle's estimate against the moves made (above one: a
+/// plan found sooner rather than a shorter one).
+const WEIGHT: u32 = 3;
+/// Two slots are neighbours (joined by a slide) when they are at most this
+/// many times the lattice's smallest slot distance apart.
+const NEIGHBOUR_REACH: f64 = 1.25;
+/// Relative margin by which a slot must clear a slide's segment not to block
+/// it (conservative: a disc touching the segment's swept disc blocks).
+const BLOCK_MARGIN: f64 = 1e-6;
+/// Tries of the entry to a lattice (the first greedy, the others drawing
+/// the disc that moves at random).
+const ENTRY_TRIES: u32 = 8;
+/// Mixed into the entry's seeds.
+const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
+/// Seed of the puzzle's Zobrist keys.
+const ZOBRIST_STREAM: u64 = 0x2075_B215_7000_0000;
+/// Empty marker of a slot.
+const EMPTY: u8 = u8::MAX;
+
+/// The lattice plan of `inst`, if one is found within `limits` and `nodes`
+/// puzzle states in all (`None` as well for instances with discs of
+/// different sizes or more than 254 objects), and the states expanded.
+pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<Action>>, u64) {
+    if !inst.radii.iter().all(|&r| r == inst.radius) || inst.n() >= EMPTY as usize {
+        return (None, 0);
+    }
+    let mut grid = Grid::new(inst);
+    let mut spent = 0;
+    for slots in lattices(inst).into_iter().take(LATTICES) {
+        if limits.expired() || spent >= nodes {
+            break;
+        }
+        let Some((enter, from)) = entry(&mut grid, &inst.starts, &slots, limits) else {
+            continue;
+        };
+        let Some((leave, to)) = entry(&mut grid, &inst.goals, &slots, limits) else {
+            continue;
+        };
+        let lattice = Lattice::new(inst, slots);
+        let (moves, used) = lattice.puzzle(&from, &to, nodes - spent, limits);
+        spent += used;
+        let Some(moves) = moves else { continue };
+        let mut actions = enter;
+        actions.extend(moves);
+        actions.extend(leave.into_iter().rev().map(|mut a| {
+            a.path.reverse();
+            a
+        }));
+        let actions = merged(actions);
+        let plan = Plan {
+            status: Status::Solved,
+            planner: String::new(),
+            actions,
+            stats: Default::default(),
+        };
+        if check(inst, &plan).is_ok() {
+            return (Some(plan.actions), spent);
+        }
+    }
+    (None, spent)
+}
+
+/// The actions with those of one object in a row joined into one, and those
+/// that end where they began dropped (the others never see them), until
+/// neither applies.
+fn merged(mut actions: Vec<Action>) -> Vec<Action> {
+    loop {
+        let before = actions.len();
+        let mut out: Vec<Action> = Vec::with_capacity(actions.len());
+        for a in actions {
+            match out.last_mut() {
+                Some(last) if last.object == a.object => {
+                    last.path.extend(a.path.into_iter().skip(1));
+                }
+                _ => out.push(a),
+            }
+        }
+        out.retain(|a| a.path.first() != a.path.last());
+        for a in &mut out {
+            a.path.dedup();
+        }
+        if out.len() == before {
+            return out;
+        }
+        actions = out;
+    }
+}
+
+/// The staggered lattices that fit `inst`'s workspace with at least
+/// [`HOLES`] slots beyond one per disc, roomiest first (largest distance
+/// between two slots): rows of `k` slots, every other row shifted by half a
+/// step, spanning the bounding box of the workspace, and the same by columns;
+/// slots where the disc does not fit (walls, obstacles) left out.
+fn lattices(inst: &Instance) -> Vec<Vec<Point>> {
+    let ring = inst.workspace.ring();
+    let (lo, hi) = crate::geometry::bbox(&ring);
+    let r = inst.radius;
+    let (w, h) = (hi.x - lo.x - 2.0 * r, hi.y - lo.y - 2.0 * r);
+    let need = inst.n() + HOLES;
+    let mut found: Vec<(f64, Vec<Point>)> = Vec::new();
+    for transpose in [false, true] {
+        let (along, across) = if transpose { (h, w) } else { (w, h) };
+        for k in 2..=MAX_SIDE {
+            for rows in 2..=MAX_SIDE {
+                let step = along / (k as f64 - 0.5);
+                let rise = across / (rows as f64 - 1.0);
+                let diagonal = (0.25 * step * step + rise * rise).sqrt();
+                let spacing = step.min(diagonal).min(2.0 * rise);
+                if spacing < 2.0 * r {
+                    continue;
+                }
+                for shifted in [0, 1] {
+                    let slots: Vec<Point> = (0..rows)
+                        .flat_map(|j| {
+                            let shift = if (j + shifted) % 2 == 1 { 0.5 } else { 0.0 };
+                            (0..k).map(move |c| ((c as f64 + shift) * step, j as f64 * rise))
+                        })
+                        .map(|(a, b)| {
+                            let (x, y) = if transpose { (b, a) } else { (a, b) };
+                            Point::new(lo.x + r + x, lo.y + r + y)
+                        })
+                        .filter(|&p| segment_fault(inst, &ring, &[], 0, 0, p, p).is_none())
+                        .collect();
+                    if slots.len() >= need {
+                        found.push((spacing, slots));
+                    }
+                }
+            }
+        }
+    }
+    found.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.len().cmp(&b.1.len())));
+    found.into_iter().map(|(_, s)| s).collect()
+}
+
+/// Entry: the moves (exact paths) that bring the discs from `arrangement`
+/// onto distinct slots, and the slot each ends on; `None` when every try gets
+/// stuck. Each step moves one disc not on a slot to the nearest free slot its
+/// pocket reaches: in the first try the disc with the nearest such slot, in
+/// each of the [`ENTRY_TRIES`] - 1 others a disc drawn at random (seeded).
+fn entry(
+    grid: &mut Grid,
+    arrangement: &[Point],
+    slots: &[Point],
+    limits: &Limits,
+) -> Option<(Vec<Action>, Vec<usize>)> {
+    (0..ENTRY_TRIES).find_map(|t| {
+        let mut rng = (t > 0).then(|| ChaCha8Rng::seed_from_u64(ENTRY_STREAM ^ u64::from(t)));
+        entry_try(grid, arrangement, slots, limits, rng.as_mut())
+    })
+}
+
+/// One try of [`entry`]: the disc with the nearest reachable slot moves, or
+/// with `rng`, a disc drawn among those that reach one.
+fn entry_try(
+    grid: &mut Grid,
+    arrangement: &[Point],
+    slots: &[Point],
+    limits: &Limits,
+    mut rng: Option<&mut ChaCha8Rng>,
+) -> Option<(Vec<Action>, Vec<usize>)> {
+    let n = arrangement.len();
+    let mut at = arrangement.to_vec();
+    let mut on: Vec<Option<usize>> = vec![None; n];
+    let mut taken = vec![false; slots.len()];
+    let mut moves = Vec::new();
+    while on.iter().any(Option::is_none) {
+        if limits.expired() {
+            return None;
+        }
+        // For each disc not on a slot, the nearest free slot its pocket
+        // reaches.
+        let mut options: Vec<(f64, usize, usize, Vec<Point>)> = Vec::new();
+        for o in (0..n).filter(|&o| on[o].is_none()) {
+            let mut free: Vec<usize> = (0..slots.len()).filter(|&s| !taken[s]).collect();
+            free.sort_by(|&a, &b| at[o].dist(slots[a]).total_cmp(&at[o].dist(slots[b])));
+            if let Some((p, path)) = grid.first_reached(&at, o, free.iter().map(|&s| slots[s])) {
+                let s = free[free.iter().position(|&s| slots[s] == p).expect("a slot")];
+                options.push((at[o].dist(p), o, s, path));
+            }
+        }
+        if options.is_empty() {
+            return None;
+        }
+        let k = match rng.as_deref_mut() {
+            Some(rng) => rng.random_range(0..options.len()),
+            None => (0..options.len())
+                .min_by(|&a, &b| options[a].0.total_cmp(&options[b].0))
+                .expect("non-empty"),
+        };
+        let (_, o, s, path) = options.swap_remove(k);
+        at[o] = slots[s];
+        on[o] = Some(s);
+        taken[s] = true;
+        if path[0] != path[path.len() - 1] {
+            moves.push(Action { object: o, path });
+        }
+    }
+    Some((
+        moves,
+        on.into_iter().map(|s| s.expect("on a slot")).collect(),
+    ))
+}
+
+/// The slot graph of one lattice.
+struct Lattice {
+    slots: Vec<Point>,
+    /// Per slot, its neighbours and, per neighbour, the slots whose discs
+    /// block the slide between them.
+    next: Vec<Vec<(usize, Vec<usize>)>>,
+    /// Fewest slides between two slots, ignoring what blocks them.
+    hops: Vec<Vec<u32>>,
+}
+
+impl Lattice {
+    fn new(inst: &Instance, slots: Vec<Point>) -> Lattice {
+        let m = slots.len();
+        let ring = inst.workspace.ring();
+        let r = inst.radius;
+        let nearest = (0..m)
+            .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
+            .map(|(a, b)| slots[a].dist(slots[b]))
+            .fold(f64::INFINITY, f64::min);
+        let mut next = vec![Vec::new(); m];
+        for a in 0..m {
+            for b in 0..m {
+                if a == b
+                    || slots[a].dist(slots[b]) > NEIGHBOUR_REACH * nearest
+                    || segment_fault(inst, &ring, &[], 0, 0, slots[a], slots[b]).is_some()
+                {
+                    continue;
+                }
+                let block: Vec<usize> = (0..m)
+                    .filter(|&w| {
+                        w != a
+                            && w != b
+                            && point_segment_distance(slots[w], slots[a], slots[b])
+                                < 2.0 * r * (1.0 + BLOCK_MARGIN)
+                    })
+                    .collect();
+                next[a].push((b, block));
+            }
+        }
+        let hops = (0..m)
+            .map(|a| {
+                let mut d = vec![u32::MAX; m];
+                d[a] = 0;
+                let mut queue = vec![a];
+                let mut k = 0;
+                while k < queue.len() {
+                    let u = queue[k];
+                    k += 1;
+                    for &(v, _) in &next[u] {
+                        if d[v] == u32::MAX {
+                            d[v] = d[u] + 1;
+                            queue.push(v);
+                        }
+                    }
+                }
+                d
+            })
+            .collect();
+        Lattice { slots, next, hops }
+    }
+
+    /// The estimate of a state (`state[s]`: the disc on slot `s`): the slides
+    /// each disc needs to its target slot, ignoring the others.
+    fn estimate(&self, state: &[u8], target: &[usize]) -> Option<u32> {
+        let mut h = 0u32;
+        for (s, &d) in state.iter().enumerate() {
+            if d != EMPTY {
+                let k = self.hops[s][target[d as usize]];
+                if k == u32::MAX {
+                    return None;
+                }
+                h += k;
+            }
+        }
+        Some(h)
+    }
+
+    /// The slots disc `d` on slot `u` of `state` reaches along empty slots,
+    /// with the slides their neighbours leave open (its own slot vacated):
+    /// `u` first, then in the order reached; `prev` gets each one's
+    /// predecessor.
+    fn reach(&self, state: &[u8], u: usize, prev: &mut [usize]) -> Vec<usize> {
+        prev.iter_mut().for_each(|p| *p = usize::MAX);
+        prev[u] = u;
+        let mut queue = vec![u];
+        let mut q = 0;
+        while q < queue.len() {
+            let a = queue[q];
+            q += 1;
+            for (b, block) in &self.next[a] {
+                if prev[*b] == usize::MAX
+                    && state[*b] == EMPTY
+                    && block.iter().all(|&w| w == u || state[w] == EMPTY)
+                {
+                    prev[*b] = a;
+                    queue.push(*b);
+                }
+            }
+        }
+        queue
+    }
+
+    /// The puzzle's moves from slots `from` to slots `to` (per disc), by a
+    /// weighted best-first search (`f = g + WEIGHT h`) that expands at most
+    /// `nodes` states; the states expanded. Compact: each state generated
+    /// keeps only its move and the expanded state it came from, and states
+    /// are told apart by Zobrist fingerprints (a collision could only hide a
+    /// state, never yield a wrong move: the plan is checked).
+    fn puzzle(
+        &self,
+        from: &[usize],
+        to: &[usize],
+        nodes: u64,
+        limits: &Limits,
+    ) -> (Option<Vec<Action>>, u64) {
+        let m = self.slots.len();
+        let n = from.len();
+        let mut rng = ChaCha8Rng::seed_from_u64(ZOBRIST_STREAM);
+        let zobrist: Vec<u64> = (0..m * n).map(|_| rng.random()).collect();
+        let print = |state: &[u8]| {
+            state
+                .iter()
+                .enumerate()
+                .filter(|&(_, &d)| d != EMPTY)
+                .fold(0u64, |x, (s, &d)| x ^ zobrist[s * n + d as usize])
+        };
+        let mut start = vec![EMPTY; m];
+        for (d, &s) in from.iter().enumerate() {
+            start[s] = d as u8;
+        }
+        let mut goal = vec![EMPTY; m];
+        for (d, &s) in to.iter().enumerate() {
+            goal[s] = d as u8;
+        }
+        let Some(h0) = self.estimate(&start, to) else {
+            return (None, 0);
+        };
+        // Generated states: (expanded parent, disc, from, to, g); the first
+        // is the start.
+        let mut made: Vec<(u32, u8, u8, u8, u32)> = vec![(u32::MAX, 0, 0, 0, 0)];
+        // Expanded states, `m` bytes each, and the generated state each was.
+        let mut arena: Vec<u8> = Vec::new();
+        let mut was: Vec<u32> = Vec::new();
+        let mut seen: FxHashSet<u64> = FxHashSet::default();
+        seen.insert(print(&start));
+        let mut open = BinaryHeap::new();
+        open.push(Reverse((WEIGHT * h0, h0, 0u32)));
+        let mut spent = 0u64;
+        let mut prev = vec![usize::MAX; m];
+        let mut state = vec![EMPTY; m];
+        while let Some(Reverse((_, h, k))) = open.pop() {
+            let (parent, d, u, v, g) = made[k as usize];
+            if parent == u32::MAX {
+                state.copy_from_slice(&start);
+            } else {
+                let p = parent as usize * m;
+                state.copy_from_slice(&arena[p..p + m]);
+                state[u as usize] = EMPTY;
+                state[v as usize] = d;
+            }
+            if h == 0 && state == goal {
+                return (Some(self.replay(&made, &arena, &was, k)), spent);
+            }
+            spent += 1;
+            if spent >= nodes || (spent.is_multiple_of(256) && limits.expired()) {
+                return (None, spent);
+            }
+            let here = (arena.len() / m) as u32;
+            arena.extend_from_slice(&state);
+            was.push(k);
+            let fp = print(&state);
+            for u in 0..m {
+                let d = state[u];
+                if d == EMPTY {
+                    continue;
+                }
+                let t = to[d as usize];
+                let reached = self.reach(&state, u, &mut prev);
+                for &v in &reached[1..] {
+                    let next_fp = fp ^ zobrist[u * n + d as usize] ^ zobrist[v * n + d as usize];
+                    if !seen.insert(next_fp) {
+                        continue;
+                    }
+                    let h2 = h + self.hops[v][t] - self.hops[u][t];
+                    made.push((here, d, u as u8, v as u8, g + 1));
+                    let id = (made.len() - 1) as u32;
+                    open.push(Reverse((g + 1 + WEIGHT * h2, h2, id)));
+                }
+            }
+        }
+        (None, spent)
+    }
+
+    /// The actions that lead to generated state `k`, each along the slots
+    /// its disc passes (`arena`: the expanded states, `was`: the generated
+    /// state each one was).
+    fn replay(
+        &self,
+        made: &[(u32, u8, u8, u8, u32)],
+        arena: &[u8],
+        was: &[u32],
+        mut k: u32,
+    ) -> Vec<Action> {
+        let m = self.slots.len();
+        let mut steps = Vec::new();
+        loop {
+            let (parent, d, u, v, _) = made[k as usize];
+            if parent == u32::MAX {
+                break;
+            }
+            steps.push((parent, d, u as usize, v as usize));
+            k = was[parent as usize];
+        }
+        steps.reverse();
+        let mut prev = vec![usize::MAX; m];
+        steps
+            .into_iter()
+            .map(|(parent, d, u, v)| {
+                let p = parent as usize * m;
+                let state = &arena[p..p + m];
+                self.reach(state, u, &mut prev);
+                let mut way = vec![v];
+                while *way.last().expect("non-empty") != u {
+                    way.push(prev[*way.last().expect("non-empty")]);
+                }
+                way.reverse();
+                Action {
+                    object: d as usize,
+                    path: way.iter().map(|&s| self.slots[s]).collect(),
+                }
+            })
+            .collect()
+    }
+}
+#[cfg(test)]
+mod tests;

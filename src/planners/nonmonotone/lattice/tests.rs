@@ -1,0 +1,123 @@
+use super::*;
+use crate::generate::{GenerateSpec, generate};
+
+fn table(objects: usize, density: f64, seed: u64) -> Instance {
+    generate(&GenerateSpec {
+        objects,
+        density,
+        seed,
+        workspace_width: None,
+        sizes: Vec::new(),
+    })
+    .unwrap()
+}
+
+/// Discs on the slots `starts` of a 9 x 9 table of radius 1, going to `goals`.
+fn on_slots(starts: &[[f64; 2]], goals: &[[f64; 2]]) -> Instance {
+    Instance::from_json(
+        &serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 9.0, "height": 9.0},
+            "starts": starts, "goals": goals})
+        .to_string(),
+    )
+    .unwrap()
+}
+
+#[test]
+fn lattices_keep_their_slots_apart_and_inside_the_table() {
+    let inst = table(12, 0.3, 5);
+    let r = inst.radius;
+    let ring = inst.workspace.ring();
+    let all = lattices(&inst);
+    assert!(!all.is_empty());
+    let mut last = f64::INFINITY;
+    for slots in &all {
+        assert!(slots.len() >= inst.n() + HOLES);
+        let mut nearest = f64::INFINITY;
+        for (a, &p) in slots.iter().enumerate() {
+            assert!(segment_fault(&inst, &ring, &[], 0, 0, p, p).is_none());
+            for &q in &slots[a + 1..] {
+                nearest = nearest.min(p.dist(q));
+            }
+        }
+        assert!(nearest >= 2.0 * r * (1.0 - 1e-9), "{nearest}");
+        // Roomiest first.
+        assert!(nearest <= last * (1.0 + 1e-9));
+        last = nearest;
+    }
+}
+
+#[test]
+fn merging_joins_an_objects_moves_in_a_row_and_drops_those_that_return() {
+    let p = |x: f64| Point::new(x, 0.0);
+    let act = |object, path: Vec<Point>| Action { object, path };
+    let actions = vec![
+        act(0, vec![p(0.0), p(1.0)]),
+        act(1, vec![p(5.0), p(6.0), p(5.0)]),
+        act(0, vec![p(1.0), p(2.0)]),
+        act(2, vec![p(9.0), p(8.0)]),
+    ];
+    // 1 comes back where it was: dropped, and 0's two moves become one.
+    let out = merged(actions);
+    assert_eq!(out.len(), 2);
+    assert_eq!(
+        (out[0].object, out[0].path.clone()),
+        (0, vec![p(0.0), p(1.0), p(2.0)])
+    );
+    assert_eq!(out[1].object, 2);
+}
+
+#[test]
+fn the_puzzle_exchanges_discs_through_the_holes() {
+    // A 3 x 3 square grid of slots 3 apart (radius 1: no slot blocks a slide
+    // between two others); seven discs, two holes; discs 0 and 1 trade
+    // places, so someone must step aside.
+    let slot = |k: usize| [1.5 + 3.0 * (k % 3) as f64, 1.5 + 3.0 * (k / 3) as f64];
+    let slots: Vec<Point> = (0..9).map(|k| Point::from(slot(k))).collect();
+    let inst = on_slots(
+        &(0..7).map(slot).collect::<Vec<_>>(),
+        &[1, 0, 2, 3, 4, 5, 6].map(slot),
+    );
+    let lattice = Lattice::new(&inst, slots);
+    let from: Vec<usize> = (0..7).collect();
+    let to = vec![1, 0, 2, 3, 4, 5, 6];
+    let limits = Limits::with_time(None);
+    let (moves, spent) = lattice.puzzle(&from, &to, 100_000, &limits);
+    let moves = moves.expect("a puzzle plan");
+    assert!(spent > 0);
+    let plan = Plan {
+        status: Status::Solved,
+        planner: String::new(),
+        actions: moves,
+        stats: Default::default(),
+    };
+    check(&inst, &plan).unwrap();
+    // No plan does it in two moves: one of them must go elsewhere first.
+    assert!(plan.actions.len() >= 3);
+}
+
+#[test]
+fn a_lattice_plan_replays_in_the_checker() {
+    // A generated table with room to spare: entry, puzzle and exit give a
+    // plan the checker accepts (`plan` checks it, and so does this test).
+    let inst = table(8, 0.3, 11);
+    let limits = Limits::with_time(None);
+    let (actions, spent) = plan(&inst, &limits, 200_000);
+    let actions = actions.expect("a lattice plan");
+    assert!(spent <= 200_000);
+    let plan = Plan {
+        status: Status::Solved,
+        planner: String::new(),
+        actions,
+        stats: Default::default(),
+    };
+    check(&inst, &plan).unwrap();
+}
+
+#[test]
+fn discs_of_different_sizes_are_left_to_the_other_planners() {
+    let mut inst = table(6, 0.2, 3);
+    inst.radii = vec![inst.radius; inst.n()];
+    inst.radii[0] *= 0.5;
+    assert_eq!(plan(&inst, &Limits::with_time(None), 1_000).0, None);
+}
