@@ -41,6 +41,8 @@ pub(super) struct Grid<'i> {
     stamp: Vec<u32>,
     parent: Vec<u32>,
     round: u32,
+    /// Work done so far: cells tested in floods, and segments tested.
+    work: std::cell::Cell<u64>,
 }
 
 impl<'i> Grid<'i> {
@@ -64,6 +66,7 @@ impl<'i> Grid<'i> {
             stamp: vec![0; nx * ny],
             parent: vec![NO_PARENT; nx * ny],
             round: 0,
+            work: std::cell::Cell::new(0),
         };
         grid.clearance = (0..nx * ny)
             .map(|c| {
@@ -82,6 +85,12 @@ impl<'i> Grid<'i> {
             })
             .collect();
         grid
+    }
+
+    /// The work done so far: grid cells tested in floods, and segments
+    /// tested, since the grid was made.
+    pub fn work(&self) -> u64 {
+        self.work.get()
     }
 
     fn centre(&self, c: u32) -> Point {
@@ -120,6 +129,7 @@ impl<'i> Grid<'i> {
     /// Whether `o` can slide straight from `a` to `b` in `at` (the checker's
     /// test).
     pub fn straight(&self, at: &[Point], o: usize, a: Point, b: Point) -> bool {
+        self.work.set(self.work.get() + 1);
         segment_fault(self.inst, &self.ring, at, o, 0, a, b).is_none()
     }
 
@@ -160,6 +170,7 @@ impl<'i> Grid<'i> {
                     continue;
                 }
                 self.stamp[d as usize] = round;
+                self.work.set(self.work.get() + 1);
                 if self.free(at, o, d) {
                     self.parent[d as usize] = c;
                     queue.push(d);

@@ -59,6 +59,11 @@ const BLOCK_MARGIN: f64 = 1e-6;
 /// Tries of the entry to a lattice (the first greedy, the others drawing
 /// the disc that moves at random).
 const ENTRY_TRIES: u32 = 8;
+/// Grid cells and segments the entries of one lattice plan may test in all
+/// (see [`Grid::work`]): on the public density-0.5 tables a plan took at most
+/// about 400 000; where the table has room but the runs failed (density 0.4,
+/// 50 objects) the entries can test millions and still get stuck.
+const ENTRY_WORK: u64 = 1_000_000;
 /// Mixed into the entry's seeds.
 const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
 /// Seed of the puzzle's Zobrist keys.
@@ -76,7 +81,7 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
     let mut grid = Grid::new(inst);
     let mut spent = 0;
     for slots in lattices(inst).into_iter().take(LATTICES) {
-        if limits.expired() || spent >= nodes {
+        if limits.expired() || spent >= nodes || grid.work() > ENTRY_WORK {
             break;
         }
         let Some((enter, from)) = entry(&mut grid, &inst.starts, &slots, limits) else {
@@ -213,7 +218,7 @@ fn entry_try(
     let mut taken = vec![false; slots.len()];
     let mut moves = Vec::new();
     while on.iter().any(Option::is_none) {
-        if limits.expired() {
+        if limits.expired() || grid.work() > ENTRY_WORK {
             return None;
         }
         // For each disc not on a slot, the nearest free slot its pocket
