@@ -14,7 +14,11 @@
 //! stops at the lower bound (the plan is then optimal), when the exhaustive
 //! search proves that no plan with fewer actions exists among its candidates,
 //! after [`Lazy::patience`] runs without a better plan, after [`Lazy::runs`]
-//! runs, at the node budget or at the deadline.
+//! runs, at the node budget or at the deadline. When the first runs reach no
+//! plan, the plan through a lattice of slots ([`lattice`], for tables packed
+//! near their limit) is made once; it is kept only for want of a better one,
+//! and the loop goes on as though there were none until a run reaches the
+//! goals.
 //!
 //! Every budget that steers the loop counts nodes (see [`Run::nodes`] and the
 //! exhaustive search's nodes): a run after the first may make [`RUN_SHARE`]

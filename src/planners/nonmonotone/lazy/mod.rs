@@ -25,7 +25,9 @@
 //! later is dropped whenever the plan stays valid without it. The anytime loop
 //! (`anytime`) makes further runs (with a lookahead, with noise) and, on
 //! instances small enough for it, runs the exhaustive search of `optimal` over
-//! the same candidate positions for a plan with fewer actions. Every budget
+//! the same candidate positions for a plan with fewer actions (guided by the
+//! plans found, `guide`); on tables where no run reaches the goals, it offers
+//! the plan through a lattice of slots (`super::lattice`). Every budget
 //! that steers it counts work (arrangements made, search states), never
 //! seconds, so that the same instance and seed give the same plan at any
 //! machine load; the deadline only ends the solve. Objects whose start is their
