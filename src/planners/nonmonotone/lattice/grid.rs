@@ -179,19 +179,20 @@ impl<'i> Grid<'i> {
         }
     }
 
-    /// The first of `targets` (in their order) that object `o` reaches from
-    /// where it stands in `at`, and its path there, straightened where the
-    /// exact test allows: a target is reached when it is free of the others
-    /// and joins the mover's pocket (or the mover itself) by a clear segment.
+    /// The first of `targets` (its index among them) that object `o`
+    /// reaches from where it stands in `at`, and its path there, straightened
+    /// where the exact test allows: a target is reached when it is free of the
+    /// others and joins the mover's pocket (or the mover itself) by a clear
+    /// segment.
     pub fn first_reached(
         &mut self,
         at: &[Point],
         o: usize,
         targets: impl IntoIterator<Item = Point>,
-    ) -> Option<(Point, Vec<Point>)> {
+    ) -> Option<(usize, Vec<Point>)> {
         let reach = 2.0 * self.inst.radius * (1.0 - crate::geometry::CONTACT_TOLERANCE);
         let mut flooded = false;
-        for target in targets {
+        for (k, target) in targets.into_iter().enumerate() {
             if at
                 .iter()
                 .enumerate()
@@ -200,7 +201,7 @@ impl<'i> Grid<'i> {
                 continue;
             }
             if self.straight(at, o, at[o], target) {
-                return Some((target, vec![at[o], target]));
+                return Some((k, vec![at[o], target]));
             }
             if !flooded {
                 self.flood(at, o);
@@ -225,7 +226,7 @@ impl<'i> Grid<'i> {
             pts.extend(cells.iter().rev().map(|&c| self.centre(c)));
             pts.push(target);
             pts.dedup();
-            return Some((target, self.straighten(at, o, &pts)));
+            return Some((k, self.straighten(at, o, &pts)));
         }
         None
     }

@@ -155,7 +155,7 @@ fn lattices(inst: &Instance) -> Vec<Vec<Point>> {
     for transpose in [false, true] {
         let (along, across) = if transpose { (h, w) } else { (w, h) };
         for k in 2..=MAX_SIDE {
-            for rows in 2..=MAX_SIDE {
+            for rows in (2..=MAX_SIDE).filter(|rows| k * rows >= need) {
                 let step = along / (k as f64 - 0.5);
                 let rise = across / (rows as f64 - 1.0);
                 let diagonal = (0.25 * step * step + rise * rise).sqrt();
@@ -227,9 +227,8 @@ fn entry_try(
         for o in (0..n).filter(|&o| on[o].is_none()) {
             let mut free: Vec<usize> = (0..slots.len()).filter(|&s| !taken[s]).collect();
             free.sort_by(|&a, &b| at[o].dist(slots[a]).total_cmp(&at[o].dist(slots[b])));
-            if let Some((p, path)) = grid.first_reached(&at, o, free.iter().map(|&s| slots[s])) {
-                let s = free[free.iter().position(|&s| slots[s] == p).expect("a slot")];
-                options.push((at[o].dist(p), o, s, path));
+            if let Some((k, path)) = grid.first_reached(&at, o, free.iter().map(|&s| slots[s])) {
+                options.push((at[o].dist(slots[free[k]]), o, free[k], path));
             }
         }
         if options.is_empty() {

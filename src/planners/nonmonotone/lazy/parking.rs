@@ -231,9 +231,20 @@ mod tests {
     use super::super::Lazy;
     use super::super::run::Run;
     use super::super::run::tests::{greedy, world};
-    use crate::geometry::point_polyline_distance;
+    use crate::geometry::{Point, point_polyline_distance};
     use crate::instance::discs_overlap;
     use crate::planners::Limits;
+
+    /// Some of `spots` are `late`, some are not, and every late one comes
+    /// after every other.
+    fn assert_late_ones_last(spots: &[Point], late: impl Fn(Point) -> bool) {
+        let first = spots.iter().position(|&x| late(x));
+        assert!(first.is_some_and(|k| k > 0), "{spots:?}");
+        assert!(
+            spots[first.unwrap()..].iter().all(|&x| late(x)),
+            "{spots:?}"
+        );
+    }
 
     #[test]
     fn a_spot_that_covers_no_goal_comes_before_one_that_does() {
@@ -259,12 +270,7 @@ mod tests {
         let covers_goal = |x| discs_overlap(x, 1.0, inst.goals[2], 1.0);
         // Some spots cover object 2's goal, some do not, and every one that
         // does not comes first.
-        let first_bad = spots.iter().position(|&x| covers_goal(x));
-        assert!(first_bad.is_some_and(|k| k > 0), "{spots:?}");
-        assert!(
-            spots[first_bad.unwrap()..].iter().all(|&x| covers_goal(x)),
-            "{spots:?}"
-        );
+        assert_late_ones_last(&spots, covers_goal);
     }
 
     #[test]
@@ -287,12 +293,7 @@ mod tests {
         let behind = |x| point_polyline_distance(cleared, &[x, home]) < 2.0;
         // Some spots lie behind object 0's goal, and every one that does comes
         // after every one that does not.
-        let first_behind = spots.iter().position(|&x| behind(x));
-        assert!(first_behind.is_some_and(|k| k > 0), "{spots:?}");
-        assert!(
-            spots[first_behind.unwrap()..].iter().all(|&x| behind(x)),
-            "{spots:?}"
-        );
+        assert_late_ones_last(&spots, behind);
     }
 
     #[test]
