@@ -6,7 +6,8 @@
 //! over the workspace's).
 
 use crate::geometry::Point;
-use crate::instance::{Instance, Workspace, discs_overlap};
+use crate::geometry::clearance::discs_overlap;
+use crate::instance::{Instance, Workspace};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

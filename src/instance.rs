@@ -2,9 +2,8 @@
 //! their JSON form (see `docs/FORMAT.md`), the TRLB arrangement files, and the
 //! validation that rejects bad input with a message naming the culprit.
 
-use crate::geometry::{
-    CONTACT_TOLERANCE, Point, RingDefect, check_simple_ring, point_in_ring, point_ring_distance,
-};
+use crate::geometry::clearance::{self, WallHit};
+use crate::geometry::{Point, RingDefect, check_simple_ring};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
@@ -316,6 +315,23 @@ impl Instance {
         goal_ids(self.n())
     }
 
+    /// Whether `a` and `b` are one place on this table: the checker's test
+    /// of an object standing where it should (see
+    /// [`clearance::same_place`]).
+    pub(crate) fn same_place(&self, a: Point, b: Point) -> bool {
+        clearance::same_place(a, b, self.radius)
+    }
+
+    /// Whether object `i` starts at its goal: it need never move.
+    pub fn stays(&self, i: usize) -> bool {
+        self.same_place(self.starts[i], self.goals[i])
+    }
+
+    /// The objects away from their goals, in id order.
+    pub(crate) fn moving(&self) -> Vec<usize> {
+        (0..self.n()).filter(|&i| !self.stays(i)).collect()
+    }
+
     /// The paper's density: `n pi r^2 / area of the workspace`; with
     /// [`Instance::radii`], the discs' summed area over the workspace's.
     pub fn density(&self) -> f64 {
@@ -558,7 +574,7 @@ impl Instance {
             (PositionKind::Start, &self.starts),
             (PositionKind::Goal, &self.goals),
         ] {
-            if let Some((a, b)) = first_colliding_pair(list, &radii) {
+            if let Some((a, b)) = clearance::first_colliding_pair(list, &radii) {
                 return Err(InstanceError::Overlap {
                     kind,
                     a,
@@ -579,69 +595,26 @@ impl Instance {
         p: Point,
         radius: f64,
     ) -> Result<(), InstanceError> {
-        let r_min = radius * (1.0 - CONTACT_TOLERANCE);
-        let ring = self.workspace.ring();
-        if !point_in_ring(p, &ring) || point_ring_distance(p, &ring) < r_min {
-            return Err(InstanceError::OutsideWorkspace {
-                kind,
-                index,
-                point: p,
-                radius,
-            });
-        }
-        for (k, o) in self.obstacles.iter().enumerate() {
-            if point_in_ring(p, o) || point_ring_distance(p, o) < r_min {
-                return Err(InstanceError::InsideObstacle {
+        match clearance::segment_wall_hit(&self.workspace.ring(), &self.obstacles, p, p, radius) {
+            None => Ok(()),
+            Some(WallHit::Outside | WallHit::NearWall { .. }) => {
+                Err(InstanceError::OutsideWorkspace {
                     kind,
                     index,
                     point: p,
-                    obstacle: k,
-                });
+                    radius,
+                })
             }
-        }
-        Ok(())
-    }
-}
-
-/// Whether discs of radii `ra` at `a` and `rb` at `b` collide (centres closer
-/// than `ra + rb`, touching allowed).
-#[inline]
-pub(crate) fn discs_overlap(a: Point, ra: f64, b: Point, rb: f64) -> bool {
-    let reach = (ra + rb) * (1.0 - CONTACT_TOLERANCE);
-    // The distance is at least either coordinate's difference: most pairs of
-    // a planner's tests are far apart, and this spares their square root.
-    if (a.x - b.x).abs() >= reach || (a.y - b.y).abs() >= reach {
-        return false;
-    }
-    a.dist(b) < reach
-}
-
-/// The first pair `(i, j)`, `i < j`, of colliding discs (disc `i` of radius
-/// `radii[i]` at `points[i]`), found with a uniform grid.
-pub(crate) fn first_colliding_pair(points: &[Point], radii: &[f64]) -> Option<(usize, usize)> {
-    let cell = 2.0 * radii.iter().copied().fold(0.0, f64::max);
-    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut grid: rustc_hash::FxHashMap<(i64, i64), Vec<usize>> = Default::default();
-    for (i, &p) in points.iter().enumerate() {
-        grid.entry(key(p)).or_default().push(i);
-    }
-    let mut best: Option<(usize, usize)> = None;
-    for (j, &p) in points.iter().enumerate() {
-        let (cx, cy) = key(p);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for &i in grid.get(&(cx + dx, cy + dy)).into_iter().flatten() {
-                    if i < j
-                        && discs_overlap(points[i], radii[i], p, radii[j])
-                        && best.is_none_or(|b| (i, j) < b)
-                    {
-                        best = Some((i, j));
-                    }
-                }
+            Some(WallHit::InObstacle { obstacle } | WallHit::NearObstacle { obstacle, .. }) => {
+                Err(InstanceError::InsideObstacle {
+                    kind,
+                    index,
+                    point: p,
+                    obstacle,
+                })
             }
         }
     }
-    best
 }
 
 fn finite_positive(field: &str, value: f64) -> Result<(), InstanceError> {

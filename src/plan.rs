@@ -1,11 +1,13 @@
 //! Plans, their JSON form (see `docs/FORMAT.md`), and the plan checker.
 //!
-//! The checker replays a plan with exact distances on the instance alone; it
-//! shares no code with the region decomposition or the planners.
+//! The checker replays a plan with exact distances on the instance alone,
+//! under the collision model's one clearance rule
+//! ([`crate::geometry::clearance`]); it shares no code with the region
+//! decomposition or the planners' searches. The test suite replays every plan
+//! it checks a second time with geometry of its own.
 
-use crate::geometry::{
-    CONTACT_TOLERANCE, Point, point_in_ring, point_segment_distance, segment_ring_distance,
-};
+use crate::geometry::Point;
+use crate::geometry::clearance::{self, WallHit};
 use crate::instance::Instance;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
@@ -478,8 +480,7 @@ pub fn check(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
         return Ok(());
     }
     check_shape(inst, plan)?;
-    let r = inst.radius;
-    let same = |a: Point, b: Point| a.dist(b) <= r * CONTACT_TOLERANCE;
+    let same = |a: Point, b: Point| inst.same_place(a, b);
     let mut at: Vec<Point> = inst.starts.clone();
     let ring = inst.workspace.ring();
     for (k, act) in plan.actions.iter().enumerate() {
@@ -521,7 +522,10 @@ pub fn check(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
     Ok(())
 }
 
-pub(crate) fn segment_fault(
+/// What is wrong with object `object` sliding from `a` to `b` (segment
+/// `segment` of its action) while the others stand at `at`, by the exact
+/// form of the clearance rule.
+fn segment_fault(
     inst: &Instance,
     ring: &[Point],
     at: &[Point],
@@ -530,55 +534,42 @@ pub(crate) fn segment_fault(
     a: Point,
     b: Point,
 ) -> Option<Fault> {
-    let r = inst.radius_of(object);
-    let rmin = r * (1.0 - CONTACT_TOLERANCE);
-    if !point_in_ring(a, ring) || !point_in_ring(b, ring) {
-        return Some(Fault::LeavesWorkspace { object, segment });
-    }
-    let dw = segment_ring_distance(a, b, ring);
-    if dw < rmin {
-        return Some(Fault::NearWall {
-            object,
-            segment,
-            distance: dw,
-            radius: r,
+    let radius = inst.radius_of(object);
+    if let Some(hit) = clearance::segment_wall_hit(ring, &inst.obstacles, a, b, radius) {
+        return Some(match hit {
+            WallHit::Outside => Fault::LeavesWorkspace { object, segment },
+            WallHit::NearWall { distance } => Fault::NearWall {
+                object,
+                segment,
+                distance,
+                radius,
+            },
+            WallHit::InObstacle { obstacle } => Fault::EntersObstacle {
+                object,
+                segment,
+                obstacle,
+            },
+            WallHit::NearObstacle { obstacle, distance } => Fault::NearObstacle {
+                object,
+                segment,
+                obstacle,
+                distance,
+                radius,
+            },
         });
     }
-    for (k, obs) in inst.obstacles.iter().enumerate() {
-        if point_in_ring(a, obs) {
-            return Some(Fault::EntersObstacle {
-                object,
-                segment,
-                obstacle: k,
-            });
-        }
-        let d = segment_ring_distance(a, b, obs);
-        if d < rmin {
-            return Some(Fault::NearObstacle {
-                object,
-                segment,
-                obstacle: k,
-                distance: d,
-                radius: r,
-            });
-        }
-    }
-    for (j, &q) in at.iter().enumerate() {
-        if j != object {
-            let reach = r + inst.radius_of(j);
-            let d = point_segment_distance(q, a, b);
-            if d < reach * (1.0 - CONTACT_TOLERANCE) {
-                return Some(Fault::Collides {
-                    object,
-                    segment,
-                    other: j,
-                    distance: d,
-                    two_r: reach,
-                });
-            }
-        }
-    }
-    None
+    let others = at
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != object)
+        .map(|(j, &q)| (j, q, inst.radius_of(j)));
+    clearance::segment_disc_hit(a, b, radius, others).map(|(other, distance)| Fault::Collides {
+        object,
+        segment,
+        other,
+        distance,
+        two_r: radius + inst.radius_of(other),
+    })
 }
 
 #[cfg(test)]

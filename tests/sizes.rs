@@ -217,7 +217,10 @@ fn every_planner_on_tables_of_two_sizes_gives_checked_plans_and_none_beats_optim
         // The lower bound counts the true overlaps of two sizes.
         let ctx = Context::new(&inst, 1);
         if optimal.status == Status::Solved {
-            assert!(ctx.plane_bound().actions <= optimal.actions.len(), "{name}");
+            assert!(
+                ctx.plane_bound(&Limits::default()).unwrap().actions <= optimal.actions.len(),
+                "{name}"
+            );
         }
     }
     // Not a test of nothing: most tables have a proven optimum to compare with.

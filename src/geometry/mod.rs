@@ -1,8 +1,10 @@
-//! Plane geometry in floating point: points, segments, polygons and the exact
-//! clearance predicates that the plan checker and the path realiser share.
+//! Plane geometry in floating point: points, segments, polygons, boolean
+//! operations on the grid, and the collision model's clearance rule
+//! ([`clearance`]) that the plan checker and every planner share.
 //!
 //! Nothing here knows about objects, regions or planners.
 
+pub(crate) mod clearance;
 pub(crate) mod disc;
 pub(crate) mod overlay;
 
@@ -69,13 +71,6 @@ impl Point {
     }
 }
 
-/// Relative tolerance of every contact test: two discs of radius `r` collide
-/// when their centres are closer than `2r (1 - CONTACT_TOLERANCE)`, a disc hits
-/// a wall when its centre is closer than `r (1 - CONTACT_TOLERANCE)` to it.
-/// It only absorbs the rounding of the distance computation itself, so that
-/// touching configurations (exactly `2r`) are accepted however they are written.
-pub(crate) const CONTACT_TOLERANCE: f64 = 1e-9;
-
 /// Distance from `p` to the segment `[a, b]`.
 pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let ab = b.minus(a);
@@ -85,45 +80,6 @@ pub(crate) fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     }
     let t = (p.minus(a).dot(ab) / len2).clamp(0.0, 1.0);
     p.dist(a.plus(ab.scale(t)))
-}
-
-/// Whether points come closer than `reach` to the segment `[a, b]`: a box test
-/// (the segment's box grown by `reach`) before the squared distance, for
-/// scanning many discs against one segment.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct NearSegment {
-    a: Point,
-    b: Point,
-    lo: Point,
-    hi: Point,
-    reach2: f64,
-}
-
-impl NearSegment {
-    #[inline]
-    pub(crate) fn new(a: Point, b: Point, reach: f64) -> Self {
-        NearSegment {
-            a,
-            b,
-            lo: Point::new(a.x.min(b.x) - reach, a.y.min(b.y) - reach),
-            hi: Point::new(a.x.max(b.x) + reach, a.y.max(b.y) + reach),
-            reach2: reach * reach,
-        }
-    }
-
-    /// Whether `c` is closer than `within` (at most the `reach` the segment
-    /// was made with) to the segment.
-    #[inline]
-    pub(crate) fn near_within(&self, c: Point, within: f64) -> bool {
-        debug_assert!(within <= self.reach2.sqrt() * (1.0 + 1e-12));
-        self.in_box(c) && point_segment_distance_sq(c, self.a, self.b) < within * within
-    }
-
-    /// Whether `c` lies inside the segment's box grown by `reach`.
-    #[inline]
-    fn in_box(&self, c: Point) -> bool {
-        c.x > self.lo.x && c.x < self.hi.x && c.y > self.lo.y && c.y < self.hi.y
-    }
 }
 
 /// Squared distance from `p` to the segment `[a, b]` (no square root, for
@@ -312,6 +268,51 @@ pub(crate) fn convex_hull(points: &[Point]) -> Vec<Point> {
         hull.pop();
     }
     hull
+}
+
+/// Points bucketed by a uniform grid of square cells: the points within one
+/// cell side of a place lie in its own cell and the eight around it.
+#[derive(Clone, Debug)]
+pub(crate) struct PointGrid {
+    cell: f64,
+    cells: rustc_hash::FxHashMap<(i64, i64), Vec<usize>>,
+}
+
+impl PointGrid {
+    /// The grid of `points` (point `i` under index `i`) with cells of side
+    /// `cell` (positive).
+    pub(crate) fn new(points: impl IntoIterator<Item = Point>, cell: f64) -> Self {
+        let mut grid = PointGrid {
+            cell: cell.max(f64::MIN_POSITIVE),
+            cells: Default::default(),
+        };
+        for (i, p) in points.into_iter().enumerate() {
+            grid.cells.entry(grid.key(p)).or_default().push(i);
+        }
+        grid
+    }
+
+    fn key(&self, p: Point) -> (i64, i64) {
+        (
+            (p.x / self.cell).floor() as i64,
+            (p.y / self.cell).floor() as i64,
+        )
+    }
+
+    /// The points of the cells round `p`'s (every point within one cell side
+    /// of `p`, and some farther), in no particular order.
+    pub(crate) fn near(&self, p: Point) -> impl Iterator<Item = usize> + '_ {
+        let (cx, cy) = self.key(p);
+        (-1..=1).flat_map(move |dx| {
+            (-1..=1).flat_map(move |dy| {
+                self.cells
+                    .get(&(cx + dx, cy + dy))
+                    .into_iter()
+                    .flatten()
+                    .copied()
+            })
+        })
+    }
 }
 
 /// Axis-aligned bounding box `(min, max)` of a non-empty point list.

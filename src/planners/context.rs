@@ -85,57 +85,87 @@ impl<'a> Context<'a> {
     /// The instance's lower bound on the actions of every plan (see
     /// [`bounds::lower_bound`]), computed once.
     pub fn lower_bound(&self) -> bounds::LowerBound {
-        *self
-            .lower_bound
-            .get_or_init(|| bounds::lower_bound(self.instance))
+        self.lower_bound_within(&Limits::default())
+    }
+
+    /// [`Context::lower_bound`] within `limits`: past the deadline a weaker
+    /// bound (not [`bounds::LowerBound::exact`]), which is not kept.
+    pub(crate) fn lower_bound_within(&self, limits: &Limits) -> bounds::LowerBound {
+        if let Some(b) = self.lower_bound.get() {
+            return *b;
+        }
+        let bound = bounds::lower_bound_within(self.instance, limits);
+        if !limits.expired() {
+            let _ = self.lower_bound.set(bound);
+        }
+        bound
+    }
+
+    /// The overhand lower bound, if it was computed already.
+    pub(crate) fn lower_bound_known(&self) -> Option<bounds::LowerBound> {
+        self.lower_bound.get().copied()
+    }
+
+    /// The in-plane lower bound, if it was computed already.
+    pub(crate) fn plane_bound_known(&self) -> Option<bounds::LowerBound> {
+        self.plane_bound.get().copied()
     }
 
     /// The instance's in-plane lower bound (see the [`bounds`] module; at
     /// least [`Context::lower_bound`]): the orderings and the objects that must
     /// step aside that the discs' ways prove, computed once on the outer
-    /// decomposition of the instance's positions.
-    pub fn plane_bound(&self) -> bounds::LowerBound {
-        *self.plane_bound.get_or_init(|| {
-            let none = Limits::default();
-            let at = |segments: usize, bound: Bound| {
-                self.graph_at(segments, bound, &none)
-                    .expect("no limit to stop it")
-            };
-            let coarse = at(
-                super::monotone::proof::coarse_segments(&self.settings),
-                Bound::Outer,
-            );
-            let inner = self.graph(&none).expect("no limit to stop it");
-            let levels = super::monotone::proof::levels(&self.settings);
-            // Proved cut: the coarse outer graph has no walk; or it has one,
-            // the conservative graph has none, and a finer outer graph has
-            // none either (the proofs' refinement, its first two levels: the
-            // finer ones cost more than the bound is worth).
-            let cut = |s, t, forbidden: &crate::bitset::PosSet| {
-                if !coarse.connected(s, t, forbidden) {
-                    return true;
-                }
-                if inner.connected(s, t, forbidden) {
-                    return false;
-                }
-                levels
-                    .iter()
-                    .take(BOUND_LEVELS)
-                    .any(|&k| !at(k, Bound::Outer).connected(s, t, forbidden))
-            };
-            let mut bound = bounds::plane_bound(self.instance, &coarse, cut);
-            if bound.actions == bound.moving
-                && bound.moving > 0
-                && super::monotone::dfs_dp::proves_not_monotone(
-                    self,
-                    &none.capped(MONOTONE_BOUND_NODES),
-                )
-            {
-                bound.actions += 1;
-                bound.not_monotone = true;
+    /// decomposition of the instance's positions. `None` when `limits` stop
+    /// it first (nothing is kept then: a later call starts again).
+    pub fn plane_bound(&self, limits: &Limits) -> Option<bounds::LowerBound> {
+        if let Some(b) = self.plane_bound.get() {
+            return Some(*b);
+        }
+        let bound = self.compute_plane_bound(limits)?;
+        Some(*self.plane_bound.get_or_init(|| bound))
+    }
+
+    fn compute_plane_bound(&self, limits: &Limits) -> Option<bounds::LowerBound> {
+        let coarse = self.graph_at(
+            super::monotone::proof::coarse_segments(&self.settings),
+            Bound::Outer,
+            limits,
+        )?;
+        let inner = self.graph(limits)?;
+        let levels = super::monotone::proof::levels(&self.settings);
+        // Proved cut: the coarse outer graph has no walk; or it has one,
+        // the conservative graph has none, and a finer outer graph has
+        // none either (the proofs' refinement, its first two levels: the
+        // finer ones cost more than the bound is worth). `None`: a graph
+        // was not built within the limits.
+        let cut = |s, t, forbidden: &crate::bitset::PosSet| -> Option<bool> {
+            if !coarse.connected(s, t, forbidden) {
+                return Some(true);
             }
-            bound
-        })
+            if inner.connected(s, t, forbidden) {
+                return Some(false);
+            }
+            for &k in levels.iter().take(BOUND_LEVELS) {
+                if !self
+                    .graph_at(k, Bound::Outer, limits)?
+                    .connected(s, t, forbidden)
+                {
+                    return Some(true);
+                }
+            }
+            Some(false)
+        };
+        let mut bound = bounds::plane_bound(self.instance, &coarse, cut, limits)?;
+        if bound.actions == bound.moving && bound.moving > 0 {
+            match super::monotone::dfs_dp::proves_not_monotone(self, limits, MONOTONE_BOUND_NODES) {
+                Some(true) => {
+                    bound.actions += 1;
+                    bound.not_monotone = true;
+                }
+                Some(false) => {}
+                None => return None,
+            }
+        }
+        Some(bound)
     }
 
     /// The region graph over starts, goals, the instance's buffers and the
@@ -216,9 +246,17 @@ impl<'a> Context<'a> {
 
     /// The proof behind [`Context::infeasibility`], with the objects it names.
     pub(crate) fn infeasible(&self) -> Option<&infeasibility::Infeasible> {
-        self.infeasibility
-            .get_or_init(|| infeasibility::find(self.instance, &self.settings))
-            .as_ref()
+        self.infeasible_within(&Limits::default())
+    }
+
+    /// [`Context::infeasible`] within `limits`: `None` also when they stop
+    /// the proofs first (nothing is kept then).
+    pub(crate) fn infeasible_within(&self, limits: &Limits) -> Option<&infeasibility::Infeasible> {
+        if self.infeasibility.get().is_none() {
+            let found = infeasibility::find(self.instance, &self.settings, limits)?;
+            let _ = self.infeasibility.set(found);
+        }
+        self.infeasibility.get().and_then(Option::as_ref)
     }
 
     /// The settings `planner` runs with in this context.

@@ -3,8 +3,9 @@
 
 use crate::bitset::PosSet;
 use crate::geometry::Point;
+use crate::geometry::clearance;
 use crate::instance::{Instance, PositionId};
-use crate::plan::{Action, segment_fault};
+use crate::plan::Action;
 use crate::regions::{RealizeError, RegionGraph, realize_trying};
 use rustc_hash::FxHashMap;
 
@@ -66,6 +67,31 @@ pub(crate) fn realize_moves_with(
     Ok(actions)
 }
 
+/// Whether object `o` slides straight from `a` to `b` while the others
+/// stand at `at`, clear of them and of the walls (workspace boundary `ring`):
+/// the exact form of the clearance rule, the checker's.
+pub(crate) fn slide_is_clear(
+    inst: &Instance,
+    ring: &[Point],
+    at: &[Point],
+    o: usize,
+    a: Point,
+    b: Point,
+) -> bool {
+    let r = inst.radius_of(o);
+    clearance::segment_wall_hit(ring, &inst.obstacles, a, b, r).is_none()
+        && clearance::segment_disc_hit(
+            a,
+            b,
+            r,
+            at.iter()
+                .enumerate()
+                .filter(|&(j, _)| j != o)
+                .map(|(j, &q)| (j, q, inst.radius_of(j))),
+        )
+        .is_none()
+}
+
 /// Segment tests [`straight_plan`] may make before it gives up: it runs before
 /// the search on every instance, so that a table of thousands of objects pays
 /// a few milliseconds at most.
@@ -85,9 +111,7 @@ const STRAIGHT_TESTS: usize = 4_000_000;
 pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
     let ring = inst.workspace.ring();
     let mut at = inst.starts.clone();
-    let mut left: Vec<usize> = (0..inst.n())
-        .filter(|&i| inst.starts[i] != inst.goals[i])
-        .collect();
+    let mut left = inst.moving();
     let mut actions = Vec::with_capacity(left.len());
     let mut tests = 0usize;
     while !left.is_empty() {
@@ -100,7 +124,7 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
             }
             let o = left[k];
             let (a, b) = (at[o], inst.goals[o]);
-            if segment_fault(inst, &ring, &at, o, 0, a, b).is_none() {
+            if slide_is_clear(inst, &ring, &at, o, a, b) {
                 actions.push(Action {
                     object: o,
                     path: vec![a, b],
@@ -130,10 +154,10 @@ mod tests {
         let mut at = inst.starts.clone();
         actions.iter().all(|act| {
             let o = act.object;
-            let ok =
-                act.path.windows(2).enumerate().all(|(s, leg)| {
-                    segment_fault(inst, &ring, &at, o, s, leg[0], leg[1]).is_none()
-                });
+            let ok = act
+                .path
+                .windows(2)
+                .all(|leg| slide_is_clear(inst, &ring, &at, o, leg[0], leg[1]));
             at[o] = *act.path.last().unwrap();
             ok
         })

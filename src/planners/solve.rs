@@ -12,7 +12,7 @@ use std::time::Instant;
 /// this crate) is reported as `exhausted` with the checker's message as reason.
 pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     let t0 = Instant::now();
-    let mut out = match ctx.infeasible() {
+    let mut out = match ctx.infeasible_within(limits) {
         Some(proof) => {
             let mut out = Outcome::unsolved(Status::Infeasible).reason(proof.reason.clone());
             out.stats.culprits = Some(proof.culprits.clone());
@@ -38,23 +38,15 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         out.actions.clear();
     }
     let mut stats = out.stats;
+    let solved_in = (out.status == Status::Solved).then_some(out.actions.len());
+    (stats.lower_bound, stats.plane_lower_bound) =
+        bounds_within(ctx, limits, stats.nodes, solved_in);
     stats.time_s = Some(t0.elapsed().as_secs_f64());
     if stats.regions.is_none() {
         stats.regions = ctx.built_graph().map(|g| g.len());
     }
     stats.config = Some(config_of(&ctx.run_config(planner)));
     stats.version = Some(env!("CARGO_PKG_VERSION").to_string());
-    let overhand = ctx.lower_bound().actions;
-    stats.lower_bound = Some(overhand);
-    // A plan that meets the overhand bound meets every bound: no outer
-    // decomposition is needed to say so.
-    stats.plane_lower_bound = Some(
-        if out.status == Status::Solved && out.actions.len() == overhand {
-            overhand
-        } else {
-            ctx.plane_bound().actions
-        },
-    );
     let mut plan = Plan {
         status: out.status,
         planner: planner.name().into(),
@@ -66,6 +58,40 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
         plan.stats.buffers = Some(plan.buffers_used());
     }
     plan
+}
+
+/// The overhand and in-plane bounds of a run that spent `nodes` of `limits`'
+/// budget and made a plan of `solved_in` actions, if any: those known
+/// already, and those computed within what is left of the limits. A bound
+/// the limits do not leave room for is left out (`None`), never waited for.
+fn bounds_within(
+    ctx: &Context,
+    limits: &Limits,
+    nodes: Option<u64>,
+    solved_in: Option<usize>,
+) -> (Option<usize>, Option<usize>) {
+    let left = limits.after(nodes.unwrap_or(0));
+    let spent = limits.max_nodes.is_some_and(|m| nodes.unwrap_or(0) >= m);
+    let room = !spent && !left.expired();
+    let overhand = match ctx.lower_bound_known() {
+        Some(b) => Some(b.actions),
+        None if room => {
+            let b = ctx.lower_bound_within(&left);
+            (!left.expired()).then_some(b.actions)
+        }
+        None => None,
+    };
+    // A plan that meets the overhand bound meets every bound: no outer
+    // decomposition is needed to say so.
+    if overhand.is_some() && solved_in == overhand {
+        return (overhand, overhand);
+    }
+    let plane = match ctx.plane_bound_known() {
+        Some(b) => Some(b.actions),
+        None if room => ctx.plane_bound(&left).map(|b| b.actions),
+        None => None,
+    };
+    (overhand, plane)
 }
 
 /// Whether `inst` has a monotone plan, decided by DFS_DP within `limits`

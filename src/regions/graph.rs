@@ -118,10 +118,25 @@ impl RegionGraph {
             adjacency,
             position_region: Vec::new(),
         };
+        let index = RegionIndex::new(&g.regions);
         g.position_region = (0..g.space().num_positions())
-            .map(|p| g.locate_position(p))
+            .map(|p| {
+                let k = g.layer_index(p);
+                let space = &g.layers[k];
+                if !space.is_own(p) {
+                    return None;
+                }
+                let ip = space.grid.to_int(space.anchors[p]);
+                index.candidates(ip).find(|&i| g.region_holds(i, k, ip))
+            })
             .collect();
         g
+    }
+
+    /// Whether region `i` lies in layer `layer` and holds the grid point `ip`.
+    fn region_holds(&self, i: RegionId, layer: usize, ip: IntPoint<i32>) -> bool {
+        let r = &self.regions[i as usize];
+        r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
     }
 
     /// The first layer: the positions, their centres and the grid, the same
@@ -337,21 +352,15 @@ impl RegionGraph {
     /// The region of `layer` among `ids` containing a point, if any.
     fn locate_among(&self, p: Point, layer: usize, ids: &[RegionId]) -> Option<RegionId> {
         let ip = self.space().grid.to_int(p);
-        ids.iter().copied().find(|&i| {
-            let r = &self.regions[i as usize];
-            r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
-        })
+        ids.iter()
+            .copied()
+            .find(|&i| self.region_holds(i, layer, ip))
     }
 
     /// The region of `layer` containing a point, if any.
     pub(crate) fn locate_in(&self, layer: usize, p: Point) -> Option<RegionId> {
         let ip = self.space().grid.to_int(p);
-        self.regions
-            .iter()
-            .position(|r| {
-                r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
-            })
-            .map(|i| i as RegionId)
+        (0..self.regions.len() as RegionId).find(|&i| self.region_holds(i, layer, ip))
     }
 
     /// An exact path for a disc moving from position `from` to position `to`
@@ -686,6 +695,72 @@ impl RegionGraph {
             }
             side = 1 - side;
         }
+    }
+}
+
+/// The regions by the cells of a uniform grid that their bounding boxes
+/// meet, for locating many points at once: the regions that may hold a
+/// point are those of its cell, in increasing id (the order a scan of every
+/// region has).
+struct RegionIndex {
+    lo: IntPoint<i32>,
+    cell: i64,
+    columns: i64,
+    cells: Vec<Vec<RegionId>>,
+}
+
+impl RegionIndex {
+    /// Cells along the longer side of the regions' bounding box: a region
+    /// spanning the whole table is listed in at most this many squared.
+    const SIDE: i64 = 512;
+
+    fn new(regions: &[Region]) -> Self {
+        let mut lo = IntPoint::new(i32::MAX, i32::MAX);
+        let mut hi = IntPoint::new(i32::MIN, i32::MIN);
+        for r in regions.iter().filter(|r| !r.shape.is_empty()) {
+            lo = IntPoint::new(lo.x.min(r.lo.x), lo.y.min(r.lo.y));
+            hi = IntPoint::new(hi.x.max(r.hi.x), hi.y.max(r.hi.y));
+        }
+        let extent = (hi.x as i64 - lo.x as i64)
+            .max(hi.y as i64 - lo.y as i64)
+            .max(1);
+        let cell = (extent / Self::SIDE + 1).max(1);
+        let columns = extent / cell + 1;
+        let mut index = RegionIndex {
+            lo,
+            cell,
+            columns,
+            cells: vec![Vec::new(); (columns * columns) as usize],
+        };
+        for (i, r) in regions.iter().enumerate() {
+            if r.shape.is_empty() {
+                continue;
+            }
+            let (a, b) = (index.key(r.lo), index.key(r.hi));
+            for cy in a.1..=b.1 {
+                for cx in a.0..=b.0 {
+                    index.cells[(cy * columns + cx) as usize].push(i as RegionId);
+                }
+            }
+        }
+        index
+    }
+
+    fn key(&self, p: IntPoint<i32>) -> (i64, i64) {
+        let at = |v: i32, lo: i32| ((v as i64 - lo as i64) / self.cell).clamp(0, self.columns - 1);
+        (at(p.x, self.lo.x), at(p.y, self.lo.y))
+    }
+
+    /// The regions whose bounding boxes may hold `p`, in increasing id.
+    fn candidates(&self, p: IntPoint<i32>) -> impl Iterator<Item = RegionId> + '_ {
+        let inside = p.x >= self.lo.x && p.y >= self.lo.y;
+        let (cx, cy) = self.key(p);
+        let list: &[RegionId] = if inside && !self.cells.is_empty() {
+            &self.cells[(cy * self.columns + cx) as usize]
+        } else {
+            &[]
+        };
+        list.iter().copied()
     }
 }
 

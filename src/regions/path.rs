@@ -13,10 +13,10 @@
 //! disc from the free space.
 
 use super::graph::RegionGraph;
-use super::space::End;
 use super::space::Space;
 use crate::bitset::PosSet;
 use crate::geometry::Point;
+use crate::geometry::clearance::End;
 use crate::geometry::overlay::{self, IntPoint, IntShape};
 use crate::instance::PositionId;
 use i_triangle::int::triangulatable::IntTriangulatable;
@@ -123,7 +123,7 @@ fn detour(space: &Space, src: Point, dst: Point, others: &[(Point, f64)]) -> Opt
     let reach = |rj: f64| (space.radius + rj) * (1.0 + DETOUR_MARGIN);
     let widest = others.iter().map(|o| reach(o.1)).fold(0.0, f64::max);
     let in_way = |a: Point, b: Point| -> Vec<usize> {
-        let segment = crate::geometry::NearSegment::new(a, b, widest);
+        let segment = crate::geometry::clearance::NearSegment::new(a, b, widest);
         (0..others.len())
             .filter(|&k| segment.near_within(others[k].0, reach(others[k].1)))
             .collect()
@@ -181,7 +181,7 @@ fn shortest_round(
     // beyond the line is out of reach; the crossing, on the polygon's side,
     // keeps the leg to it outside the disc).
     let r = space.radius * (1.0 + DETOUR_MARGIN);
-    for wall in &space.walls {
+    for wall in &space.walls.rings {
         for (a, b) in crate::geometry::ring_edges(wall) {
             let along = b.minus(a);
             let len = along.dot(along).sqrt();

@@ -2,11 +2,10 @@
 //! space of a disc centre, the polygon `D(p)` of every position, and each
 //! position's anchor (the point where walks and paths of that position start).
 
+use crate::geometry::clearance::{End, Walls, discs_overlap};
 use crate::geometry::disc::{circumscribed_polygon, inscribed_polygon, overshoot, undershoot};
 use crate::geometry::overlay::{self, Grid, IntRing, IntShape};
-use crate::geometry::{
-    CONTACT_TOLERANCE, Point, convex_hull, point_in_ring, ring_edges, segment_ring_distance,
-};
+use crate::geometry::{Point, convex_hull, ring_edges};
 use crate::instance::{Instance, PositionId, Workspace};
 
 /// Settings of the decomposition. Every length is relative to the radius `r`.
@@ -64,31 +63,6 @@ const OUTER_STEPS: f64 = 4.0;
 /// the polygons' overshoot (or undershoot) grows past a tenth of the radius.
 pub(crate) const MIN_SIDES: usize = 8;
 
-/// How much stricter than the checker the clearance test of paths under
-/// construction is, relative: squared distances round differently from the
-/// checker's, by far less than this.
-const SQUARED_SAFETY: f64 = 1e-12;
-
-/// One end of a segment and where it lies among the walls: the part of
-/// [`Space::segment_clear`]'s test that does not depend on the other end.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct End {
-    p: Point,
-    /// Inside the workspace's outer ring.
-    in_room: bool,
-    /// At least `r` from every edge of the outer ring.
-    deep: bool,
-    /// Inside an obstacle.
-    in_obstacle: bool,
-}
-
-impl End {
-    /// The point itself.
-    pub(crate) fn point(&self) -> Point {
-        self.p
-    }
-}
-
 /// Grid steps of rounding between a disc polygon as built and as it lies on
 /// the grid, allowed for when a point must stay clear of a polygon.
 const ROUNDING_STEPS: f64 = 4.0;
@@ -96,17 +70,6 @@ const ROUNDING_STEPS: f64 = 4.0;
 /// Sides of the disc polygons under `settings`.
 fn sides(settings: RegionSettings) -> usize {
     settings.segments.max(MIN_SIDES)
-}
-
-/// Whether a ring turns the same way at every corner (collinear corners
-/// allowed).
-fn is_convex(ring: &[Point]) -> bool {
-    let m = ring.len();
-    let turn = |k: usize| {
-        let (a, b, c) = (ring[k], ring[(k + 1) % m], ring[(k + 2) % m]);
-        b.minus(a).cross(c.minus(b))
-    };
-    (0..m).all(|k| turn(k) >= 0.0) || (0..m).all(|k| turn(k) <= 0.0)
 }
 
 /// How far (relative to `r`) an anchor may lie from its position: enough to
@@ -144,10 +107,7 @@ pub(crate) struct Space {
     /// point very close to it where the decomposition sees it free.
     pub(crate) anchors: Vec<Point>,
     /// The workspace boundary and the obstacles, for exact clearance checks.
-    pub(crate) walls: Vec<Vec<Point>>,
-    /// Whether the walls are one convex polygon (no obstacle): then a segment
-    /// whose ends keep `r` from the walls keeps it all along.
-    pub(crate) convex_room: bool,
+    pub(crate) walls: Walls,
     /// Number of objects (positions `0..n` are starts, `n..2n` goals).
     pub(crate) n: usize,
     /// The radius each position's polygon is built on: for the inner bound
@@ -251,8 +211,7 @@ impl Space {
             .zip(&disc_radii)
             .map(|(&c, &d)| grid.ring(&disc_polygon(bound, c, d, k)))
             .collect();
-        let mut walls = vec![ring];
-        walls.extend(inst.obstacles.iter().cloned());
+        let walls = Walls::new(ring, &inst.obstacles);
         let mut space = Space {
             radius: r,
             radii: radii.to_vec(),
@@ -264,7 +223,6 @@ impl Space {
             centres: centres.to_vec(),
             discs,
             anchors: Vec::new(),
-            convex_room: inst.obstacles.is_empty() && is_convex(&walls[0]),
             walls,
             n: inst.n(),
             disc_radii,
@@ -273,7 +231,12 @@ impl Space {
             largest,
             layer: 0,
         };
-        space.anchors = (0..centres.len()).map(|p| space.anchor(p)).collect();
+        // Anchors keep clear of the positions within `anchor_reach`: a grid
+        // finds them, for tables of tens of thousands of positions.
+        let near = crate::geometry::PointGrid::new(centres.iter().copied(), space.anchor_reach());
+        space.anchors = (0..centres.len())
+            .map(|p| space.anchor(p, near.near(centres[p])))
+            .collect();
         space
     }
 
@@ -323,7 +286,7 @@ impl Space {
         self.discs
             .push(self.grid.ring(&disc_polygon(self.bound, centre, d, k)));
         let p = self.centres.len() - 1;
-        let anchor = self.anchor(p);
+        let anchor = self.anchor(p, 0..p);
         self.anchors.push(anchor);
         p
     }
@@ -380,56 +343,25 @@ impl Space {
     /// and its walls, found once for a search that tries many segments
     /// between the same points.
     pub(crate) fn end(&self, p: Point) -> End {
-        let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
-        // Squared distances to the edges: this runs for every corner a
-        // detour tries.
-        let keep2 = (self.radius * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY)).powi(2);
-        End {
-            p,
-            in_room: point_in_ring(p, outer),
-            deep: ring_edges(outer)
-                .all(|(e0, e1)| crate::geometry::point_segment_distance_sq(p, e0, e1) >= keep2),
-            in_obstacle: obstacles.iter().any(|o| point_in_ring(p, o)),
-        }
+        self.walls.end(p, self.radius)
     }
 
     /// [`Space::segment_clear`] from `a` to `b`, their walls' part found by
-    /// [`Space::end`].
+    /// [`Space::end`]: the planners' form of the clearance rule.
     pub(crate) fn leg_clear(
         &self,
         a: End,
         b: End,
         others: impl IntoIterator<Item = (Point, f64)>,
     ) -> bool {
-        let rmin = self.radius * (1.0 - CONTACT_TOLERANCE);
-        let (outer, obstacles) = self.walls.split_first().expect("workspace ring");
-        if !a.in_room || !b.in_room || a.in_obstacle {
-            return false;
-        }
-        // In a convex room the points that keep `r` from the walls form a
-        // convex set: two ends well inside it keep the segment inside. Ends
-        // near the walls get the exact test of the whole segment.
-        let fast = self.convex_room && a.deep && b.deep;
-        if !fast && segment_ring_distance(a.p, b.p, outer) < rmin {
-            return false;
-        }
-        if obstacles
-            .iter()
-            .any(|o| segment_ring_distance(a.p, b.p, o) < rmin)
-        {
-            return false;
-        }
-        // Squared distances, and a hair stricter than the checker's `(r +
-        // r_j) (1 - tolerance)`, so that rounding never passes here what it
-        // rejects; discs outside the segment's box grown by `r + r_j` are
-        // far enough.
-        let dmin =
-            |rj: f64| (self.radius + rj) * (1.0 - CONTACT_TOLERANCE) * (1.0 + SQUARED_SAFETY);
-        let widest = dmin(self.largest);
-        let segment = crate::geometry::NearSegment::new(a.p, b.p, widest);
-        !others
-            .into_iter()
-            .any(|(c, rj)| segment.near_within(c, dmin(rj)))
+        self.walls
+            .leg_clear(a, b, self.radius, self.largest, others)
+    }
+
+    /// How far from a position the positions lie that its anchor must keep
+    /// clear of.
+    fn anchor_reach(&self) -> f64 {
+        2.0 * self.disc_radius + self.radius
     }
 
     /// The anchor of position `p`: `p` itself when it lies strictly inside the
@@ -440,7 +372,9 @@ impl Space {
     /// position with no such point (e.g. a disc pinched between two touching discs)
     /// keeps itself as anchor and is then treated as blocked by its neighbours
     /// (the outer decomposition, which needs no anchors, settles proofs there).
-    fn anchor(&self, p: PositionId) -> Point {
+    /// The candidates are positions that may lie near `p` (every position
+    /// within [`Space::anchor_reach`] of it among them).
+    fn anchor(&self, p: PositionId, candidates: impl Iterator<Item = PositionId>) -> Point {
         let c = self.centres[p];
         if self.bound == Bound::Outer || !self.is_own(p) {
             // Polygons inside the discs leave every centre outside the polygons
@@ -448,11 +382,11 @@ impl Space {
             return c;
         }
         let r = self.radius;
-        let reach = 2.0 * self.disc_radius + r;
+        let reach = self.anchor_reach();
         let rp = self.radii[p];
-        let near: Vec<PositionId> = (0..self.num_positions())
+        let near: Vec<PositionId> = candidates
             .filter(|&q| q != p && self.centres[q].dist(c) < reach)
-            .filter(|&q| !crate::instance::discs_overlap(self.centres[q], self.radii[q], c, rp))
+            .filter(|&q| !discs_overlap(self.centres[q], self.radii[q], c, rp))
             .collect();
         let good = |a: Point| {
             self.in_free_space(a) && near.iter().all(|&q| self.outside_disc_polygon(a, q))

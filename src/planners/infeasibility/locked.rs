@@ -32,8 +32,10 @@
 //! dropping an object only frees the others). Objects outside `L` are ignored
 //! (their absence frees `L`, so the proof holds whatever they do).
 
-use crate::geometry::{CONTACT_TOLERANCE, Point, ring_edges};
+use crate::geometry::clearance::CONTACT_TOLERANCE;
+use crate::geometry::{Point, ring_edges};
 use crate::instance::Instance;
+use crate::planners::Limits;
 
 /// How far from its start a locked object is proved to stay, in radii. Large
 /// against the rattle of a packing (about `1e-9 r` per contact along a chain of
@@ -69,8 +71,9 @@ struct Contact {
     constant: f64,
 }
 
-/// The objects of `inst` that can never leave their starts.
-pub(crate) fn locked(inst: &Instance) -> Locked {
+/// The objects of `inst` that can never leave their starts; `None` when
+/// `limits` stop the rounds first.
+pub(crate) fn locked(inst: &Instance, limits: &Limits) -> Option<Locked> {
     let n = inst.n();
     // `inst.radius` is the largest radius: the rattle and the rounding
     // allowance are taken on it.
@@ -86,6 +89,9 @@ pub(crate) fn locked(inst: &Instance) -> Locked {
     );
     let mut alive = vec![true; n];
     loop {
+        if limits.expired() {
+            return None;
+        }
         let contacts: Vec<Vec<Contact>> = (0..n)
             .map(|o| {
                 if !alive[o] {
@@ -127,10 +133,10 @@ pub(crate) fn locked(inst: &Instance) -> Locked {
                 .iter()
                 .map(|&o| polygons[o].iter().map(|v| v.norm()).fold(0.0, f64::max) + safety)
                 .collect();
-            return Locked { objects, reach };
+            return Some(Locked { objects, reach });
         }
         if !alive.iter().any(|&a| a) {
-            return Locked::default();
+            return Some(Locked::default());
         }
     }
 }
@@ -288,6 +294,10 @@ fn wall_contacts(inst: &Instance, rps: &[f64], rho: f64, safety: f64) -> Vec<Vec
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn locked_now(inst: &Instance) -> Locked {
+        locked(inst, &Limits::default()).expect("no limit")
+    }
     use crate::instance::Workspace;
 
     /// `cols x rows` discs of radius 1 filling a box exactly, touching each
@@ -318,7 +328,7 @@ mod tests {
     #[test]
     fn a_full_box_locks_every_disc() {
         let inst = packed(4, 3, &[]);
-        let l = locked(&inst);
+        let l = locked_now(&inst);
         assert_eq!(l.objects, (0..12).collect::<Vec<_>>());
         assert!(l.reach.iter().all(|&d| d < RATTLE * 1.5), "{:?}", l.reach);
     }
@@ -328,16 +338,16 @@ mod tests {
         // The centre slot of a 3 x 3 box: its neighbours can move into it,
         // then the corners into theirs.
         let inst = packed(3, 3, &[(1, 1)]);
-        assert!(locked(&inst).objects.is_empty());
+        assert!(locked_now(&inst).objects.is_empty());
     }
 
     #[test]
     fn a_row_in_a_tight_corridor_is_locked_only_when_both_ends_close() {
         let closed = packed(5, 1, &[]);
-        assert_eq!(locked(&closed).objects.len(), 5);
+        assert_eq!(locked_now(&closed).objects.len(), 5);
         // One slot free at the end: every disc can shift along.
         let open = packed(5, 1, &[(4, 0)]);
-        assert!(locked(&open).objects.is_empty());
+        assert!(locked_now(&open).objects.is_empty());
     }
 
     #[test]
@@ -349,7 +359,7 @@ mod tests {
             width: 6.0001,
             height: 2.0,
         };
-        assert!(locked(&inst).objects.is_empty());
+        assert!(locked_now(&inst).objects.is_empty());
     }
 
     #[test]
@@ -381,7 +391,7 @@ mod tests {
             ];
             inst
         };
-        assert_eq!(locked(&pen(6.0)).objects, vec![0, 1, 2, 3]);
-        assert!(locked(&pen(6.1)).objects.is_empty());
+        assert_eq!(locked_now(&pen(6.0)).objects, vec![0, 1, 2, 3]);
+        assert!(locked_now(&pen(6.1)).objects.is_empty());
     }
 }

@@ -18,6 +18,7 @@ use super::monotone;
 use crate::geometry::Point;
 use crate::geometry::overlay::shape_contains;
 use crate::instance::{Instance, Workspace};
+use crate::planners::Limits;
 use crate::regions::{Bound, RegionSettings};
 pub(crate) use locked::{Locked, locked};
 
@@ -30,10 +31,19 @@ pub(crate) struct Infeasible {
     pub culprits: Vec<usize>,
 }
 
-/// Why `inst` has no plan at all, when one of the proofs above finds it.
-pub(crate) fn find(inst: &Instance, settings: &RegionSettings) -> Option<Infeasible> {
-    let held = locked(inst);
-    locked_away(inst, &held).or_else(|| unreachable(inst, settings))
+/// Why `inst` has no plan at all, when one of the proofs above finds it
+/// (`Some(None)`: none does); `None` when `limits` stop the proofs first.
+pub(crate) fn find(
+    inst: &Instance,
+    settings: &RegionSettings,
+    limits: &Limits,
+) -> Option<Option<Infeasible>> {
+    let held = locked(inst, limits)?;
+    if let Some(proof) = locked_away(inst, &held) {
+        return Some(Some(proof));
+    }
+    let proof = unreachable(inst, settings);
+    (!limits.expired()).then_some(proof)
 }
 
 /// "a, b and c" for object ids.
@@ -121,8 +131,9 @@ fn unreachable(inst: &Instance, settings: &RegionSettings) -> Option<Infeasible>
         let ip = space.grid.to_int(p);
         space.free.iter().position(|s| shape_contains(s, ip))
     };
-    let i = (0..inst.n())
-        .filter(|&i| inst.starts[i] != inst.goals[i])
+    let i = inst
+        .moving()
+        .into_iter()
         .find(|&i| part(i, inst.starts[i]) != part(i, inst.goals[i]))?;
     Some(Infeasible {
         reason: format!(

@@ -9,7 +9,8 @@
 
 use crate::bitset::PosSet;
 use crate::geometry::Point;
-use crate::instance::{Instance, PositionId, discs_overlap, first_buffer_id, goal_id, goal_ids};
+use crate::geometry::clearance::discs_overlap;
+use crate::instance::{Instance, PositionId, first_buffer_id, goal_id, goal_ids};
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::{Interrupt, RegionGraph, Space};
 use rand::{Rng, SeedableRng};

@@ -92,7 +92,15 @@ pub fn edfs_dp(
 /// Whether the precedence analysis leaves the root of EDFS_DP from `at` with
 /// `perturbations` alive. The analysis leaves out every object with several
 /// moves, so the answer is the same whatever the perturbed objects' buffers.
-pub fn root_alive(prob: &mut Problem, at: &[PositionId], perturbations: &[Perturbation]) -> bool {
+/// Alive, too, when `limits` stop the analysis (nothing is proved).
+pub fn root_alive(
+    prob: &mut Problem,
+    at: &[PositionId],
+    perturbations: &[Perturbation],
+    limits: &Limits,
+) -> bool {
     let sched = schedule(prob, at, perturbations);
-    precedence::analyse(&prob.bg.graph, &sched, &MoveSet::new(), &mut prob.dict).is_some()
+    let graph = &prob.bg.graph;
+    precedence::analyse(graph, &sched, &MoveSet::new(), &mut prob.dict, limits)
+        != precedence::Analysis::Dead
 }

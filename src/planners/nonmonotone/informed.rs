@@ -22,7 +22,7 @@ use super::buffers::BufferSettings;
 use super::edfs_dp::{Exploration, Perturbation, edfs_dp, root_alive};
 use super::optimal::Deepening;
 use super::tree::Tree;
-use crate::geometry::CONTACT_TOLERANCE;
+use crate::geometry::clearance::discs_overlap;
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
@@ -69,8 +69,8 @@ pub(crate) fn rank_objects(prob: &Problem, at: &[PositionId]) -> Vec<usize> {
     let space = prob.bg.graph.space();
     let pending = prob.pending(at);
     let edge = |j: usize, i: usize| {
-        let reach = 2.0 * (space.radii[i] + space.radii[j]) * (1.0 - CONTACT_TOLERANCE);
-        space.centres[at[i]].dist(space.centres[prob.goals[j]]) < reach
+        let (here, there) = (space.centres[at[i]], space.centres[prob.goals[j]]);
+        discs_overlap(here, 2.0 * space.radii[i], there, 2.0 * space.radii[j])
     };
     let mut scored: Vec<(usize, usize)> = pending
         .iter()
@@ -199,10 +199,10 @@ impl Search<'_, '_> {
         for (&o, buffers) in objects.iter().zip(&ranked) {
             // The precedence analysis of the root leaves `o` out whatever its
             // buffer: when it proves the root dead, no buffer of `o` helps.
-            if buffers
-                .first()
-                .is_some_and(|&b| !root_alive(&mut self.prob, &at, &[Perturbation::new(o, b)]))
-            {
+            let limits = self.limits;
+            if buffers.first().is_some_and(|&b| {
+                !root_alive(&mut self.prob, &at, &[Perturbation::new(o, b)], limits)
+            }) {
                 continue;
             }
             for &b in buffers {

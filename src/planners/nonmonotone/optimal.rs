@@ -43,9 +43,10 @@
 use super::Problem;
 use super::buffers::BufferSettings;
 use crate::bitset::{ObjSet, PosSet};
-use crate::instance::{PositionId, discs_overlap};
+use crate::geometry::clearance::discs_overlap;
+use crate::instance::PositionId;
 use crate::plan::Status;
-use crate::planners::monotone::dfs_dp::precedence::{self, Detour};
+use crate::planners::monotone::dfs_dp::precedence::{self, Analysis, Detour};
 use crate::planners::monotone::dfs_dp::schedule::{MoveSet, Schedule};
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings, straight_plan};
 use rustc_hash::FxHashMap;
@@ -326,13 +327,15 @@ impl Search<'_, '_> {
         let homeward = if budget == 0 {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
-            match precedence::analyse(graph, &sched, &MoveSet::new(), &mut self.prob.dict) {
-                None => {
+            let dict = &mut self.prob.dict;
+            match precedence::analyse(graph, &sched, &MoveSet::new(), dict, self.limits) {
+                Analysis::Dead => {
                     self.memo.failed.insert(key, budget);
                     return Step::Failed;
                 }
-                Some(_) if !self.pruned => pending.clone(),
-                Some(first) => {
+                Analysis::Stopped => return Step::Stopped,
+                Analysis::Order(_) if !self.pruned => pending.clone(),
+                Analysis::Order(first) => {
                     self.in_restart_order(first.iter().map(|&k| sched.moves[k].object).collect())
                 }
             }
@@ -359,7 +362,8 @@ impl Search<'_, '_> {
             let sched = Schedule::monotone(at, &self.prob.goals, &ObjSet::new());
             let graph = &self.prob.bg.graph;
             let k = budget as usize;
-            match precedence::detours(graph, &sched, &MoveSet::new(), &mut self.prob.dict, k) {
+            let dict = &mut self.prob.dict;
+            match precedence::detours(graph, &sched, &MoveSet::new(), dict, k, self.limits) {
                 Detour::Dead if budget == 1 => {
                     self.memo.failed.insert(key, budget);
                     return Step::Failed;
@@ -506,7 +510,9 @@ impl Planner for Optimal {
         };
         let mut prob = Problem::new(ctx, &bg);
         // No plan has fewer extra actions than the in-plane bound proves.
-        let bound = ctx.plane_bound();
+        let bound = ctx
+            .plane_bound(limits)
+            .unwrap_or_else(|| ctx.lower_bound_within(limits));
         let from = (bound.actions - bound.moving) as u32;
         let (result, nodes) = deepen(&mut prob, from, self.max_extra, limits);
         // A passage exactly one disc wide, which the decomposition loses:

@@ -92,19 +92,29 @@ pub(crate) fn search(
         return res;
     }
     let mut pruned = 0u64;
-    let mut candidates = |state: &MoveSet, dict: &mut PathDictionary| -> Vec<usize> {
-        if prune {
-            precedence::analyse(graph, sched, state, dict).unwrap_or_else(|| {
+    // The moves to try from a state; `None` when the limits stopped its
+    // analysis (nothing is proved of the state then).
+    let mut candidates = |state: &MoveSet, dict: &mut PathDictionary| -> Option<Vec<usize>> {
+        if !prune {
+            return Some(
+                (0..sched.moves.len())
+                    .filter(|&k| sched.ready(state, k))
+                    .collect(),
+            );
+        }
+        match precedence::analyse(graph, sched, state, dict, limits) {
+            precedence::Analysis::Order(order) => Some(order),
+            precedence::Analysis::Dead => {
                 pruned += 1;
-                Vec::new()
-            })
-        } else {
-            (0..sched.moves.len())
-                .filter(|&k| sched.ready(state, k))
-                .collect()
+                Some(Vec::new())
+            }
+            precedence::Analysis::Stopped => None,
         }
     };
-    let first = candidates(&start, dict);
+    let Some(first) = candidates(&start, dict) else {
+        res.status = Status::Timeout;
+        return res;
+    };
     let mut stack = vec![Frame {
         occupied: sched.occupied(&start),
         state: start,
@@ -152,7 +162,10 @@ pub(crate) fn search(
             res.status = Status::Solved;
             break;
         }
-        let next = candidates(&new, dict);
+        let Some(next) = candidates(&new, dict) else {
+            res.status = Status::Timeout;
+            break;
+        };
         stack.push(Frame {
             state: new,
             index,
@@ -203,17 +216,22 @@ fn verdict(
     (verdict, counts)
 }
 
-/// Whether DFS_DP proves, within `limits`, that `ctx`'s instance has no
-/// monotone plan (on the outer decomposition, as `not_monotone` is proved):
-/// then every plan moves some object twice. `false` when a monotone plan
-/// exists or nothing was proved.
-pub(crate) fn proves_not_monotone(ctx: &Context, limits: &Limits) -> bool {
+/// Whether DFS_DP proves, within `limits` and at most `nodes` search nodes,
+/// that `ctx`'s instance has no monotone plan (on the outer decomposition, as
+/// `not_monotone` is proved): then every plan moves some object twice.
+/// `Some(false)` when a monotone plan exists or `nodes` were spent without a
+/// proof; `None` when `limits` (their deadline, or a node budget smaller
+/// than `nodes`) stopped it first.
+pub(crate) fn proves_not_monotone(ctx: &Context, limits: &Limits, nodes: u64) -> Option<bool> {
     let (cfg, prob) = (DfsDp::default(), MonotoneProblem::new(ctx.instance));
     let mut search = |graph: &RegionGraph, limits: &Limits| verdict(graph, &prob, limits, &cfg).0;
-    matches!(
-        decide(ctx, limits, &mut search),
-        super::proof::Decision::NotMonotone { .. }
-    )
+    let own_cap = limits.max_nodes.is_none_or(|m| m >= nodes);
+    match decide(ctx, &limits.capped(nodes), &mut search) {
+        super::proof::Decision::NotMonotone { .. } => Some(true),
+        super::proof::Decision::Stopped(Status::Exhausted) if own_cap => Some(false),
+        super::proof::Decision::Stopped(_) => None,
+        _ => Some(false),
+    }
 }
 
 impl Planner for DfsDp {

@@ -18,8 +18,28 @@
 use super::schedule::{MoveSet, Schedule};
 use crate::bitset::{ObjSet, PosSet};
 use crate::instance::PositionId;
+use crate::planners::Limits;
 use crate::planners::dictionary::PathDictionary;
 use crate::regions::RegionGraph;
+
+/// What the analysis of a state concluded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Analysis {
+    /// Proved: the state has no completion.
+    Dead,
+    /// The moves worth trying next (see [`analyse`]).
+    Order(Vec<usize>),
+    /// The limits stopped the analysis: nothing is proved.
+    Stopped,
+}
+
+/// Why the orderings of a state were not derived.
+enum Halt {
+    /// Proved dead (an object with one move left has no walk at all).
+    Dead,
+    /// The limits stopped the derivation.
+    Stopped,
+}
 
 /// Which objects could give a dead state a completion by stops elsewhere:
 /// see [`detours`].
@@ -51,14 +71,17 @@ struct Orderings {
 }
 
 impl Orderings {
-    /// The orderings of state `done` of `sched`; `None` when some object with
-    /// one move left has no walk at all avoiding `base` (proved dead).
+    /// The orderings of state `done` of `sched`, closed under transitivity
+    /// when `closed`; [`Halt::Dead`] when some object with one move left has
+    /// no walk at all avoiding `base`.
     fn of(
         graph: &RegionGraph,
         sched: &Schedule,
         done: &MoveSet,
         dict: &mut PathDictionary,
-    ) -> Option<Orderings> {
+        limits: &Limits,
+        closed: bool,
+    ) -> Result<Orderings, Halt> {
         let n = sched.n;
         let mut pending = vec![0u32; n];
         let mut next_move = vec![usize::MAX; n];
@@ -90,8 +113,11 @@ impl Orderings {
             bound_for.insert(target(j), j);
         }
         for &i in &single {
+            if limits.expired() {
+                return Err(Halt::Stopped);
+            }
             let (from, to) = (at[i], target(i));
-            let walk = dict.walk_set(graph, from, to, &base)?;
+            let walk = dict.walk_set(graph, from, to, &base).ok_or(Halt::Dead)?;
             for q in walk.iter() {
                 if let Some(&j) = standing.get(&q)
                     && j != i
@@ -107,19 +133,26 @@ impl Orderings {
                 }
             }
         }
-        Some(Orderings {
+        let mut ord = Orderings {
             at,
             base,
             pending,
             next_move,
             single,
             before,
-        })
+        };
+        if closed {
+            ord.close(limits)?;
+        }
+        Ok(ord)
     }
 
     /// Closes `before` under transitivity (Warshall on bit sets).
-    fn close(&mut self) {
+    fn close(&mut self, limits: &Limits) -> Result<(), Halt> {
         for &k in &self.single {
+            if limits.expired() {
+                return Err(Halt::Stopped);
+            }
             let bk = self.before[k].clone();
             for &i in &self.single {
                 if self.before[i].contains(k) {
@@ -127,6 +160,7 @@ impl Orderings {
                 }
             }
         }
+        Ok(())
     }
 
     /// Whether the (closed) orderings put some object before itself.
@@ -188,10 +222,11 @@ impl Orderings {
     }
 }
 
-/// `None` when the state `done` of `sched` has no completion (proved); otherwise
-/// the moves worth trying next, those that others wait for first: single moves
-/// with no predecessor among the necessary orderings, and the next move of every
-/// object with several moves left.
+/// [`Analysis::Dead`] when the state `done` of `sched` has no completion
+/// (proved); otherwise the moves worth trying next, those that others wait for
+/// first: single moves with no predecessor among the necessary orderings, and
+/// the next move of every object with several moves left.
+/// [`Analysis::Stopped`] when `limits` stop it first.
 ///
 /// # Complexity
 /// O(m^2) walk tests for `m` objects with one pending move, most answered by the
@@ -201,14 +236,23 @@ pub fn analyse(
     sched: &Schedule,
     done: &MoveSet,
     dict: &mut PathDictionary,
-) -> Option<Vec<usize>> {
-    let mut ord = Orderings::of(graph, sched, done, dict)?;
-    ord.close();
+    limits: &Limits,
+) -> Analysis {
+    let ord = match Orderings::of(graph, sched, done, dict, limits, true) {
+        Ok(ord) => ord,
+        Err(Halt::Dead) => return Analysis::Dead,
+        Err(Halt::Stopped) => return Analysis::Stopped,
+    };
     if ord.cyclic() {
-        return None;
+        return Analysis::Dead;
     }
-    if ord.single.iter().any(|&i| ord.stuck(graph, sched, dict, i)) {
-        return None;
+    for &i in &ord.single {
+        if limits.expired() {
+            return Analysis::Stopped;
+        }
+        if ord.stuck(graph, sched, dict, i) {
+            return Analysis::Dead;
+        }
     }
     // Objects that others wait for first: they open the most of the search.
     let (single, before) = (&ord.single, &ord.before);
@@ -218,7 +262,7 @@ pub fn analyse(
         .map(|o| (usize::MAX - waiting(o), ord.next_move[o]))
         .collect();
     out.sort_unstable();
-    Some(out.into_iter().map(|(_, k)| k).collect())
+    Analysis::Order(out.into_iter().map(|(_, k)| k).collect())
 }
 
 /// For state `done` of `sched`, where every object has at most one move left,
@@ -228,7 +272,8 @@ pub fn analyse(
 /// orderings among the other objects hold whatever those do, and only grow
 /// for an object none of them is ordered with: the set that stops meets every
 /// cycle of the orderings, and holds each stuck object or one of its (closed)
-/// predecessors and successors. `Any` when the state passes [`analyse`].
+/// predecessors and successors. `Any` when the state passes [`analyse`], or
+/// when `limits` stop the derivation (nothing is proved).
 ///
 /// # Complexity
 /// That of [`analyse`], plus O(m^(k+2)) for `m` objects with one move left
@@ -239,12 +284,17 @@ pub fn detours(
     done: &MoveSet,
     dict: &mut PathDictionary,
     k: usize,
+    limits: &Limits,
 ) -> Detour {
-    let Some(mut ord) = Orderings::of(graph, sched, done, dict) else {
-        return Detour::Dead;
+    let mut ord = match Orderings::of(graph, sched, done, dict, limits, false) {
+        Ok(ord) => ord,
+        Err(Halt::Dead) => return Detour::Dead,
+        Err(Halt::Stopped) => return Detour::Any,
     };
     let direct = ord.before.clone();
-    ord.close();
+    if ord.close(limits).is_err() {
+        return Detour::Any;
+    }
     let single = ord.single.clone();
     let may: ObjSet = if ord.cyclic() {
         ord.before = direct;
@@ -326,12 +376,19 @@ mod tests {
         (inst, g)
     }
 
-    fn root(inst: &Instance, g: &RegionGraph) -> Option<Vec<usize>> {
+    fn root(inst: &Instance, g: &RegionGraph) -> Analysis {
         let n = inst.n();
         let at: Vec<usize> = (0..n).collect();
         let goals: Vec<usize> = crate::instance::goal_ids(n).collect();
         let sched = Schedule::monotone(&at, &goals, &ObjSet::new());
-        analyse(g, &sched, &MoveSet::new(), &mut PathDictionary::default())
+        let none = Limits::default();
+        analyse(
+            g,
+            &sched,
+            &MoveSet::new(),
+            &mut PathDictionary::default(),
+            &none,
+        )
     }
 
     #[test]
@@ -339,14 +396,14 @@ mod tests {
         // Object 0's path crosses object 1's start; object 1's path crosses
         // object 0's goal: 1 before 0 either way, so only 1's move is offered.
         let (inst, g) = corridor(12.0, 14.5);
-        assert_eq!(root(&inst, &g), Some(vec![1]));
+        assert_eq!(root(&inst, &g), Analysis::Order(vec![1]));
     }
 
     #[test]
     fn a_swap_in_a_corridor_is_proved_dead() {
         // Each path crosses the other's start: a cycle of necessary orderings.
         let (inst, g) = corridor(14.0, 1.2);
-        assert_eq!(root(&inst, &g), None);
+        assert_eq!(root(&inst, &g), Analysis::Dead);
     }
 
     fn detour(inst: &Instance, g: &RegionGraph) -> Detour {
@@ -360,6 +417,7 @@ mod tests {
             &MoveSet::new(),
             &mut PathDictionary::default(),
             1,
+            &Limits::default(),
         )
     }
 
@@ -412,7 +470,9 @@ mod tests {
         )
         .unwrap();
         let g = RegionGraph::build(&inst, RegionSettings::default());
-        let mut offered = root(&inst, &g).unwrap();
+        let Analysis::Order(mut offered) = root(&inst, &g) else {
+            panic!("the root is alive");
+        };
         offered.sort();
         assert_eq!(offered, vec![0, 1]);
     }

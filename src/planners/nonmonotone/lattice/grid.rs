@@ -10,9 +10,10 @@
 //! where the exact test allows. A passage narrower than the margin is lost:
 //! the grid finds fewer paths than exist, never a path that does not.
 
+use crate::geometry::clearance::discs_overlap;
 use crate::geometry::{Point, bbox, point_in_ring, point_ring_distance};
 use crate::instance::Instance;
-use crate::plan::segment_fault;
+use crate::planners::slide_is_clear;
 
 /// Grid cells per disc radius.
 const CELLS_PER_RADIUS: f64 = 8.0;
@@ -130,7 +131,7 @@ impl<'i> Grid<'i> {
     /// test).
     pub fn straight(&self, at: &[Point], o: usize, a: Point, b: Point) -> bool {
         self.work.set(self.work.get() + 1);
-        segment_fault(self.inst, &self.ring, at, o, 0, a, b).is_none()
+        slide_is_clear(self.inst, &self.ring, at, o, a, b)
     }
 
     /// Floods the pocket of object `o` in arrangement `at`; the parents stay
@@ -190,13 +191,13 @@ impl<'i> Grid<'i> {
         o: usize,
         targets: impl IntoIterator<Item = Point>,
     ) -> Option<(usize, Vec<Point>)> {
-        let reach = 2.0 * self.inst.radius * (1.0 - crate::geometry::CONTACT_TOLERANCE);
+        let r = self.inst.radius;
         let mut flooded = false;
         for (k, target) in targets.into_iter().enumerate() {
             if at
                 .iter()
                 .enumerate()
-                .any(|(j, &q)| j != o && q.dist(target) < reach)
+                .any(|(j, &q)| j != o && discs_overlap(q, r, target, r))
             {
                 continue;
             }

@@ -30,8 +30,8 @@ mod grid;
 
 use crate::geometry::{Point, point_segment_distance};
 use crate::instance::Instance;
-use crate::plan::{Action, Plan, Status, check, segment_fault};
-use crate::planners::Limits;
+use crate::plan::{Action, Plan, Status, check};
+use crate::planners::{Limits, slide_is_clear};
 use grid::Grid;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -68,12 +68,15 @@ const ENTRY_WORK: u64 = 1_000_000;
 const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
 /// Seed of the puzzle's Zobrist keys.
 const ZOBRIST_STREAM: u64 = 0x2075_B215_7000_0000;
+/// A disc's index on the lattice, or a slot's: lattices hold up to
+/// [`MAX_SIDE`] x [`MAX_SIDE`] slots, past any byte.
+type Small = u16;
 /// Empty marker of a slot.
-const EMPTY: u8 = u8::MAX;
+const EMPTY: Small = Small::MAX;
 
 /// The lattice plan of `inst`, if one is found within `limits` and `nodes`
 /// puzzle states in all (`None` as well for instances with discs of
-/// different sizes or more than 254 objects), and the states expanded.
+/// different sizes), and the states expanded.
 pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<Action>>, u64) {
     if !inst.radii.iter().all(|&r| r == inst.radius) || inst.n() >= EMPTY as usize {
         return (None, 0);
@@ -90,7 +93,9 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
         let Some((leave, to)) = entry(&mut grid, &inst.goals, &slots, limits) else {
             continue;
         };
-        let lattice = Lattice::new(inst, slots);
+        let Some(lattice) = Lattice::new(inst, slots, limits) else {
+            break;
+        };
         let (moves, used) = lattice.puzzle(&from, &to, nodes - spent, limits);
         spent += used;
         let Some(moves) = moves else { continue };
@@ -173,7 +178,7 @@ fn lattices(inst: &Instance) -> Vec<Vec<Point>> {
                             let (x, y) = if transpose { (b, a) } else { (a, b) };
                             Point::new(lo.x + r + x, lo.y + r + y)
                         })
-                        .filter(|&p| segment_fault(inst, &ring, &[], 0, 0, p, p).is_none())
+                        .filter(|&p| slide_is_clear(inst, &ring, &[], 0, p, p))
                         .collect();
                     if slots.len() >= need {
                         found.push((spacing, slots));
@@ -265,7 +270,8 @@ struct Lattice {
 }
 
 impl Lattice {
-    fn new(inst: &Instance, slots: Vec<Point>) -> Lattice {
+    /// The slot graph, `None` when the deadline passes meanwhile.
+    fn new(inst: &Instance, slots: Vec<Point>, limits: &Limits) -> Option<Lattice> {
         let m = slots.len();
         let ring = inst.workspace.ring();
         let r = inst.radius;
@@ -275,10 +281,13 @@ impl Lattice {
             .fold(f64::INFINITY, f64::min);
         let mut next = vec![Vec::new(); m];
         for a in 0..m {
+            if limits.expired() {
+                return None;
+            }
             for b in 0..m {
                 if a == b
                     || slots[a].dist(slots[b]) > NEIGHBOUR_REACH * nearest
-                    || segment_fault(inst, &ring, &[], 0, 0, slots[a], slots[b]).is_some()
+                    || !slide_is_clear(inst, &ring, &[], 0, slots[a], slots[b])
                 {
                     continue;
                 }
@@ -312,12 +321,12 @@ impl Lattice {
                 d
             })
             .collect();
-        Lattice { slots, next, hops }
+        Some(Lattice { slots, next, hops })
     }
 
     /// The estimate of a state (`state[s]`: the disc on slot `s`): the slides
     /// each disc needs to its target slot, ignoring the others.
-    fn estimate(&self, state: &[u8], target: &[usize]) -> Option<u32> {
+    fn estimate(&self, state: &[Small], target: &[usize]) -> Option<u32> {
         let mut h = 0u32;
         for (s, &d) in state.iter().enumerate() {
             if d != EMPTY {
@@ -335,7 +344,7 @@ impl Lattice {
     /// with the slides their neighbours leave open (its own slot vacated):
     /// `u` first, then in the order reached; `prev` gets each one's
     /// predecessor.
-    fn reach(&self, state: &[u8], u: usize, prev: &mut [usize]) -> Vec<usize> {
+    fn reach(&self, state: &[Small], u: usize, prev: &mut [usize]) -> Vec<usize> {
         prev.iter_mut().for_each(|p| *p = usize::MAX);
         prev[u] = u;
         let mut queue = vec![u];
@@ -373,7 +382,7 @@ impl Lattice {
         let n = from.len();
         let mut rng = ChaCha8Rng::seed_from_u64(ZOBRIST_STREAM);
         let zobrist: Vec<u64> = (0..m * n).map(|_| rng.random()).collect();
-        let print = |state: &[u8]| {
+        let print = |state: &[Small]| {
             state
                 .iter()
                 .enumerate()
@@ -382,20 +391,20 @@ impl Lattice {
         };
         let mut start = vec![EMPTY; m];
         for (d, &s) in from.iter().enumerate() {
-            start[s] = d as u8;
+            start[s] = d as Small;
         }
         let mut goal = vec![EMPTY; m];
         for (d, &s) in to.iter().enumerate() {
-            goal[s] = d as u8;
+            goal[s] = d as Small;
         }
         let Some(h0) = self.estimate(&start, to) else {
             return (None, 0);
         };
         // Generated states: (expanded parent, disc, from, to, g); the first
         // is the start.
-        let mut made: Vec<(u32, u8, u8, u8, u32)> = vec![(u32::MAX, 0, 0, 0, 0)];
+        let mut made: Vec<(u32, Small, Small, Small, u32)> = vec![(u32::MAX, 0, 0, 0, 0)];
         // Expanded states, `m` bytes each, and the generated state each was.
-        let mut arena: Vec<u8> = Vec::new();
+        let mut arena: Vec<Small> = Vec::new();
         let mut was: Vec<u32> = Vec::new();
         let mut seen: FxHashSet<u64> = FxHashSet::default();
         seen.insert(print(&start));
@@ -438,7 +447,7 @@ impl Lattice {
                         continue;
                     }
                     let h2 = h + self.hops[v][t] - self.hops[u][t];
-                    made.push((here, d, u as u8, v as u8, g + 1));
+                    made.push((here, d, u as Small, v as Small, g + 1));
                     let id = (made.len() - 1) as u32;
                     open.push(Reverse((g + 1 + WEIGHT * h2, h2, id)));
                 }
@@ -452,8 +461,8 @@ impl Lattice {
     /// state each one was).
     fn replay(
         &self,
-        made: &[(u32, u8, u8, u8, u32)],
-        arena: &[u8],
+        made: &[(u32, Small, Small, Small, u32)],
+        arena: &[Small],
         was: &[u32],
         mut k: u32,
     ) -> Vec<Action> {

@@ -35,7 +35,7 @@ fn lattices_keep_their_slots_apart_and_inside_the_table() {
         assert!(slots.len() >= inst.n() + HOLES);
         let mut nearest = f64::INFINITY;
         for (a, &p) in slots.iter().enumerate() {
-            assert!(segment_fault(&inst, &ring, &[], 0, 0, p, p).is_none());
+            assert!(slide_is_clear(&inst, &ring, &[], 0, p, p));
             for &q in &slots[a + 1..] {
                 nearest = nearest.min(p.dist(q));
             }
@@ -78,10 +78,10 @@ fn the_puzzle_exchanges_discs_through_the_holes() {
         &(0..7).map(slot).collect::<Vec<_>>(),
         &[1, 0, 2, 3, 4, 5, 6].map(slot),
     );
-    let lattice = Lattice::new(&inst, slots);
+    let limits = Limits::with_time(None);
+    let lattice = Lattice::new(&inst, slots, &limits).expect("no deadline");
     let from: Vec<usize> = (0..7).collect();
     let to = vec![1, 0, 2, 3, 4, 5, 6];
-    let limits = Limits::with_time(None);
     let (moves, spent) = lattice.puzzle(&from, &to, 100_000, &limits);
     let moves = moves.expect("a puzzle plan");
     assert!(spent > 0);

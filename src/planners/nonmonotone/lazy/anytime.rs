@@ -33,6 +33,7 @@ use super::run::{Run, Stuck, Style, World};
 use super::shorten::{replay_ok, shorten};
 use crate::instance::PositionId;
 use crate::plan::{Action, Status};
+use crate::planners::bounds::LowerBound;
 use crate::planners::nonmonotone::buffers::BufferedGraph;
 use crate::planners::nonmonotone::lattice;
 use crate::planners::nonmonotone::optimal::{self, Deepening};
@@ -430,6 +431,15 @@ impl<'c> Anytime<'c> {
         }
     }
 
+    /// The in-plane bound within what is left of the limits, or the overhand
+    /// one where they stop it first (weaker, as valid).
+    fn bound(&self) -> LowerBound {
+        let limits = self.limits.after(self.nodes);
+        self.ctx
+            .plane_bound(&limits)
+            .unwrap_or_else(|| self.ctx.lower_bound_within(&limits))
+    }
+
     /// The loop (see the module doc).
     pub fn search(&mut self) {
         // Straight moves checked exactly: they find the passages exactly one
@@ -438,7 +448,7 @@ impl<'c> Anytime<'c> {
         if let Some(actions) = straight_plan(self.ctx.instance) {
             let len = actions.len();
             self.offer(Found { actions });
-            if len <= self.ctx.lower_bound().actions {
+            if len <= self.ctx.lower_bound_within(&self.limits).actions {
                 self.stop = Some(Stop::LowerBound);
                 return;
             }
@@ -538,7 +548,7 @@ impl<'c> Anytime<'c> {
                 continue;
             };
             if bound == usize::MAX {
-                bound = self.ctx.plane_bound().actions;
+                bound = self.bound().actions;
             }
             if best <= bound {
                 break Stop::LowerBound;
@@ -627,7 +637,7 @@ impl<'c> Anytime<'c> {
         let mut prob = Problem::new(self.ctx, &bg);
         let mut guide = self.guide(&bg);
         // Plans with fewer extra actions than the in-plane bound's do not exist.
-        let bound = self.ctx.plane_bound();
+        let bound = self.bound();
         let floor = (bound.actions - bound.moving) as u32;
         let mut used = 0;
         // Descending: each search looks for a plan with fewer extra actions

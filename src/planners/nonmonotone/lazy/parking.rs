@@ -11,8 +11,9 @@
 //! may be parked on the path where the mover can still go around it.
 
 use super::run::Run;
+use crate::geometry::clearance::discs_overlap;
 use crate::geometry::{Point, point_polyline_distance};
-use crate::instance::{PositionId, discs_overlap};
+use crate::instance::PositionId;
 use crate::planners::held_by_others;
 use crate::regions::{RegionGraph, RegionId};
 use rustc_hash::FxHashMap;
@@ -231,8 +232,8 @@ mod tests {
     use super::super::Lazy;
     use super::super::run::Run;
     use super::super::run::tests::{greedy, world};
+    use crate::geometry::clearance::discs_overlap;
     use crate::geometry::{Point, point_polyline_distance};
-    use crate::instance::discs_overlap;
     use crate::planners::Limits;
 
     /// Some of `spots` are `late`, some are not, and every late one comes

@@ -14,6 +14,8 @@ use super::Lazy;
 use super::parking::SpotCache;
 use super::ways::{Ways, find_way};
 use crate::bitset::ObjSet;
+use crate::geometry::Point;
+use crate::geometry::clearance::overlapping_pairs;
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::bounds::dependency_graph;
@@ -255,7 +257,7 @@ impl<'w> Run<'w> {
     pub fn refresh_ways(&mut self) {
         let pending = self.pending();
         self.ways
-            .refresh(&self.w.graph, &self.at, &self.goals, &pending);
+            .refresh(&self.w.graph, &self.at, &self.goals, &pending, self.limits);
     }
 
     fn check_limits(&self) -> Result<(), Stuck> {
@@ -346,17 +348,15 @@ impl<'w> Run<'w> {
         let pending = self.pending();
         let space = self.w.graph.space();
         let centre = |p: PositionId| space.centres[p];
-        let blocked_by_one_at_rest = pending.iter().any(|&i| {
-            (0..self.n()).any(|j| {
-                self.at[j] == self.goals[j]
-                    && crate::instance::discs_overlap(
-                        centre(self.at[j]),
-                        space.radii[j],
-                        centre(self.goals[i]),
-                        space.radii[i],
-                    )
-            })
-        });
+        let at_rest: Vec<(Point, f64)> = (0..self.n())
+            .filter(|&j| self.at[j] == self.goals[j])
+            .map(|j| (centre(self.at[j]), space.radii[j]))
+            .collect();
+        let arriving: Vec<(Point, f64)> = pending
+            .iter()
+            .map(|&i| (centre(self.goals[i]), space.radii[i]))
+            .collect();
+        let blocked_by_one_at_rest = !overlapping_pairs(&at_rest, &arriving).is_empty();
         blocked_by_one_at_rest
             || petgraph::algo::is_cyclic_directed(&dependency_graph(
                 |i| centre(self.at[i]),
@@ -412,9 +412,12 @@ impl<'w> Run<'w> {
     fn options(&mut self) -> Result<Vec<usize>, Stuck> {
         self.refresh_ways();
         let pending = self.pending();
+        let crossings = self
+            .ways
+            .crossings(&pending, self.w.graph.space().num_positions());
         let mut scored: Vec<(f64, usize)> = Vec::new();
         for &o in &pending {
-            let Some(cost) = self.ways.step_cost(o, &self.at, &self.goals, &pending) else {
+            let Some(cost) = self.ways.step_cost(o, &self.at, &self.goals, &crossings) else {
                 continue;
             };
             let cost = cost + self.jitter();

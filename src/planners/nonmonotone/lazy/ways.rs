@@ -11,6 +11,7 @@
 
 use crate::bitset::PosSet;
 use crate::instance::{PositionId, goal_object};
+use crate::planners::Limits;
 use crate::regions::{RegionGraph, RegionId};
 use rustc_hash::FxHashSet;
 
@@ -141,12 +142,15 @@ impl Ways {
     /// Finds again the ways of `pending` objects that a change since the last
     /// call may have made wrong: those crossing a position that was left or
     /// taken, or a region a new spot covers, and those of objects that moved.
+    /// Past `limits`' deadline the ways not found yet stay unknown (the run
+    /// stops at its next check).
     pub fn refresh(
         &mut self,
         graph: &RegionGraph,
         at: &[PositionId],
         goals: &[PositionId],
         pending: &[usize],
+        limits: &Limits,
     ) {
         let covered: FxHashSet<RegionId> = self.covered.drain(..).collect();
         for way in &mut self.ways {
@@ -161,30 +165,42 @@ impl Ways {
         self.dirty = PosSet::new();
         for &o in pending {
             if self.ways[o].is_none() {
+                if limits.expired() {
+                    return;
+                }
                 self.ways[o] = find_way(graph, at, goals, o);
             }
         }
     }
 
+    /// How many of the `pending` objects' ways cross each of the
+    /// `positions`: what [`Ways::step_cost`] weighs.
+    pub fn crossings(&self, pending: &[usize], positions: usize) -> Vec<u32> {
+        let mut count = vec![0u32; positions];
+        for way in pending.iter().filter_map(|&j| self.get(j)) {
+            for q in way.interference.iter() {
+                count[q] += 1;
+            }
+        }
+        count
+    }
+
     /// What bringing `o` home next costs, in actions: clearing its way, plus
     /// the other ways its goal would then cross, minus the other ways leaving
-    /// its current position frees. `None` when `o` has no way.
+    /// its current position frees (`crossings` from [`Ways::crossings`] over
+    /// the pending objects, `o` among them). `None` when `o` has no way.
     pub fn step_cost(
         &self,
         o: usize,
         at: &[PositionId],
         goals: &[PositionId],
-        pending: &[usize],
+        crossings: &[u32],
     ) -> Option<f64> {
         let way = self.get(o)?;
         let (goal, here) = (goals[o], at[o]);
-        let (mut conflicts, mut frees) = (0, 0);
-        for &j in pending {
-            if let (true, Some(wj)) = (j != o, self.get(j)) {
-                conflicts += usize::from(wj.interference.contains(goal));
-                frees += usize::from(wj.interference.contains(here));
-            }
-        }
+        // The other ways: the counts less `o`'s own.
+        let others = |q: PositionId| crossings[q] - u32::from(way.interference.contains(q));
+        let (conflicts, frees) = (others(goal), others(here));
         Some(way.cost + CONFLICT_COST * conflicts as f64 - FREEING_GAIN * frees as f64)
     }
 }
@@ -243,15 +259,15 @@ mod tests {
     fn a_way_is_found_again_only_when_a_position_on_it_changes() {
         let (g, at, goals) = corridor(false);
         let mut ways = Ways::new(2);
-        ways.refresh(&g, &at, &goals, &[0, 1]);
+        ways.refresh(&g, &at, &goals, &[0, 1], &Limits::default());
         assert!(ways.get(0).is_some());
         // A position no way crosses: both ways stay.
         ways.touch(g.space().num_positions());
-        ways.refresh(&g, &at, &goals, &[]);
+        ways.refresh(&g, &at, &goals, &[], &Limits::default());
         assert!(ways.get(0).is_some() && ways.get(1).is_some());
         // Object 1's start lies on object 0's way.
         ways.touch(1);
-        ways.refresh(&g, &at, &goals, &[]);
+        ways.refresh(&g, &at, &goals, &[], &Limits::default());
         assert!(ways.get(0).is_none());
     }
 }

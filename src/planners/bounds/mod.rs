@@ -30,22 +30,22 @@
 //!   some object moves twice, one action more (within a node budget; without
 //!   a proof, no term).
 //!
-//! The feedback vertex set is computed exactly per strongly connected part by
-//! iterative deepening within a node budget; past the budget the bound keeps
-//! the size proved impossible plus one, which is still a valid (weaker) bound.
+//! The feedback vertex set is computed exactly where a work budget allows,
+//! and otherwise bounded from below (see [`fvs`]): still a valid, weaker
+//! bound, marked not [`LowerBound::exact`]. Every step runs under the
+//! caller's [`Limits`]: the overhand bound always returns (a weaker one when
+//! the deadline passes), the in-plane one is `None` when it cannot finish.
+
+mod fvs;
 
 use crate::bitset::PosSet;
 use crate::geometry::Point;
-use crate::instance::{Instance, PositionId, discs_overlap, goal_id};
+use crate::geometry::clearance::overlapping_pairs;
+use crate::instance::{Instance, PositionId, goal_id};
+use crate::planners::Limits;
 use crate::regions::RegionGraph;
-use petgraph::algo::tarjan_scc;
 use petgraph::graph::DiGraph;
 use serde::Serialize;
-
-/// Search nodes the exact feedback vertex set may use per part: enough for the
-/// parts of random tables at density 0.3 (a few dozen objects), a few
-/// milliseconds at most.
-const FVS_NODES: u64 = 200_000;
 
 /// A lower bound on the number of actions of any plan.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -81,14 +81,21 @@ pub struct LowerBound {
 /// assert_eq!(lower_bound(&inst).actions, 3);
 /// ```
 pub fn lower_bound(inst: &Instance) -> LowerBound {
-    let moving = moving_objects(inst);
+    lower_bound_within(inst, &Limits::default())
+}
+
+/// [`lower_bound`] within `limits`: past the deadline, the feedback vertex
+/// set part is what was proved by then (a weaker bound, not
+/// [`LowerBound::exact`]).
+pub(crate) fn lower_bound_within(inst: &Instance, limits: &Limits) -> LowerBound {
+    let moving = inst.moving();
     let g = dependency_graph(
         |i| inst.starts[i],
         |i| inst.goals[i],
         &moving,
         |i| inst.radius_of(i),
     );
-    let (fvs, exact) = min_fvs_of_graph(&g);
+    let (fvs, exact) = min_fvs_of_graph(&g, limits);
     LowerBound {
         actions: moving.len() + fvs,
         moving: moving.len(),
@@ -104,35 +111,37 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
 /// overhand one. `outer` is an outer decomposition of the instance's
 /// positions (every position on all walks lies on each of its walks); `cut`
 /// says whether it is proved that no path joins two positions avoiding the
-/// forbidden ones.
+/// forbidden ones (`None`: not decided within the limits). `None` when
+/// `limits` stop it before it is done.
 pub(crate) fn plane_bound(
     inst: &Instance,
     outer: &RegionGraph,
-    mut cut: impl FnMut(PositionId, PositionId, &PosSet) -> bool,
-) -> LowerBound {
+    mut cut: impl FnMut(PositionId, PositionId, &PosSet) -> Option<bool>,
+    limits: &Limits,
+) -> Option<LowerBound> {
     let n = inst.n();
-    let moving = moving_objects(inst);
+    let moving = inst.moving();
     let mut g = dependency_graph(
         |i| inst.starts[i],
         |i| inst.goals[i],
         &moving,
         |i| inst.radius_of(i),
     );
-    let node = |i: usize| {
-        moving
-            .iter()
-            .position(|&m| m == i)
-            .map(petgraph::graph::NodeIndex::new)
-    };
-    let at_goal: Vec<usize> = (0..n)
-        .filter(|&j| inst.starts[j] == inst.goals[j])
-        .collect();
+    let mut node_of = vec![None; n];
+    for (k, &i) in moving.iter().enumerate() {
+        node_of[i] = Some(petgraph::graph::NodeIndex::new(k));
+    }
+    let at_goal: Vec<usize> = (0..n).filter(|&j| inst.stays(j)).collect();
     let at_goal_set: PosSet = at_goal.iter().map(|&j| goal_id(n, j)).collect();
     let mut blockers: Vec<usize> = Vec::new();
     let mut cut_by_others: Vec<usize> = Vec::new();
     let mut orderings = 0;
     for &i in &moving {
+        if limits.expired() {
+            return None;
+        }
         let (s, t) = (i, goal_id(n, i));
+        let ni = node_of[i].expect("moving");
         // Every position on all walks lies on this one.
         let Some(walk) = outer.walk(s, t, &PosSet::new()) else {
             continue;
@@ -142,23 +151,23 @@ pub(crate) fn plane_bound(
             if j == i || kind == crate::instance::PositionKind::Buffer {
                 continue;
             }
-            if !cut(s, t, &PosSet::single(q)) {
+            if !cut(s, t, &PosSet::single(q))? {
                 continue;
             }
-            match (node(j), kind) {
+            match (node_of[j], kind) {
                 (None, _) => blockers.push(j),
                 (Some(nj), crate::instance::PositionKind::Start) => {
-                    g.update_edge(nj, node(i).expect("moving"), ());
+                    g.update_edge(nj, ni, ());
                     orderings += 1;
                 }
                 (Some(nj), _) => {
-                    g.update_edge(node(i).expect("moving"), nj, ());
+                    g.update_edge(ni, nj, ());
                     orderings += 1;
                 }
             }
         }
         // With every object at its goal present, some of them must step aside.
-        if cut(s, t, &at_goal_set) {
+        if cut(s, t, &at_goal_set)? {
             cut_by_others.push(i);
         }
     }
@@ -171,12 +180,19 @@ pub(crate) fn plane_bound(
         .filter(|j| !blockers.contains(j))
         .map(|&j| goal_id(n, j))
         .collect();
-    let one_more = cut_by_others
-        .iter()
-        .any(|&i| cut(i, goal_id(n, i), &without));
+    let mut one_more = false;
+    for &i in &cut_by_others {
+        if cut(i, goal_id(n, i), &without)? {
+            one_more = true;
+            break;
+        }
+    }
     let stepping_aside = blockers.len() + usize::from(one_more);
-    let (fvs, exact) = min_fvs_of_graph(&g);
-    LowerBound {
+    let (fvs, exact) = min_fvs_of_graph(&g, limits);
+    if limits.expired() {
+        return None;
+    }
+    Some(LowerBound {
         actions: moving.len() + fvs + 2 * stepping_aside,
         moving: moving.len(),
         fvs,
@@ -184,40 +200,18 @@ pub(crate) fn plane_bound(
         orderings,
         exact,
         not_monotone: false,
-    }
+    })
 }
 
-/// Objects away from their goals.
-fn moving_objects(inst: &Instance) -> Vec<usize> {
-    (0..inst.n())
-        .filter(|&i| inst.starts[i] != inst.goals[i])
-        .collect()
-}
-
-/// The size of a minimum feedback vertex set of `g` (summed over its
-/// strongly connected parts), and whether it is exact.
-fn min_fvs_of_graph(g: &DiGraph<usize, ()>) -> (usize, bool) {
-    let mut fvs = 0;
-    let mut exact = true;
-    for part in tarjan_scc(g) {
-        if part.len() < 2 {
-            continue;
-        }
-        let index: Vec<usize> = part.iter().map(|v| v.index()).collect();
-        let local = |v: usize| index.iter().position(|&u| u == v);
-        let adj: Vec<Vec<usize>> = index
-            .iter()
-            .map(|&v| {
-                g.neighbors(petgraph::graph::NodeIndex::new(v))
-                    .filter_map(|w| local(w.index()))
-                    .collect()
-            })
-            .collect();
-        let (k, done) = min_fvs(&adj, FVS_NODES);
-        fvs += k;
-        exact &= done;
-    }
-    (fvs, exact)
+/// The size of a minimum feedback vertex set of `g` within the work
+/// budget and `limits`, and whether it is exact (see [`fvs`]).
+fn min_fvs_of_graph(g: &DiGraph<usize, ()>, limits: &Limits) -> (usize, bool) {
+    let adj: Vec<Vec<usize>> = g
+        .node_indices()
+        .map(|v| g.neighbors(v).map(|w| w.index()).collect())
+        .collect();
+    let found = fvs::min_fvs(&adj, fvs::FVS_WORK, limits);
+    (found.size, found.exact)
 }
 
 /// The dependency graph of `objects` between two arrangements: node `k`
@@ -233,127 +227,19 @@ pub(crate) fn dependency_graph(
 ) -> DiGraph<usize, ()> {
     let mut g: DiGraph<usize, ()> = DiGraph::new();
     let nodes: Vec<_> = objects.iter().map(|&i| g.add_node(i)).collect();
-    for (a, &j) in objects.iter().enumerate() {
-        for (b, &i) in objects.iter().enumerate() {
-            if i != j && discs_overlap(target(i), radius(i), here(j), radius(j)) {
-                g.add_edge(nodes[a], nodes[b], ());
-            }
+    let standing: Vec<(Point, f64)> = objects.iter().map(|&j| (here(j), radius(j))).collect();
+    let arriving: Vec<(Point, f64)> = objects.iter().map(|&i| (target(i), radius(i))).collect();
+    for (a, b) in overlapping_pairs(&standing, &arriving) {
+        if a != b {
+            g.add_edge(nodes[a], nodes[b], ());
         }
     }
     g
 }
 
-/// The size of a minimum feedback vertex set of the digraph `adj`, and whether
-/// it is exact (otherwise a lower bound: every smaller size was proved
-/// impossible before the node budget ran out).
-fn min_fvs(adj: &[Vec<usize>], budget: u64) -> (usize, bool) {
-    let m = adj.len();
-    let mut nodes = 0u64;
-    for k in 0..=m {
-        let mut removed = vec![false; m];
-        match fvs_within(adj, &mut removed, k, &mut nodes, budget) {
-            Some(true) => return (k, true),
-            Some(false) => {}
-            None => return (k, false),
-        }
-    }
-    (m, true)
-}
-
-/// Whether removing at most `k` more vertices breaks every cycle; `None` when
-/// the node budget runs out.
-fn fvs_within(
-    adj: &[Vec<usize>],
-    removed: &mut [bool],
-    k: usize,
-    nodes: &mut u64,
-    budget: u64,
-) -> Option<bool> {
-    *nodes += 1;
-    if *nodes > budget {
-        return None;
-    }
-    let Some(cycle) = shortest_cycle(adj, removed) else {
-        return Some(true);
-    };
-    if k == 0 {
-        return Some(false);
-    }
-    // One vertex of the cycle is in every feedback vertex set.
-    for &v in &cycle {
-        removed[v] = true;
-        let r = fvs_within(adj, removed, k - 1, nodes, budget);
-        removed[v] = false;
-        match r {
-            Some(false) => {}
-            other => return other,
-        }
-    }
-    Some(false)
-}
-
-/// A shortest cycle among the vertices not removed (breadth-first from each
-/// vertex), as its vertex list.
-fn shortest_cycle(adj: &[Vec<usize>], removed: &[bool]) -> Option<Vec<usize>> {
-    let m = adj.len();
-    let mut best: Option<Vec<usize>> = None;
-    let mut parent = vec![usize::MAX; m];
-    for s in (0..m).filter(|&v| !removed[v]) {
-        parent.iter_mut().for_each(|p| *p = usize::MAX);
-        let mut queue = std::collections::VecDeque::from([s]);
-        parent[s] = s;
-        let mut found = None;
-        'bfs: while let Some(v) = queue.pop_front() {
-            for &w in &adj[v] {
-                if removed[w] {
-                    continue;
-                }
-                if w == s {
-                    found = Some(v);
-                    break 'bfs;
-                }
-                if parent[w] == usize::MAX {
-                    parent[w] = v;
-                    queue.push_back(w);
-                }
-            }
-        }
-        if let Some(last) = found {
-            let mut cycle = vec![last];
-            let mut v = last;
-            while v != s {
-                v = parent[v];
-                cycle.push(v);
-            }
-            if best.as_ref().is_none_or(|b| cycle.len() < b.len()) {
-                let short = cycle.len() == 1;
-                best = Some(cycle);
-                if short {
-                    break;
-                }
-            }
-        }
-    }
-    best
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn feedback_vertex_sets_of_small_graphs() {
-        // Two disjoint 2-cycles need two vertices; a triangle with a chord one.
-        let two = vec![vec![1], vec![0], vec![3], vec![2]];
-        assert_eq!(min_fvs(&two, 1000), (2, true));
-        let chorded = vec![vec![1], vec![2, 0], vec![0]];
-        assert_eq!(min_fvs(&chorded, 1000), (1, true));
-        let acyclic = vec![vec![1], vec![2], vec![]];
-        assert_eq!(min_fvs(&acyclic, 1000), (0, true));
-        // Out of budget: a valid but weaker bound.
-        let (k, exact) = min_fvs(&two, 2);
-        assert!(!exact && k <= 2);
-    }
 
     #[test]
     fn a_ring_of_goals_needs_one_buffer() {
