@@ -448,7 +448,7 @@ impl<'c> Anytime<'c> {
         if let Some(actions) = straight_plan(self.ctx.instance) {
             let len = actions.len();
             self.offer(Found { actions });
-            if len <= self.ctx.lower_bound_within(&self.limits).actions {
+            if len <= self.ctx.lower_bound_within(self.limits).actions {
                 self.stop = Some(Stop::LowerBound);
                 return;
             }
