@@ -5,7 +5,7 @@ mod common;
 
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::bounds::lower_bound;
 use rearrange::planners::{self, Context, Limits};
 
@@ -21,7 +21,7 @@ fn run(inst: &Instance, planner: &str, limits: Limits) -> Plan {
     let p = planners::by_name(planner).unwrap();
     let ctx = Context::new(inst, 1);
     let plan = planners::solve(p.as_ref(), &ctx, &limits);
-    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    common::assert_valid(inst, &plan, planner);
     plan
 }
 
@@ -268,31 +268,6 @@ fn dense_tables_are_solved_within_a_node_budget() {
     }
 }
 
-/// A pair of the public TRLB arrangements (arc-l/TRLB), read from a copy beside
-/// the repository when there is one (as on the development machines and in
-/// CI); `None` otherwise, after saying that the calling test is skipped. With
-/// `REARRANGE_REQUIRE_TRLB` set (as CI does), a missing copy fails the test.
-fn trlb_pair(density: &str, n: usize, start: usize, goal: usize) -> Option<Instance> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/datasets/trlb-disc-arrangements")
-        .join(format!("D={density}"))
-        .join(format!("n={n}"));
-    let file = |k: usize| dir.join(format!("{k}_{n}_{density}.json"));
-    if !file(start).exists() {
-        assert!(
-            std::env::var_os("REARRANGE_REQUIRE_TRLB").is_none(),
-            "REARRANGE_REQUIRE_TRLB is set but there are no TRLB arrangements at {}",
-            dir.display()
-        );
-        eprintln!(
-            "SKIPPED: no TRLB arrangements at {} (set REARRANGE_REQUIRE_TRLB to make this fail)",
-            dir.display()
-        );
-        return None;
-    }
-    Some(Instance::load_trlb(&file(start), &file(goal)).expect("a TRLB pair"))
-}
-
 #[test]
 fn on_small_tables_lazy_reaches_the_optimum() {
     // TRLB D = 0.3, n = 10, pair (0, 1): the runs and ruin and recreate end at
@@ -300,7 +275,7 @@ fn on_small_tables_lazy_reaches_the_optimum() {
     // lower bound) and takes the exhaustive search about 1.1 million nodes,
     // past the default solve's attempts: asked to keep improving, lazy gives
     // the exhaustive search all that is left.
-    let Some(inst) = trlb_pair("0.3", 10, 0, 1) else {
+    let Some(inst) = common::trlb_pair("0.3", 10, 0, 1) else {
         return;
     };
     let lazy = run(
@@ -326,7 +301,7 @@ fn a_table_packed_near_its_limit_is_solved_through_the_lattice() {
     // TRLB D = 0.5, n = 10, pair (0, 1): ten discs where a staggered lattice
     // holds twelve. No run of lazy and no exhaustive search over the
     // candidate spots reaches the goals; the lattice plan does.
-    let Some(inst) = trlb_pair("0.5", 10, 0, 1) else {
+    let Some(inst) = common::trlb_pair("0.5", 10, 0, 1) else {
         return;
     };
     let plan = run(&inst, "lazy", budget(3_000_000));

@@ -5,7 +5,7 @@ mod common;
 use common::fixture;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
-use rearrange::plan::{Status, check};
+use rearrange::plan::Status;
 use rearrange::planners::monotone::dfs_dp::DfsDp;
 use rearrange::planners::{self, Context, Limits};
 
@@ -57,7 +57,7 @@ fn solved_monotone_plans_pass_the_checker_with_one_action_per_moving_object() {
         let p = planners::by_name("dfs-dp").unwrap();
         let plan = planners::solve(p.as_ref(), &ctx, &Limits::default());
         if plan.status == Status::Solved {
-            check(&inst, &plan).unwrap();
+            common::assert_valid(&inst, &plan, "dfs-dp");
             let moving = (0..inst.n())
                 .filter(|&i| inst.starts[i] != inst.goals[i])
                 .count();
@@ -78,7 +78,7 @@ fn tangent_fixture_is_monotone() {
         &Limits::default(),
     );
     assert_eq!(plan.status, Status::Solved);
-    check(&inst, &plan).unwrap();
+    common::assert_valid(&inst, &plan, "dfs-dp");
 }
 
 use rearrange::geometry::Point;
@@ -142,7 +142,7 @@ fn run(inst: &Instance, name: &str) -> rearrange::plan::Plan {
         &ctx,
         &Limits::with_time(Some(60.0)),
     );
-    check(inst, &plan).unwrap_or_else(|e| panic!("{name}: {e}"));
+    common::assert_valid(inst, &plan, name);
     plan
 }
 

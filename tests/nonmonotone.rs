@@ -5,7 +5,7 @@ mod common;
 
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
 
 const NON_MONOTONE: [&str; 6] = [
@@ -21,7 +21,7 @@ fn run_with(inst: &Instance, planner: &str, limits: Limits, seed: u64) -> Plan {
     let p = planners::by_name(planner).unwrap();
     let ctx = Context::new(inst, seed);
     let plan = planners::solve(p.as_ref(), &ctx, &limits);
-    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    common::assert_valid(inst, &plan, planner);
     plan
 }
 
@@ -139,7 +139,7 @@ fn the_same_seed_gives_the_same_plan() {
     for p in NON_MONOTONE {
         let a = budget(p);
         let b = budget(p);
-        check(&inst, &a).unwrap();
+        common::assert_valid(&inst, &a, "first run");
         assert_eq!(a.status, b.status, "{p}");
         assert_eq!(
             serde_json::to_string(&a.actions).unwrap(),

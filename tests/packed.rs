@@ -7,7 +7,7 @@ mod common;
 use proptest::prelude::*;
 use rearrange::geometry::Point;
 use rearrange::instance::{Instance, Workspace};
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
 
 /// A node budget that decides, with a deadline far enough away never to.
@@ -59,7 +59,7 @@ fn solve(inst: &Instance, planner: &str, limits: &Limits) -> Plan {
     let p = planners::by_name(planner).unwrap();
     let ctx = Context::new(inst, 1);
     let plan = planners::solve(p.as_ref(), &ctx, limits);
-    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    common::assert_valid(inst, &plan, planner);
     plan
 }
 
@@ -220,7 +220,7 @@ proptest! {
                 actions: out.actions,
                 stats: Default::default(),
             };
-            if plan.status == Status::Solved && check(&inst, &plan).is_ok() {
+            if plan.status == Status::Solved && rearrange::plan::check(&inst, &plan).is_ok() {
                 prop_assert!(proof.is_none(), "{name} found a plan against {proof:?}");
                 prop_assert!(replays(&inst, &plan), "{name}'s plan does not replay");
             }

@@ -5,7 +5,7 @@ mod common;
 
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
-use rearrange::plan::{Status, check};
+use rearrange::plan::Status;
 use rearrange::planners::{self, Context, Limits};
 
 fn instances() -> Vec<(String, Instance)> {
@@ -37,7 +37,7 @@ fn every_planner_gives_checked_plans_and_honest_statuses() {
         let ctx = Context::new(&inst, 7);
         for p in planners::registry() {
             let plan = planners::solve(p.as_ref(), &ctx, &Limits::with_time(Some(20.0)));
-            check(&inst, &plan).unwrap_or_else(|e| panic!("{} on {name}: {e}", p.name()));
+            common::assert_valid(&inst, &plan, &format!("{} on {name}", p.name()));
             let specs = p.specs();
             if plan.status == Status::Solved && specs.monotone {
                 let moving = (0..inst.n())

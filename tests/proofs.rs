@@ -10,7 +10,7 @@ use common::path_is_clear;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
 
 /// Relative width of the gaps: a passage `2r (1 +- EPS)` wide.
@@ -57,7 +57,7 @@ fn solve(inst: &Instance, planner: &str) -> Plan {
         ..Limits::with_time(Some(120.0))
     };
     let plan = planners::solve(p.as_ref(), &ctx, &limits);
-    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    common::assert_valid(inst, &plan, planner);
     plan
 }
 

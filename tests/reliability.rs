@@ -8,7 +8,7 @@ use proptest::prelude::*;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::{Instance, Workspace};
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
 use std::path::Path;
 use std::process::Command;
@@ -29,7 +29,7 @@ fn all_planners(inst: &Instance, nodes: u64) -> Vec<Plan> {
                 ..Limits::with_time(Some(120.0))
             };
             let plan = planners::solve(p.as_ref(), &ctx, &limits);
-            check(inst, &plan).unwrap_or_else(|e| panic!("{}: {e}", p.name()));
+            common::assert_valid(inst, &plan, p.name());
             plan
         })
         .collect()
@@ -207,7 +207,7 @@ fn more_positions_than_a_fixed_bit_set_held_are_planned() {
     };
     let p = planners::by_name("informed").unwrap();
     let plan = planners::solve(p.as_ref(), &ctx, &limits);
-    check(&i, &plan).unwrap();
+    common::assert_valid(&i, &plan, "informed");
     // The swap needs one object parked: 3 actions.
     assert_eq!(plan.status, Status::Solved, "{:?}", plan.stats);
     assert_eq!(plan.actions.len(), 3);

@@ -9,7 +9,7 @@ mod common;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
-use rearrange::plan::{Plan, Status, check};
+use rearrange::plan::{Plan, Status};
 use rearrange::planners::{self, Context, Limits};
 
 /// Replays `plan` by the rule of the instance format with the tests' own
@@ -40,7 +40,7 @@ fn run(inst: &Instance, planner: &str, limits: &Limits) -> Plan {
     let p = planners::by_name(planner).unwrap();
     let ctx = Context::new(inst, 1);
     let plan = planners::solve(p.as_ref(), &ctx, limits);
-    check(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
+    common::assert_valid(inst, &plan, planner);
     if plan.status == Status::Solved {
         replays(inst, &plan).unwrap_or_else(|e| panic!("{planner}: {e}"));
     }

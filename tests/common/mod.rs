@@ -5,7 +5,104 @@
 
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
+use rearrange::plan::{Plan, Status};
 use std::path::PathBuf;
+
+/// The public TRLB arrangements (arc-l/TRLB) beside the repository, when there
+/// is a copy (as on the development machines and in CI); `None` otherwise,
+/// after saying that the calling test skips them. With
+/// `REARRANGE_REQUIRE_TRLB` set (as CI does), a missing copy fails the test.
+pub fn trlb_dataset() -> Option<PathBuf> {
+    let dir =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/trlb-disc-arrangements");
+    if dir.join("D=0.3").is_dir() {
+        return Some(dir);
+    }
+    assert!(
+        std::env::var_os("REARRANGE_REQUIRE_TRLB").is_none(),
+        "REARRANGE_REQUIRE_TRLB is set but there are no TRLB arrangements at {}",
+        dir.display()
+    );
+    eprintln!(
+        "SKIPPED: no TRLB arrangements at {} (set REARRANGE_REQUIRE_TRLB to make this fail)",
+        dir.display()
+    );
+    None
+}
+
+/// A pair of the public TRLB arrangements, `None` (skipped) without the dataset.
+pub fn trlb_pair(density: &str, n: usize, start: usize, goal: usize) -> Option<Instance> {
+    let dir = trlb_dataset()?
+        .join(format!("D={density}"))
+        .join(format!("n={n}"));
+    let file = |k: usize| dir.join(format!("{k}_{n}_{density}.json"));
+    Some(Instance::load_trlb(&file(start), &file(goal)).expect("a TRLB pair"))
+}
+
+/// Replays `plan` on `inst` with the geometry of this file alone: a plan that
+/// is not solved has no action; a solved one moves each object from where it
+/// stands along a polyline that keeps clear of the walls and of the others
+/// (touching allowed), and ends with every object at its goal. The second,
+/// independent judge beside the crate's checker.
+pub fn replay(inst: &Instance, plan: &Plan) -> Result<(), String> {
+    if plan.status != Status::Solved {
+        return if plan.actions.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} with {} actions",
+                plan.status,
+                plan.actions.len()
+            ))
+        };
+    }
+    let same = |a: Point, b: Point| distance(a, b) <= 1e-9 * inst.radius;
+    let mut at = inst.starts.clone();
+    for (k, act) in plan.actions.iter().enumerate() {
+        let o = act.object;
+        if o >= inst.n() {
+            return Err(format!("action {k}: no object {o}"));
+        }
+        let Some(&first) = act.path.first() else {
+            return Err(format!("action {k}: empty path"));
+        };
+        if !same(first, at[o]) {
+            return Err(format!(
+                "action {k}: object {o} does not start where it stands"
+            ));
+        }
+        let others: Vec<(usize, Point)> = (0..inst.n())
+            .filter(|&j| j != o)
+            .map(|j| (j, at[j]))
+            .collect();
+        let path: Vec<Point> = if act.path.len() == 1 {
+            vec![first, first]
+        } else {
+            act.path.clone()
+        };
+        if !move_is_clear(inst, o, &path, &others) {
+            return Err(format!(
+                "action {k}: object {o} is not clear along its path"
+            ));
+        }
+        at[o] = *act.path.last().expect("not empty");
+    }
+    match (0..inst.n()).find(|&i| !same(at[i], inst.goals[i])) {
+        Some(i) => Err(format!("object {i} does not end at its goal")),
+        None => Ok(()),
+    }
+}
+
+/// The crate's checker and [`replay`] both accept `plan` (`what` names it in
+/// the failure).
+pub fn assert_valid(inst: &Instance, plan: &Plan, what: &str) {
+    if let Err(e) = rearrange::plan::check(inst, plan) {
+        panic!("{what}: the checker rejects the plan: {e}");
+    }
+    if let Err(e) = replay(inst, plan) {
+        panic!("{what}: the independent replay rejects the plan: {e}");
+    }
+}
 
 /// A fixture instance from `tests/data/`.
 pub fn fixture(name: &str) -> Instance {

@@ -4,6 +4,7 @@
 mod fig4;
 mod fig5;
 mod fig6;
+mod limits;
 mod merge;
 mod sizes;
 mod sweep;
@@ -12,6 +13,7 @@ mod trlb;
 pub use fig4::fig4;
 pub use fig5::fig5;
 pub use fig6::fig6;
+pub use limits::limits;
 pub use merge::{merge_rows, read_rows};
 pub use sizes::sizes;
 pub use sweep::sweep;

@@ -224,6 +224,17 @@ pub enum BenchCommand {
         #[arg(long, default_value = experiments::DEFAULT_DATASET)]
         dataset: PathBuf,
     },
+    /// Beyond the paper: how long solves take past their time limit, on every
+    /// kind of table (thousands of discs, two sizes, proofs, and the TRLB
+    /// tables of density 0.3 and 0.5 when the dataset is given); run it with
+    /// --threads 1.
+    Limits {
+        #[command(flatten)]
+        args: BenchArgs,
+        /// The TRLB arrangements folder (holding D=0.3, D=0.5, ...), if any.
+        #[arg(long)]
+        dataset: Option<PathBuf>,
+    },
     /// Merge the CSV files of sharded runs into one CSV, table and figure.
     Merge {
         /// The CSV files (e.g. fig5.shard*of8.csv).

@@ -396,6 +396,10 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
             experiments::check_dataset(&dataset).map_err(bad)?;
             (opts, Box::new(move |o| experiments::trlb(o, &dataset)))
         }
+        BenchCommand::Limits { args, dataset } => (
+            bench_options("limits", args)?,
+            Box::new(move |o: &BenchOptions| experiments::limits(o, dataset.as_deref())),
+        ),
         BenchCommand::Merge { files, out } => {
             let rows = experiments::read_rows(&files).map_err(bad)?;
             let opts = BenchOptions {

@@ -343,7 +343,9 @@ impl<'w> Run<'w> {
     /// Whether no monotone completion can exist from here, by the overhand
     /// argument alone: a pending object's goal overlaps an object that will not
     /// move again, or the goals and current positions of pending objects
-    /// overlap in a cycle (each must wait for the next to leave).
+    /// overlap in a cycle (each must wait for the next to leave). (A
+    /// topological sort finds the cycle without recursion: chains of
+    /// thousands of dependencies occur.)
     fn surely_not_monotone(&self) -> bool {
         let pending = self.pending();
         let space = self.w.graph.space();
@@ -358,12 +360,16 @@ impl<'w> Run<'w> {
             .collect();
         let blocked_by_one_at_rest = !overlapping_pairs(&at_rest, &arriving).is_empty();
         blocked_by_one_at_rest
-            || petgraph::algo::is_cyclic_directed(&dependency_graph(
-                |i| centre(self.at[i]),
-                |i| centre(self.goals[i]),
-                &pending,
-                |i| space.radii[i],
-            ))
+            || petgraph::algo::toposort(
+                &dependency_graph(
+                    |i| centre(self.at[i]),
+                    |i| centre(self.goals[i]),
+                    &pending,
+                    |i| space.radii[i],
+                ),
+                None,
+            )
+            .is_err()
     }
 
     /// DFS_DP from here; `true` when it solved (its moves applied). Unless
