@@ -40,12 +40,12 @@ fn ring_strip(n: usize) -> Instance {
     }
 }
 
+/// A table's name, the table, and the planners run on it.
+type Table = (String, Instance, Vec<&'static str>);
+
 /// The tables and the planners run on each: built here, and the TRLB pairs
 /// `(0, 1)` of `dataset` when it holds them.
-fn tables(
-    quick: bool,
-    dataset: Option<&Path>,
-) -> Result<Vec<(String, Instance, Vec<&'static str>)>, BenchError> {
+fn tables(quick: bool, dataset: Option<&Path>) -> Result<Vec<Table>, BenchError> {
     let scale = if quick { 10 } else { 1 };
     let generated = |objects: usize, density: f64, sizes: Vec<(f64, f64)>| {
         generate(&GenerateSpec {
