@@ -344,7 +344,7 @@ impl Instance {
     }
 
     /// The radius of object `i`.
-    pub(crate) fn radius_of(&self, i: usize) -> f64 {
+    pub fn radius_of(&self, i: usize) -> f64 {
         self.radii.get(i).copied().unwrap_or(self.radius)
     }
 

@@ -4,7 +4,8 @@
 //! `target/`, then runs pytest against it and the command line.
 //!
 //! Needs `python3` (3.9 or later) with `venv` and access to PyPI for maturin,
-//! numpy and pytest. Without them the test says so and passes, unless
+//! numpy, pytest and mypy (whose `stubtest` checks the type stubs against the
+//! module). Without them the test says so and passes, unless
 //! `REARRANGE_REQUIRE_PYTHON` is set (as in CI).
 
 use std::path::{Path, PathBuf};
@@ -38,7 +39,7 @@ fn venv(repo: &Path) -> Result<PathBuf, String> {
     if !python.exists() {
         run(Command::new("python3").args(["-m", "venv"]).arg(&dir))?;
     }
-    run(pip_install(&python).args(["maturin>=1.7,<2", "numpy", "pytest"]))?;
+    run(pip_install(&python).args(["maturin>=1.7,<2", "numpy", "pytest", "mypy"]))?;
     Ok(dir)
 }
 
@@ -82,6 +83,12 @@ fn the_python_package_passes_its_tests() {
         .arg(repo.join("python"))
         .env("CARGO_TARGET_DIR", repo.join("target").join("python-build")))
     .unwrap_or_else(|e| panic!("{e}"));
+    // The stubs agree with the module (names, signatures, defaults).
+    run(Command::new(&python)
+        .args(["-m", "mypy.stubtest", "rearrange._rearrange", "--allowlist"])
+        .arg(repo.join("python").join("stubtest-allowlist.txt"))
+        .current_dir(std::env::temp_dir()))
+    .unwrap_or_else(|e| panic!("the stubs disagree with the module: {e}"));
     let out = Command::new(env.join("bin").join("pytest"))
         .arg(repo.join("python").join("tests"))
         .arg("-q")

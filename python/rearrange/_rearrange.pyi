@@ -1,19 +1,58 @@
 """Type stubs of the native module (see the package docstring)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import final
+
+__all__ = [
+    "Action",
+    "DEFAULT_PLANNER",
+    "Instance",
+    "InstanceError",
+    "InvalidPlanError",
+    "Plan",
+    "PlanError",
+    "check",
+    "generate",
+    "planners",
+    "render_svg",
+    "solve",
+    "viewer_html",
+]
 
 Points = npt.NDArray[np.float64]
 """An `(n, 2)` float64 array of points."""
 
-DEFAULT_PLANNER: str
+PlannerName = Literal[
+    "lazy",
+    "informed",
+    "dfs-dp",
+    "mrs",
+    "fmrs",
+    "ip",
+    "rrt-mrs",
+    "rrt-fmrs",
+    "rrt-dfs-dp",
+    "supernode-rrt",
+    "optimal",
+]
+"""The registered planners' names (`planners()` lists them)."""
+
+Kind = Literal["any", "monotone", "non-monotone"]
+"""The kinds of instance the generator is asked for."""
+
+Status = Literal["solved", "not_monotone", "infeasible", "exhausted", "timeout"]
+"""What a planner concluded."""
+
+DEFAULT_PLANNER: PlannerName
 """Name of the default planner."""
 
 class InstanceError(ValueError):
-    """An instance was rejected: the message names the object, field or position at fault."""
+    """An instance was rejected: the message names the object, field or position at fault.
+    (A file that cannot be read raises OSError, e.g. FileNotFoundError.)"""
 
 class PlanError(ValueError):
     """A plan's JSON could not be read."""
@@ -21,11 +60,12 @@ class PlanError(ValueError):
 class InvalidPlanError(ValueError):
     """A plan breaks the rules: the message says which action and why."""
 
+@final
 class Instance:
     """A rearrangement instance, validated on creation."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         workspace: Mapping[str, Any],
         starts: Any,
         goals: Any,
@@ -33,7 +73,7 @@ class Instance:
         radii: Optional[Any] = None,
         obstacles: Optional[Any] = None,
         buffers: Optional[Any] = None,
-    ) -> None:
+    ) -> "Instance":
         """An instance from its fields, as in the JSON format (radius, or radii per object)."""
 
     @staticmethod
@@ -53,7 +93,7 @@ class Instance:
         objects: int,
         density: float,
         seed: int = 0,
-        kind: str = "any",
+        kind: Kind = "any",
         workspace_width: Optional[float] = None,
         sizes: Optional[Sequence[float]] = None,
         mix: Optional[Sequence[float]] = None,
@@ -90,6 +130,7 @@ class Instance:
         """The JSON text of the instance."""
     def _repr_svg_(self) -> str: ...
 
+@final
 class Action:
     """One transfer: an object carried along the polyline of its centre."""
 
@@ -100,6 +141,7 @@ class Action:
     def path(self) -> Points:
         """The centre's polyline, (k, 2): where it stands first, where it is put last."""
 
+@final
 class Plan:
     """A planner's answer."""
 
@@ -107,13 +149,13 @@ class Plan:
     def from_json(text: str) -> "Plan":
         """A plan from its JSON text."""
     @property
-    def status(self) -> str:
+    def status(self) -> Status:
         """solved, not_monotone, infeasible, exhausted or timeout."""
     @property
     def solved(self) -> bool:
         """Whether the status is solved."""
     @property
-    def planner(self) -> str:
+    def planner(self) -> PlannerName:
         """The planner that made the plan."""
     @property
     def actions(self) -> List[Action]:
@@ -133,7 +175,7 @@ class Plan:
 
 def solve(
     instance: Instance,
-    planner: Optional[str] = None,
+    planner: Optional[PlannerName] = None,
     time_limit: Optional[float] = 60.0,
     seed: int = 0,
     max_nodes: Optional[int] = None,
@@ -155,7 +197,7 @@ def generate(
     objects: int,
     density: float,
     seed: int = 0,
-    kind: str = "any",
+    kind: Kind = "any",
     workspace_width: Optional[float] = None,
     sizes: Optional[Sequence[float]] = None,
     mix: Optional[Sequence[float]] = None,

@@ -9,7 +9,7 @@
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rearrange::generate::{GenerateSpec, Kind, generate_kind};
@@ -78,8 +78,17 @@ fn jsonable<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     Ok(obj.clone())
 }
 
+/// A rejected instance as a Python exception: `OSError` (its subclass by
+/// the error number, e.g. `FileNotFoundError`) when the file could not be
+/// read, `InstanceError` otherwise.
 fn instance_error(e: rearrange::instance::InstanceError) -> PyErr {
-    InstanceError::new_err(e.to_string())
+    match e {
+        rearrange::instance::InstanceError::Io { path, source } => {
+            let errno = source.raw_os_error().unwrap_or(0);
+            PyOSError::new_err((errno, source.to_string(), path))
+        }
+        e => InstanceError::new_err(e.to_string()),
+    }
 }
 
 /// A rearrangement instance: a workspace, discs of one radius (or each of
@@ -204,12 +213,7 @@ impl Instance {
     #[getter]
     fn radii<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         let inst = &self.inner;
-        let radii: Vec<f64> = if inst.radii.is_empty() {
-            vec![inst.radius; inst.n()]
-        } else {
-            inst.radii.clone()
-        };
-        PyArray1::from_vec(py, radii)
+        PyArray1::from_vec(py, (0..inst.n()).map(|i| inst.radius_of(i)).collect())
     }
 
     /// Number of objects.
@@ -411,7 +415,10 @@ impl Plan {
 /// further search has stopped paying. The GIL is released meanwhile; Ctrl-C
 /// stops the planner and raises `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (instance, planner = None, time_limit = Some(60.0), seed = 0, max_nodes = None, keep_improving = false))]
+#[pyo3(
+    signature = (instance, planner = None, time_limit = Some(60.0), seed = 0, max_nodes = None, keep_improving = false),
+    text_signature = "(instance, planner=None, time_limit=60.0, seed=0, max_nodes=None, keep_improving=False)"
+)]
 fn solve(
     py: Python<'_>,
     instance: &Instance,
@@ -440,11 +447,7 @@ fn solve(
         std::thread::spawn(move || {
             let _guard = planners::stop_when(stop);
             let p = planners::by_name(&name).expect("checked above");
-            let limits = Limits {
-                max_nodes,
-                keep_improving,
-                ..Limits::with_time(time_limit)
-            };
+            let limits = Limits::new(time_limit, max_nodes, keep_improving);
             let ctx = Context::new(&inst, seed);
             let plan = planners::solve(p.as_ref(), &ctx, &limits);
             *slot.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(plan);
@@ -542,56 +545,55 @@ fn generate(
     mix: Option<Vec<f64>>,
 ) -> PyResult<Instance> {
     let Some(kind) = Kind::from_name(kind) else {
-        return Err(PyValueError::new_err(format!(
+        return Err(InstanceError::new_err(format!(
             "kind must be 'any', 'monotone' or 'non-monotone', got {kind:?}"
         )));
     };
-    let sizes = sizes.unwrap_or_default();
-    let shares = mix.unwrap_or_else(|| vec![1.0; sizes.len()]);
-    if shares.len() != sizes.len() {
-        return Err(PyValueError::new_err(format!(
-            "mix gives {} shares for {} sizes: one share per size",
-            shares.len(),
-            sizes.len()
-        )));
-    }
+    let sizes = options::size_mix(&sizes.unwrap_or_default(), &mix.unwrap_or_default())
+        .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
     let spec = GenerateSpec {
         objects,
         density,
         seed,
         workspace_width,
-        sizes: sizes.into_iter().zip(shares).collect(),
+        sizes,
     };
     let made = py.detach(|| generate_kind(&spec, kind));
     match made {
         Ok((inner, _)) => Ok(Instance {
             inner: Arc::new(inner),
         }),
-        Err(e) => Err(PyValueError::new_err(e.to_string())),
+        Err(e) => Err(InstanceError::new_err(e.to_string())),
     }
 }
 
 /// The instance (and optionally its regions and a plan) as an SVG picture; an
-/// invalid plan has its first bad action marked.
+/// invalid plan has its first bad action marked. The GIL is released while it
+/// is drawn.
 #[pyfunction]
 #[pyo3(signature = (instance, plan = None, regions = false))]
-fn render_svg(instance: &Instance, plan: Option<&Plan>, regions: bool) -> String {
-    let graph = regions.then(|| RegionGraph::build(&instance.inner, RegionSettings::default()));
-    let bad = plan.and_then(|p| core_check(&instance.inner, &p.inner).err());
-    render(
-        &instance.inner,
-        &RenderOptions {
-            regions: graph.as_ref(),
-            plan: plan.map(|p| &p.inner),
-            bad_action: bad.and_then(|e| e.action),
-        },
-    )
+fn render_svg(py: Python<'_>, instance: &Instance, plan: Option<&Plan>, regions: bool) -> String {
+    let (inst, plan) = (&*instance.inner, plan.map(|p| &p.inner));
+    py.detach(|| {
+        let graph = regions.then(|| RegionGraph::build(inst, RegionSettings::default()));
+        let bad = plan.and_then(|p| core_check(inst, p).err());
+        render(
+            inst,
+            &RenderOptions {
+                regions: graph.as_ref(),
+                plan,
+                bad_action: bad.and_then(|e| e.action),
+            },
+        )
+    })
 }
 
-/// A self-contained HTML page that plays the plan move by move.
+/// A self-contained HTML page that plays the plan move by move; the GIL is
+/// released while it is made.
 #[pyfunction]
-fn viewer_html(instance: &Instance, plan: &Plan) -> String {
-    rearrange::viewer::viewer_html(&instance.inner, &plan.inner)
+fn viewer_html(py: Python<'_>, instance: &Instance, plan: &Plan) -> String {
+    let (inst, plan) = (&*instance.inner, &plan.inner);
+    py.detach(|| rearrange::viewer::viewer_html(inst, plan))
 }
 
 /// The native module.

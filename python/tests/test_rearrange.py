@@ -4,6 +4,7 @@ import json
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -220,3 +221,68 @@ def test_discs_of_two_sizes_from_a_dict_and_from_the_generator():
     assert uniform.radii.tolist() == [1.0] * 10
     with pytest.raises(ValueError, match="one share per size"):
         rearrange.generate(10, 0.25, sizes=[1, 1.5], mix=[1])
+
+
+def test_a_file_that_cannot_be_read_raises_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        rearrange.Instance.load(tmp_path / "missing.json")
+    with pytest.raises(OSError):
+        rearrange.Instance.from_trlb(tmp_path / "a.json", tmp_path / "b.json")
+    # A file that is there but wrong is an instance error.
+    bad = tmp_path / "bad.json"
+    bad.write_text("{")
+    with pytest.raises(rearrange.InstanceError, match="invalid instance JSON"):
+        rearrange.Instance.load(bad)
+
+
+def test_bad_generator_input_raises_instance_error():
+    with pytest.raises(rearrange.InstanceError, match="kind"):
+        rearrange.generate(10, 0.2, kind="sometimes")
+    with pytest.raises(rearrange.InstanceError, match="one share per size"):
+        rearrange.generate(10, 0.2, sizes=[1, 2], mix=[1, 2, 3])
+    with pytest.raises(rearrange.InstanceError, match="density"):
+        rearrange.generate(10, 1.5)
+
+
+def test_the_stubs_name_every_planner_and_kind():
+    import ast
+
+    stub = ast.parse((Path(rearrange.__file__).parent / "_rearrange.pyi").read_text())
+    literals = {}
+    for node in stub.body:
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Subscript):
+            name = node.targets[0].id
+            args = node.value.slice
+            elts = args.elts if isinstance(args, ast.Tuple) else [args]
+            literals[name] = [e.value for e in elts]
+    assert literals["PlannerName"] == [p["name"] for p in rearrange.planners()]
+    assert literals["Kind"] == ["any", "monotone", "non-monotone"]
+    assert set(literals["Status"]) >= {rearrange.solve(fixture("ring5.json")).status}
+
+
+def test_an_interrupt_before_the_bounds_exist_leaves_no_panic():
+    # In a process of its own, so that its stderr can be read: a Rust panic
+    # in the planner's thread prints there and is otherwise silent.
+    script = (
+        "import signal, threading, time, rearrange\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "inst = rearrange.generate(50, 0.3, seed=7)\n"
+        "main = threading.main_thread().ident\n"
+        "for delay in (0.05, 0.3, 0.6):\n"
+        "    timer = threading.Timer(delay, lambda: signal.pthread_kill(main, signal.SIGINT))\n"
+        "    timer.start()\n"
+        "    try:\n"
+        "        rearrange.solve(inst, planner='informed', time_limit=120)\n"
+        "        print('finished')\n"
+        "    except KeyboardInterrupt:\n"
+        "        print('interrupted')\n"
+        "    timer.join()\n"
+        f"ring = rearrange.Instance.load({str(DATA / 'ring5.json')!r})\n"
+        "print(rearrange.solve(ring, planner='dfs-dp', time_limit=60).status)\n"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=600, check=False
+    )
+    assert out.returncode == 0, out.stderr
+    assert "panicked" not in out.stderr, out.stderr
+    assert out.stdout.split() == ["interrupted"] * 3 + ["not_monotone"], out.stdout

@@ -241,10 +241,7 @@ pub struct Budget {
 
 impl Budget {
     fn limits(&self) -> Limits {
-        Limits {
-            max_nodes: self.nodes,
-            ..Limits::with_time(Some(self.seconds))
-        }
+        Limits::new(Some(self.seconds), self.nodes, false)
     }
 }
 

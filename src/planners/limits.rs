@@ -42,6 +42,17 @@ impl Limits {
         }
     }
 
+    /// The limits of a solve: a time budget of `seconds` from now (see
+    /// [`Limits::with_time`]), at most `max_nodes` search nodes, and whether
+    /// an anytime planner keeps improving until the deadline.
+    pub fn new(seconds: Option<f64>, max_nodes: Option<u64>, keep_improving: bool) -> Self {
+        Limits {
+            max_nodes,
+            keep_improving,
+            ..Limits::with_time(seconds)
+        }
+    }
+
     /// Whether the deadline has passed, or this thread was asked to stop (see
     /// [`stop_when`]).
     pub fn expired(&self) -> bool {

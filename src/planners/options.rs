@@ -42,6 +42,32 @@ pub enum OptionError {
     /// More instances per cell than a benchmark runs, or fewer than none.
     #[error("must be a whole number from 0 to {MAX_INSTANCES}, got {0}")]
     Instances(String),
+    /// Shares of the objects for sizes of discs, not one per size.
+    #[error("gives {shares} shares for {sizes} sizes: one share per size")]
+    Mix {
+        /// Shares given.
+        shares: usize,
+        /// Sizes given.
+        sizes: usize,
+    },
+}
+
+/// The sizes of discs with their shares of the objects, as the generator
+/// takes them: `shares` empty means equal shares.
+///
+/// # Errors
+/// [`OptionError::Mix`] when `shares` is neither empty nor one per size.
+pub fn size_mix(sizes: &[f64], shares: &[f64]) -> Result<Vec<(f64, f64)>, OptionError> {
+    if shares.is_empty() {
+        return Ok(sizes.iter().map(|&r| (r, 1.0)).collect());
+    }
+    if shares.len() != sizes.len() {
+        return Err(OptionError::Mix {
+            shares: shares.len(),
+            sizes: sizes.len(),
+        });
+    }
+    Ok(sizes.iter().copied().zip(shares.iter().copied()).collect())
 }
 
 /// A time limit in seconds: finite and not negative. (A limit too large for
@@ -121,6 +147,11 @@ mod tests {
         assert_eq!(objects(10_000), Ok(10_000));
         assert!(objects(10_001).is_err() && objects(-1).is_err());
         assert!(instances(10_001).is_err());
+        assert_eq!(size_mix(&[1.0, 2.0], &[]), Ok(vec![(1.0, 1.0), (2.0, 1.0)]));
+        assert_eq!(
+            size_mix(&[1.0, 2.0], &[1.0]).unwrap_err().to_string(),
+            "gives 1 shares for 2 sizes: one share per size"
+        );
         assert_eq!(threads(0), Ok(0));
         assert_eq!(
             threads(100_000_000),

@@ -9,7 +9,7 @@ use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::instance::Instance;
 use rearrange::output::write_atomic;
 use rearrange::plan::{Plan, Status, check, check_shape};
-use rearrange::planners::{self, Context, Limits, Planner, Progress};
+use rearrange::planners::{self, Context, Limits, Planner, Progress, options};
 use rearrange::regions::{RegionGraph, RegionSettings};
 use rearrange::render::{RenderOptions, render};
 use rearrange::viewer::viewer_html;
@@ -121,25 +121,19 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             kind,
             output,
         } => {
-            if !mix.is_empty() && mix.len() != sizes.len() {
-                eprintln!(
-                    "error: --mix gives {} shares for {} sizes: one share per size",
-                    mix.len(),
-                    sizes.len()
-                );
-                return Ok(ExitCode::from(2));
-            }
-            let shares = if mix.is_empty() {
-                vec![1.0; sizes.len()]
-            } else {
-                mix
+            let sizes = match options::size_mix(&sizes, &mix) {
+                Ok(sizes) => sizes,
+                Err(e) => {
+                    eprintln!("error: --mix {e}");
+                    return Ok(ExitCode::from(2));
+                }
             };
             let spec = GenerateSpec {
                 objects,
                 density,
                 seed,
                 workspace_width,
-                sizes: sizes.into_iter().zip(shares).collect(),
+                sizes,
             };
             generate(&spec, kind.into(), &output)
         }
@@ -156,11 +150,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         } => {
             let instance = inst.load()?;
             let planner = planners::by_name(&planner).map_err(bad)?;
-            let limits = Limits {
-                max_nodes,
-                keep_improving,
-                ..Limits::with_time(Some(time_limit))
-            };
+            let limits = Limits::new(Some(time_limit), max_nodes, keep_improving);
             solve(
                 &instance,
                 planner.as_ref(),
