@@ -73,4 +73,5 @@ pub mod plan;
 pub mod planners;
 pub mod regions;
 pub mod render;
+pub(crate) mod search;
 pub mod viewer;

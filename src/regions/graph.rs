@@ -8,8 +8,9 @@ use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::geometry::overlay::{self, IntPoint};
 use crate::instance::{Instance, PositionId};
+use crate::search::{Bfs, best_first};
 use rustc_hash::{FxHashMap, FxHashSet};
-use std::collections::{BinaryHeap, VecDeque};
+use std::collections::VecDeque;
 
 /// Index of a region in [`RegionGraph::regions`].
 pub(crate) type RegionId = u32;
@@ -456,41 +457,29 @@ impl RegionGraph {
         if !allowed(s) || !allowed(t) {
             return None;
         }
-        let none = RegionId::MAX;
-        let mut dist = vec![u64::MAX; self.regions.len()];
-        let mut parent = vec![none; self.regions.len()];
-        let mut heap = BinaryHeap::new();
-        dist[s as usize] = step(None, s);
-        heap.push(std::cmp::Reverse((dist[s as usize], s)));
-        while let Some(std::cmp::Reverse((d, r))) = heap.pop() {
-            if r == t {
-                break;
-            }
-            if d > dist[r as usize] {
-                continue;
-            }
-            for &nb in &self.adjacency[r as usize] {
-                if !allowed(nb) {
-                    continue;
+        let found = best_first(
+            self.regions.len(),
+            s as usize,
+            step(None, s),
+            Some(t as usize),
+            |_| 0,
+            |_| (),
+            |r, d, relax| {
+                for &nb in &self.adjacency[r] {
+                    if allowed(nb) {
+                        relax.offer(nb as usize, d + step(Some(r as RegionId), nb));
+                    }
                 }
-                let nd = d + step(Some(r), nb);
-                if nd < dist[nb as usize] {
-                    dist[nb as usize] = nd;
-                    parent[nb as usize] = r;
-                    heap.push(std::cmp::Reverse((nd, nb)));
-                }
-            }
-        }
-        if dist[t as usize] == u64::MAX {
+            },
+        );
+        if !found.reached(t as usize) {
             return None;
         }
-        let mut regions = vec![t];
-        let mut r = t;
-        while parent[r as usize] != none {
-            r = parent[r as usize];
-            regions.push(r);
-        }
-        regions.reverse();
+        let regions: Vec<RegionId> = found
+            .path_to(t as usize)
+            .into_iter()
+            .map(|r| r as RegionId)
+            .collect();
         let mut interference = PosSet::new();
         for &r in &regions {
             interference.union_with(&self.regions[r as usize].interference);
@@ -559,21 +548,16 @@ impl RegionGraph {
         if !allowed(s) {
             return Vec::new();
         }
-        let mut seen = vec![false; self.regions.len()];
-        let mut out = vec![s];
-        seen[s as usize] = true;
-        let mut k = 0;
-        while k < out.len() {
-            let r = out[k];
-            k += 1;
-            for &nb in &self.adjacency[r as usize] {
-                if !seen[nb as usize] && allowed(nb) {
-                    seen[nb as usize] = true;
-                    out.push(nb);
+        let mut bfs = Bfs::new(self.regions.len());
+        bfs.run([s as usize], |r, frontier| {
+            for &nb in &self.adjacency[r] {
+                if !frontier.reached(nb as usize) && allowed(nb) {
+                    frontier.reach(nb as usize);
                 }
             }
-        }
-        out
+            true
+        })
+        .to_vec()
     }
 
     /// A point strictly inside region `r` (the centroid of its largest triangle),

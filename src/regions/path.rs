@@ -19,9 +19,9 @@ use crate::geometry::Point;
 use crate::geometry::clearance::End;
 use crate::geometry::overlay::{self, IntPoint, IntShape};
 use crate::instance::PositionId;
+use crate::search::{OrdF64, best_first};
 use i_triangle::int::triangulatable::IntTriangulatable;
 use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Why no exact path could be produced.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
@@ -226,12 +226,10 @@ fn shortest_round(
         }
     }
     // A* over the corners, a leg checked only when it would shorten the way
-    // to the corner it reaches (most legs never would). The heap holds a
-    // corner's estimated total length (never negative, so its bits order as
-    // the number does) and the corner: the smallest first. (Checking legs
-    // only as they leave the heap instead pushes every leg of every corner
-    // taken: the same paths, with 8% more instructions in all on the
-    // 30-object bench table.)
+    // to the corner it reaches (most legs never would). (Checking legs only
+    // as they leave the queue instead pushes every leg of every corner taken:
+    // the same paths, with 8% more instructions in all on the 30-object bench
+    // table.)
     let m = nodes.len();
     let at = |v: usize| nodes[v].point();
     // Lengths as plain square roots: no overflow can happen at a table's
@@ -241,44 +239,26 @@ fn shortest_round(
         (d.x * d.x + d.y * d.y).sqrt()
     };
     let h: Vec<f64> = (0..m).map(|v| length(at(v), dst)).collect();
-    let mut g = vec![f64::INFINITY; m];
-    let mut parent = vec![usize::MAX; m];
-    let mut done = vec![false; m];
-    let mut heap: BinaryHeap<Reverse<(u64, u32)>> = BinaryHeap::new();
-    g[0] = 0.0;
-    heap.push(Reverse((h[0].to_bits(), 0)));
-    while let Some(Reverse((_, v))) = heap.pop() {
-        let v = v as usize;
-        if done[v] {
-            continue;
-        }
-        done[v] = true;
-        if v == 1 {
-            break;
-        }
-        for w in 1..m {
-            if done[w] {
-                continue;
+    let found = best_first(
+        m,
+        0,
+        OrdF64(0.0),
+        Some(1),
+        |v| OrdF64(h[v]),
+        |_| (),
+        |v, g, relax| {
+            for w in 1..m {
+                let gw = OrdF64(g.0 + length(at(v), at(w)));
+                if relax.improves(w, gw) && clear(nodes[v], nodes[w]) {
+                    relax.offer(w, gw);
+                }
             }
-            let gw = g[v] + length(at(v), at(w));
-            if gw < g[w] && clear(nodes[v], nodes[w]) {
-                g[w] = gw;
-                parent[w] = v;
-                heap.push(Reverse(((gw + h[w]).to_bits(), w as u32)));
-            }
-        }
-    }
-    if !done[1] {
+        },
+    );
+    if !found.expanded(1) {
         return None;
     }
-    let mut path = vec![dst];
-    let mut v = 1;
-    while v != 0 {
-        v = parent[v];
-        path.push(at(v));
-    }
-    path.reverse();
-    Some(path)
+    Some(found.path_to(1).into_iter().map(at).collect())
 }
 
 /// The shortest path inside the union of the walk's `regions` and the regions
@@ -425,37 +405,27 @@ fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<
         })
         .collect();
     let centroid = |t: usize| centroids[t];
-    // A* over triangles, edge cost = distance between centroids.
-    let goal_c = b;
-    let mut g = vec![f64::INFINITY; m];
-    let mut parent = vec![usize::MAX; m];
-    let mut heap = BinaryHeap::new();
-    g[ta] = 0.0;
-    heap.push(HeapItem(-(centroid(ta).dist(goal_c)), ta));
-    while let Some(HeapItem(_, t)) = heap.pop() {
-        if t == tb {
-            break;
-        }
-        for &nb in &nbr[t] {
-            if nb >= m {
-                continue;
+    // A* over triangles, edge cost = distance between centroids; of two
+    // triangles as promising, the later one first.
+    let found = best_first(
+        m,
+        ta,
+        OrdF64(0.0),
+        Some(tb),
+        |t| OrdF64(centroid(t).dist(b)),
+        Reverse,
+        |t, g, relax| {
+            for &nb in &nbr[t] {
+                if nb < m {
+                    relax.offer(nb, OrdF64(g.0 + centroid(t).dist(centroid(nb))));
+                }
             }
-            let ng = g[t] + centroid(t).dist(centroid(nb));
-            if ng < g[nb] {
-                g[nb] = ng;
-                parent[nb] = t;
-                heap.push(HeapItem(-(ng + centroid(nb).dist(goal_c)), nb));
-            }
-        }
-    }
-    if !g[tb].is_finite() {
+        },
+    );
+    if !found.reached(tb) {
         return None;
     }
-    let mut chain = vec![tb];
-    while *chain.last().unwrap() != ta {
-        chain.push(parent[*chain.last().unwrap()]);
-    }
-    chain.reverse();
+    let chain = found.path_to(tb);
     // Portals (left, right) seen when walking from one triangle into the next.
     let mut portals: Vec<(Point, Point)> = vec![(a, a)];
     for w in chain.windows(2) {
@@ -482,24 +452,6 @@ fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<
     }
     portals.push((b, b));
     Some(funnel(&portals))
-}
-
-struct HeapItem(f64, usize);
-impl PartialEq for HeapItem {
-    fn eq(&self, o: &Self) -> bool {
-        self.0 == o.0
-    }
-}
-impl Eq for HeapItem {}
-impl PartialOrd for HeapItem {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for HeapItem {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0).then(self.1.cmp(&o.1))
-    }
 }
 
 /// The string-pulling ("simple stupid funnel") algorithm over portals given as

@@ -22,6 +22,7 @@
 //! sooner (a weaker bound, said to be one).
 
 use crate::planners::Limits;
+use crate::search::Bfs;
 use rustc_hash::FxHashSet;
 use std::collections::VecDeque;
 
@@ -321,31 +322,17 @@ fn short_cycle(
     Some(best)
 }
 
-/// Breadth-first scratch space, reset by what it touched.
+/// Breadth-first scratch space, with each node's depth in the last search.
 struct Scratch {
-    parent: Vec<usize>,
+    bfs: Bfs,
     depth: Vec<usize>,
-    touched: Vec<usize>,
 }
 
 impl Scratch {
     fn new(m: usize) -> Self {
         Scratch {
-            parent: vec![usize::MAX; m],
+            bfs: Bfs::new(m),
             depth: vec![0; m],
-            touched: Vec::new(),
-        }
-    }
-
-    fn reach(&mut self, v: usize, from: usize, depth: usize) {
-        self.parent[v] = from;
-        self.depth[v] = depth;
-        self.touched.push(v);
-    }
-
-    fn clear(&mut self) {
-        for v in self.touched.drain(..) {
-            self.parent[v] = usize::MAX;
         }
     }
 }
@@ -360,36 +347,39 @@ fn cycle_through(
     scratch: &mut Scratch,
     meter: &mut Meter,
 ) -> Option<Option<Vec<usize>>> {
-    scratch.clear();
-    scratch.reach(s, s, 0);
-    let mut queue = VecDeque::from([s]);
-    while let Some(v) = queue.pop_front() {
-        if shorter_than.is_some_and(|l| scratch.depth[v] + 1 >= l) {
-            return Some(None);
+    let depth = &mut scratch.depth;
+    depth[s] = 0;
+    let (mut closing, mut stopped) = (None, false);
+    scratch.bfs.run([s], |v, frontier| {
+        if shorter_than.is_some_and(|l| depth[v] + 1 >= l) {
+            return false;
         }
         if !meter.spend(adj[v].len() as u64 + 1) {
-            return None;
+            stopped = true;
+            return false;
         }
         for &w in &adj[v] {
             if removed[w] {
                 continue;
             }
             if w == s {
-                let mut cycle = vec![v];
-                let mut u = v;
-                while u != s {
-                    u = scratch.parent[u];
-                    cycle.push(u);
-                }
-                return Some(Some(cycle));
+                closing = Some(v);
+                return false;
             }
-            if scratch.parent[w] == usize::MAX {
-                scratch.reach(w, v, scratch.depth[v] + 1);
-                queue.push_back(w);
+            if frontier.reach(w) {
+                depth[w] = depth[v] + 1;
             }
         }
+        true
+    });
+    if stopped {
+        return None;
     }
-    Some(None)
+    Some(closing.map(|v| {
+        let mut cycle = scratch.bfs.path_to(v);
+        cycle.reverse();
+        cycle
+    }))
 }
 
 /// The size of a packing of vertex-disjoint cycles, found greedily (a short

@@ -26,6 +26,7 @@ use crate::geometry::clearance::discs_overlap;
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
+use crate::search::MinQueue;
 use rand::SeedableRng;
 use rand::seq::IndexedRandom;
 use rand_chacha::ChaCha8Rng;
@@ -87,22 +88,32 @@ pub(crate) fn rank_objects(prob: &Problem, at: &[PositionId]) -> Vec<usize> {
 /// The paper's expansion-node rule: the unexpanded super-node root with the
 /// fewest perturbations, then the most objects at goal, then the oldest. Roots
 /// wait in a priority queue, fed with the nodes added since the last call.
-#[derive(Default)]
 struct Frontier {
-    heap: std::collections::BinaryHeap<std::cmp::Reverse<(u32, u32, u32)>>,
+    /// Roots by perturbations, then most objects at goal (`u32::MAX -
+    /// at_goal`), then id.
+    roots: MinQueue<(u32, u32), u32>,
     seen: usize,
+}
+
+impl Default for Frontier {
+    fn default() -> Self {
+        Frontier {
+            roots: MinQueue::new(),
+            seen: 0,
+        }
+    }
 }
 
 impl Frontier {
     fn select(&mut self, tree: &Tree) -> Option<u32> {
         for (i, n) in tree.nodes.iter().enumerate().skip(self.seen) {
             if n.root && !n.expanded {
-                let key = (n.perturbations, u32::MAX - n.at_goal, i as u32);
-                self.heap.push(std::cmp::Reverse(key));
+                self.roots
+                    .push((n.perturbations, u32::MAX - n.at_goal), i as u32);
             }
         }
         self.seen = tree.len();
-        while let Some(std::cmp::Reverse((_, _, id))) = self.heap.pop() {
+        while let Some((_, id)) = self.roots.pop() {
             if !tree.nodes[id as usize].expanded {
                 return Some(id);
             }

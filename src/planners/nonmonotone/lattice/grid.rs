@@ -14,14 +14,13 @@ use crate::geometry::clearance::discs_overlap;
 use crate::geometry::{Point, bbox, point_in_ring, point_ring_distance};
 use crate::instance::Instance;
 use crate::planners::slide_is_clear;
+use crate::search::Bfs;
 
 /// Grid cells per disc radius.
 const CELLS_PER_RADIUS: f64 = 8.0;
 /// Cells whose centres are at most this many cells from a point are tried to
 /// join it to the grid.
 const ATTACH_CELLS: i64 = 2;
-
-const NO_PARENT: u32 = u32::MAX;
 
 /// The grid of one table whose discs all have the same radius.
 pub(super) struct Grid<'i> {
@@ -38,10 +37,8 @@ pub(super) struct Grid<'i> {
     clearance: Vec<f32>,
     /// What a free cell keeps beyond contact.
     margin: f64,
-    /// Flood scratch: the round each cell was last reached in, and its parent.
-    stamp: Vec<u32>,
-    parent: Vec<u32>,
-    round: u32,
+    /// Flood scratch: the cells the last flood reached, and from where.
+    bfs: Bfs,
     /// Work done so far: cells tested in floods, and segments tested.
     work: std::cell::Cell<u64>,
 }
@@ -64,9 +61,7 @@ impl<'i> Grid<'i> {
             ny,
             clearance: Vec::new(),
             margin,
-            stamp: vec![0; nx * ny],
-            parent: vec![NO_PARENT; nx * ny],
-            round: 0,
+            bfs: Bfs::new(nx * ny),
             work: std::cell::Cell::new(0),
         };
         grid.clearance = (0..nx * ny)
@@ -137,47 +132,29 @@ impl<'i> Grid<'i> {
     /// Floods the pocket of object `o` in arrangement `at`; the parents stay
     /// in the grid until the next flood.
     fn flood(&mut self, at: &[Point], o: usize) {
-        self.round = self.round.wrapping_add(1);
-        if self.round == 0 {
-            self.stamp.iter_mut().for_each(|s| *s = 0);
-            self.round = 1;
-        }
-        let round = self.round;
-        let mut queue: Vec<u32> = Vec::new();
-        let seeds: Vec<u32> = self.around(at[o]).collect();
-        for c in seeds {
-            if self.stamp[c as usize] != round
-                && self.free(at, o, c)
-                && self.straight(at, o, at[o], self.centre(c))
-            {
-                self.stamp[c as usize] = round;
-                self.parent[c as usize] = NO_PARENT;
-                queue.push(c);
-            }
-        }
-        let mut k = 0;
-        while k < queue.len() {
-            let c = queue[k];
-            k += 1;
-            let (i, j) = (c as usize % self.nx, c as usize / self.nx);
+        let seeds: Vec<usize> = self
+            .around(at[o])
+            .filter(|&c| self.free(at, o, c) && self.straight(at, o, at[o], self.centre(c)))
+            .map(|c| c as usize)
+            .collect();
+        let mut bfs = std::mem::replace(&mut self.bfs, Bfs::new(0));
+        bfs.run(seeds, |c, frontier| {
+            let (i, j) = (c % self.nx, c / self.nx);
             let next = [
                 (i > 0).then(|| c - 1),
                 (i + 1 < self.nx).then(|| c + 1),
-                (j > 0).then(|| c - self.nx as u32),
-                (j + 1 < self.ny).then(|| c + self.nx as u32),
+                (j > 0).then(|| c - self.nx),
+                (j + 1 < self.ny).then(|| c + self.nx),
             ];
             for d in next.into_iter().flatten() {
-                if self.stamp[d as usize] == round {
-                    continue;
-                }
-                self.stamp[d as usize] = round;
-                self.work.set(self.work.get() + 1);
-                if self.free(at, o, d) {
-                    self.parent[d as usize] = c;
-                    queue.push(d);
-                }
+                frontier.reach_if(d, || {
+                    self.work.set(self.work.get() + 1);
+                    self.free(at, o, d as u32)
+                });
             }
-        }
+            true
+        });
+        self.bfs = bfs;
     }
 
     /// The first of `targets` (its index among them) that object `o`
@@ -208,23 +185,16 @@ impl<'i> Grid<'i> {
                 self.flood(at, o);
                 flooded = true;
             }
-            let round = self.round;
             let Some(cell) = self.around(target).find(|&c| {
-                self.stamp[c as usize] == round
+                self.bfs.reached(c as usize)
                     && self.free(at, o, c)
                     && self.straight(at, o, self.centre(c), target)
             }) else {
                 continue;
             };
-            let mut cells = vec![cell];
-            while let Some(&c) = cells.last() {
-                match self.parent[c as usize] {
-                    NO_PARENT => break,
-                    p => cells.push(p),
-                }
-            }
+            let cells = self.bfs.path_to(cell as usize);
             let mut pts = vec![at[o]];
-            pts.extend(cells.iter().rev().map(|&c| self.centre(c)));
+            pts.extend(cells.iter().map(|&c| self.centre(c as u32)));
             pts.push(target);
             pts.dedup();
             return Some((k, self.straighten(at, o, &pts)));

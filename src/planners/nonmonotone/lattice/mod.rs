@@ -32,12 +32,11 @@ use crate::geometry::{Point, point_segment_distance};
 use crate::instance::Instance;
 use crate::plan::{Action, Plan, Status, check};
 use crate::planners::{Limits, slide_is_clear};
+use crate::search::{Bfs, MinQueue};
 use grid::Grid;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rustc_hash::FxHashSet;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
 
 /// Empty slots a lattice must have beyond one per disc: with a single hole a
 /// sliding puzzle reaches only some of the permutations (half of them on a
@@ -302,22 +301,19 @@ impl Lattice {
                 next[a].push((b, block));
             }
         }
+        let mut bfs = Bfs::new(m);
         let hops = (0..m)
             .map(|a| {
                 let mut d = vec![u32::MAX; m];
                 d[a] = 0;
-                let mut queue = vec![a];
-                let mut k = 0;
-                while k < queue.len() {
-                    let u = queue[k];
-                    k += 1;
+                bfs.run([a], |u, frontier| {
                     for &(v, _) in &next[u] {
-                        if d[v] == u32::MAX {
+                        if frontier.reach(v) {
                             d[v] = d[u] + 1;
-                            queue.push(v);
                         }
                     }
-                }
+                    true
+                });
                 d
             })
             .collect();
@@ -342,27 +338,22 @@ impl Lattice {
 
     /// The slots disc `d` on slot `u` of `state` reaches along empty slots,
     /// with the slides their neighbours leave open (its own slot vacated):
-    /// `u` first, then in the order reached; `prev` gets each one's
-    /// predecessor.
-    fn reach(&self, state: &[Small], u: usize, prev: &mut [usize]) -> Vec<usize> {
-        prev.iter_mut().for_each(|p| *p = usize::MAX);
-        prev[u] = u;
-        let mut queue = vec![u];
-        let mut q = 0;
-        while q < queue.len() {
-            let a = queue[q];
-            q += 1;
+    /// `u` first, then in the order reached; `bfs` keeps the way to each.
+    fn reach(&self, state: &[Small], u: usize, bfs: &mut Bfs) -> Vec<usize> {
+        bfs.run([u], |a, frontier| {
             for (b, block) in &self.next[a] {
-                if prev[*b] == usize::MAX
+                if !frontier.reached(*b)
                     && state[*b] == EMPTY
                     && block.iter().all(|&w| w == u || state[w] == EMPTY)
                 {
-                    prev[*b] = a;
-                    queue.push(*b);
+                    frontier.reach(*b);
                 }
             }
-        }
-        queue
+            true
+        })
+        .iter()
+        .map(|&s| s as usize)
+        .collect()
     }
 
     /// The puzzle's moves from slots `from` to slots `to` (per disc), by a
@@ -408,12 +399,12 @@ impl Lattice {
         let mut was: Vec<u32> = Vec::new();
         let mut seen: FxHashSet<u64> = FxHashSet::default();
         seen.insert(print(&start));
-        let mut open = BinaryHeap::new();
-        open.push(Reverse((WEIGHT * h0, h0, 0u32)));
+        let mut open = MinQueue::new();
+        open.push((WEIGHT * h0, h0), 0u32);
         let mut spent = 0u64;
-        let mut prev = vec![usize::MAX; m];
+        let mut bfs = Bfs::new(m);
         let mut state = vec![EMPTY; m];
-        while let Some(Reverse((_, h, k))) = open.pop() {
+        while let Some(((_, h), k)) = open.pop() {
             let (parent, d, u, v, g) = made[k as usize];
             if parent == u32::MAX {
                 state.copy_from_slice(&start);
@@ -440,7 +431,7 @@ impl Lattice {
                     continue;
                 }
                 let t = to[d as usize];
-                let reached = self.reach(&state, u, &mut prev);
+                let reached = self.reach(&state, u, &mut bfs);
                 for &v in &reached[1..] {
                     let next_fp = fp ^ zobrist[u * n + d as usize] ^ zobrist[v * n + d as usize];
                     if !seen.insert(next_fp) {
@@ -449,7 +440,7 @@ impl Lattice {
                     let h2 = h + self.hops[v][t] - self.hops[u][t];
                     made.push((here, d, u as Small, v as Small, g + 1));
                     let id = (made.len() - 1) as u32;
-                    open.push(Reverse((g + 1 + WEIGHT * h2, h2, id)));
+                    open.push((g + 1 + WEIGHT * h2, h2), id);
                 }
             }
         }
@@ -477,18 +468,14 @@ impl Lattice {
             k = was[parent as usize];
         }
         steps.reverse();
-        let mut prev = vec![usize::MAX; m];
+        let mut bfs = Bfs::new(m);
         steps
             .into_iter()
             .map(|(parent, d, u, v)| {
                 let p = parent as usize * m;
                 let state = &arena[p..p + m];
-                self.reach(state, u, &mut prev);
-                let mut way = vec![v];
-                while *way.last().expect("non-empty") != u {
-                    way.push(prev[*way.last().expect("non-empty")]);
-                }
-                way.reverse();
+                self.reach(state, u, &mut bfs);
+                let way = bfs.path_to(v);
                 Action {
                     object: d as usize,
                     path: way.iter().map(|&s| self.slots[s]).collect(),
