@@ -2,7 +2,7 @@
 //!
 //! The checker replays a plan with exact distances on the instance alone,
 //! under the collision model's one clearance rule
-//! ([`crate::geometry::clearance`]); it shares no code with the region
+//! (module `geometry::clearance`); it shares no code with the region
 //! decomposition or the planners' searches. The test suite replays every plan
 //! it checks a second time with geometry of its own.
 

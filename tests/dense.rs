@@ -6,7 +6,7 @@ mod common;
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status};
-use rearrange::planners::bounds::lower_bound;
+use rearrange::planners::bounds::{self, lower_bound};
 use rearrange::planners::{self, Context, Limits};
 
 /// A node budget that decides, with a deadline far enough away never to.
@@ -124,8 +124,7 @@ fn narrow_gap(short: f64) -> Instance {
 
 /// The in-plane lower bound of `inst`, as every plan's stats carry it.
 fn plane_bound(inst: &Instance) -> usize {
-    Context::new(inst, 0)
-        .plane_bound(&Limits::default())
+    bounds::plane_bound(&Context::new(inst, 0), &Limits::default())
         .unwrap()
         .actions
 }
@@ -193,9 +192,7 @@ fn a_gate_that_only_two_discs_close_together_costs_one_action_more() {
         "goals": [[10.0, 4.0], [2.0, 5.9], [2.0, 2.1]]});
     let inst = Instance::from_json(&text.to_string()).unwrap();
     assert_eq!(lower_bound(&inst).actions, 3);
-    let bound = Context::new(&inst, 0)
-        .plane_bound(&Limits::default())
-        .unwrap();
+    let bound = bounds::plane_bound(&Context::new(&inst, 0), &Limits::default()).unwrap();
     assert!(bound.not_monotone, "{bound:?}");
     assert_eq!(bound.actions, 4);
     assert_eq!(

@@ -8,7 +8,7 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::{Instance, Workspace};
 use rearrange::plan::Status;
-use rearrange::planners::{self, Context, Limits, stop_when};
+use rearrange::planners::{self, Context, Limits, bounds, stop_when};
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
@@ -145,12 +145,12 @@ fn a_stop_flag_stops_a_solve_whose_bounds_are_not_built() {
     let flag = Arc::new(AtomicBool::new(true));
     {
         let _guard = stop_when(flag.clone());
-        assert_eq!(ctx.plane_bound(&Limits::default()), None);
+        assert_eq!(bounds::plane_bound(&ctx, &Limits::default()), None);
         for p in planners::registry() {
             let plan = planners::solve(p.as_ref(), &ctx, &Limits::default());
             assert_eq!(plan.status, Status::Timeout, "{}", p.name());
         }
     }
-    let bound = ctx.plane_bound(&Limits::default()).expect("no flag now");
-    assert!(bound.actions >= ctx.lower_bound().actions);
+    let bound = bounds::plane_bound(&ctx, &Limits::default()).expect("no flag now");
+    assert!(bound.actions >= bounds::lower_bound(&inst).actions);
 }

@@ -9,7 +9,7 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::{Instance, Workspace};
 use rearrange::plan::{Plan, Status};
-use rearrange::planners::{self, Context, Limits};
+use rearrange::planners::{self, Context, Limits, bounds};
 use std::path::Path;
 use std::process::Command;
 
@@ -370,7 +370,8 @@ proptest! {
         let ctx = Context::new(&i, 0);
         let limits = Limits { max_nodes: Some(200_000), ..Limits::with_time(Some(300.0)) };
         let opt = planners::solve(planners::by_name("optimal").unwrap().as_ref(), &ctx, &limits);
-        let (overhand, plane) = (ctx.lower_bound().actions, ctx.plane_bound(&Limits::default()).unwrap().actions);
+        let overhand = bounds::lower_bound(&i).actions;
+        let plane = bounds::plane_bound(&ctx, &Limits::default()).unwrap().actions;
         prop_assert!(plane >= overhand);
         if opt.status == Status::Solved {
             prop_assert!(opt.actions.len() >= plane, "bound {} above the optimum {}", plane, opt.actions.len());

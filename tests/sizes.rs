@@ -10,7 +10,7 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status};
-use rearrange::planners::{self, Context, Limits};
+use rearrange::planners::{self, Context, Limits, bounds};
 
 /// Replays `plan` by the rule of the instance format with the tests' own
 /// geometry (`common::move_is_clear`), independently of the crate's checker:
@@ -218,7 +218,10 @@ fn every_planner_on_tables_of_two_sizes_gives_checked_plans_and_none_beats_optim
         let ctx = Context::new(&inst, 1);
         if optimal.status == Status::Solved {
             assert!(
-                ctx.plane_bound(&Limits::default()).unwrap().actions <= optimal.actions.len(),
+                bounds::plane_bound(&ctx, &Limits::default())
+                    .unwrap()
+                    .actions
+                    <= optimal.actions.len(),
                 "{name}"
             );
         }

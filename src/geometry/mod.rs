@@ -1,6 +1,6 @@
 //! Plane geometry in floating point: points, segments, polygons, boolean
 //! operations on the grid, and the collision model's clearance rule
-//! ([`clearance`]) that the plan checker and every planner share.
+//! (module `clearance`) that the plan checker and every planner share.
 //!
 //! Nothing here knows about objects, regions or planners.
 

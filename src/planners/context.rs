@@ -1,10 +1,9 @@
-//! The shared state of one instance: region graphs, buffered graphs, the lower
-//! bound and the infeasibility check, each built once on first use and reused
-//! by every planner run on the context.
+//! The shared state of one instance: region graphs, buffered graphs and the
+//! infeasibility check, each built once on first use and reused by every
+//! planner run on the context.
 
-use super::bounds;
 use super::infeasibility;
-use super::nonmonotone::buffers::{BufferSettings, BufferedGraph};
+use super::nonmonotone::buffers::{BufferSettings, BufferedGraph, RunsSpots};
 use super::{Limits, Planner, Progress};
 use crate::instance::Instance;
 use crate::regions::{Bound, RegionGraph, RegionSettings};
@@ -27,15 +26,6 @@ pub(crate) struct RunConfig {
     pub(crate) buffers: Option<BufferSettings>,
 }
 
-/// Search nodes DFS_DP may use (per decomposition) to prove the in-plane
-/// bound's monotone term: non-monotone tables of a few dozen objects are
-/// proved in a few hundred nodes, and a proof that needs far more than this
-/// costs more than one action of bound is worth.
-const MONOTONE_BOUND_NODES: u64 = 20_000;
-
-/// Refinement levels of the outer decomposition the in-plane bound may use.
-const BOUND_LEVELS: usize = 2;
-
 /// A decomposition built for a proof: its sides, its bound, the graph.
 type RefinedGraph = ((usize, Bound), Rc<RegionGraph>);
 
@@ -55,8 +45,6 @@ pub struct Context<'a> {
     refined: RefCell<Vec<RefinedGraph>>,
     /// The buffered graphs built so far, one per candidate setting.
     buffered: RefCell<Vec<(BufferSettings, Rc<BufferedGraph>)>>,
-    lower_bound: OnceCell<bounds::LowerBound>,
-    plane_bound: OnceCell<bounds::LowerBound>,
     infeasibility: OnceCell<Option<infeasibility::Infeasible>>,
 }
 
@@ -76,111 +64,38 @@ impl<'a> Context<'a> {
             graph: OnceCell::new(),
             refined: RefCell::new(Vec::new()),
             buffered: RefCell::new(Vec::new()),
-            lower_bound: OnceCell::new(),
-            plane_bound: OnceCell::new(),
             infeasibility: OnceCell::new(),
         }
     }
 
-    /// The instance's lower bound on the actions of every plan (see
-    /// [`bounds::lower_bound`]), computed once.
-    pub fn lower_bound(&self) -> bounds::LowerBound {
-        self.lower_bound_within(&Limits::default())
-    }
-
-    /// [`Context::lower_bound`] within `limits`: past the deadline a weaker
-    /// bound (not [`bounds::LowerBound::exact`]), which is not kept.
-    pub(crate) fn lower_bound_within(&self, limits: &Limits) -> bounds::LowerBound {
-        if let Some(b) = self.lower_bound.get() {
-            return *b;
-        }
-        let bound = bounds::lower_bound_within(self.instance, limits);
-        if !limits.expired() {
-            let _ = self.lower_bound.set(bound);
-        }
-        bound
-    }
-
-    /// The overhand lower bound, if it was computed already.
-    pub(crate) fn lower_bound_known(&self) -> Option<bounds::LowerBound> {
-        self.lower_bound.get().copied()
-    }
-
-    /// The in-plane lower bound, if it was computed already.
-    pub(crate) fn plane_bound_known(&self) -> Option<bounds::LowerBound> {
-        self.plane_bound.get().copied()
-    }
-
-    /// The instance's in-plane lower bound (see the [`bounds`] module; at
-    /// least [`Context::lower_bound`]): the orderings and the objects that must
-    /// step aside that the discs' ways prove, computed once on the outer
-    /// decomposition of the instance's positions. `None` when `limits` stop
-    /// it first (nothing is kept then: a later call starts again).
-    pub fn plane_bound(&self, limits: &Limits) -> Option<bounds::LowerBound> {
-        if let Some(b) = self.plane_bound.get() {
-            return Some(*b);
-        }
-        let bound = self.compute_plane_bound(limits)?;
-        Some(*self.plane_bound.get_or_init(|| bound))
-    }
-
-    fn compute_plane_bound(&self, limits: &Limits) -> Option<bounds::LowerBound> {
-        let coarse = self.graph_at(
-            super::monotone::proof::coarse_segments(&self.settings),
-            Bound::Outer,
-            limits,
-        )?;
-        let inner = self.graph(limits)?;
-        let levels = super::monotone::proof::levels(&self.settings);
-        // Proved cut: the coarse outer graph has no walk; or it has one,
-        // the conservative graph has none, and a finer outer graph has
-        // none either (the proofs' refinement, its first two levels: the
-        // finer ones cost more than the bound is worth). `None`: a graph
-        // was not built within the limits.
-        let cut = |s, t, forbidden: &crate::bitset::PosSet| -> Option<bool> {
-            if !coarse.connected(s, t, forbidden) {
-                return Some(true);
-            }
-            if inner.connected(s, t, forbidden) {
-                return Some(false);
-            }
-            for &k in levels.iter().take(BOUND_LEVELS) {
-                if !self
-                    .graph_at(k, Bound::Outer, limits)?
-                    .connected(s, t, forbidden)
-                {
-                    return Some(true);
-                }
-            }
-            Some(false)
-        };
-        let mut bound = bounds::plane_bound(self.instance, &coarse, cut, limits)?;
-        if bound.actions == bound.moving && bound.moving > 0 {
-            match super::monotone::dfs_dp::proves_not_monotone(self, limits, MONOTONE_BOUND_NODES) {
-                Some(true) => {
-                    bound.actions += 1;
-                    bound.not_monotone = true;
-                }
-                Some(false) => {}
-                None => return None,
-            }
-        }
-        Some(bound)
-    }
-
     /// The region graph over starts, goals, the instance's buffers and the
-    /// candidate buffers of `buffers` (built once per setting); `None` if the
+    /// candidate buffers of `buffers` (built once per setting), which takes no
+    /// spots of `lazy`'s runs (see [`Context::buffered_with`]); `None` if the
     /// deadline passes meanwhile.
     pub(crate) fn buffered(
         &self,
         buffers: BufferSettings,
         limits: &Limits,
     ) -> Option<Rc<BufferedGraph>> {
+        debug_assert_eq!(buffers.lazy_runs, 0, "spots of runs need their source");
+        self.buffered_with(buffers, &|_, _, _| Vec::new(), limits)
+    }
+
+    /// [`Context::buffered`] whose spots of `lazy`'s first
+    /// [`BufferSettings::lazy_runs`] runs come from `runs_spots(base, runs,
+    /// limits)`, for the graph `base` of the instance's positions (a function
+    /// of its arguments alone: the graph is kept per setting).
+    pub(crate) fn buffered_with(
+        &self,
+        buffers: BufferSettings,
+        runs_spots: RunsSpots,
+        limits: &Limits,
+    ) -> Option<Rc<BufferedGraph>> {
         if let Some((_, g)) = self.buffered.borrow().iter().find(|(b, _)| *b == buffers) {
             return Some(g.clone());
         }
         let base = self.graph(limits)?;
-        let extra = super::nonmonotone::lazy::parking_spots(base, buffers.lazy_runs, limits);
+        let extra = runs_spots(base, buffers.lazy_runs, limits);
         let g = Rc::new(BufferedGraph::build(
             self.instance,
             base,

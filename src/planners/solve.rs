@@ -1,7 +1,7 @@
 //! [`solve`]: one planner run on a context, its plan checked and its stats
 //! completed; [`monotone_decision`] for the generator's classification.
 
-use super::{Context, Limits, Outcome, Planner, config_of, monotone};
+use super::{Context, Limits, Outcome, Planner, bounds, config_of, monotone};
 use crate::instance::Instance;
 use crate::plan::{Plan, Stats, Status, check};
 use std::time::Instant;
@@ -39,8 +39,9 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
     }
     let mut stats = out.stats;
     let solved_in = (out.status == Status::Solved).then_some(out.actions.len());
+    let known = (stats.lower_bound, stats.plane_lower_bound);
     (stats.lower_bound, stats.plane_lower_bound) =
-        bounds_within(ctx, limits, stats.nodes, solved_in);
+        bounds_within(ctx, limits, stats.nodes, solved_in, known);
     stats.time_s = Some(t0.elapsed().as_secs_f64());
     if stats.regions.is_none() {
         stats.regions = ctx.built_graph().map(|g| g.len());
@@ -61,36 +62,35 @@ pub fn solve(planner: &dyn Planner, ctx: &Context, limits: &Limits) -> Plan {
 }
 
 /// The overhand and in-plane bounds of a run that spent `nodes` of `limits`'
-/// budget and made a plan of `solved_in` actions, if any: those known
-/// already, and those computed within what is left of the limits. A bound
-/// the limits do not leave room for is left out (`None`), never waited for.
+/// budget and made a plan of `solved_in` actions, if any: those the planner
+/// reported (`known`), and those computed within what is left of the limits.
+/// A bound the limits do not leave room for is left out (`None`), never
+/// waited for.
 fn bounds_within(
     ctx: &Context,
     limits: &Limits,
     nodes: Option<u64>,
     solved_in: Option<usize>,
+    known: (Option<usize>, Option<usize>),
 ) -> (Option<usize>, Option<usize>) {
     let left = limits.after(nodes.unwrap_or(0));
     let spent = limits.max_nodes.is_some_and(|m| nodes.unwrap_or(0) >= m);
     let room = !spent && !left.expired();
-    let overhand = match ctx.lower_bound_known() {
-        Some(b) => Some(b.actions),
-        None if room => {
-            let b = ctx.lower_bound_within(&left);
-            (!left.expired()).then_some(b.actions)
-        }
-        None => None,
-    };
+    let overhand = known.0.or_else(|| {
+        room.then(|| bounds::lower_bound_within(ctx.instance, &left))
+            .filter(|_| !left.expired())
+            .map(|b| b.actions)
+    });
     // A plan that meets the overhand bound meets every bound: no outer
     // decomposition is needed to say so.
     if overhand.is_some() && solved_in == overhand {
         return (overhand, overhand);
     }
-    let plane = match ctx.plane_bound_known() {
-        Some(b) => Some(b.actions),
-        None if room => ctx.plane_bound(&left).map(|b| b.actions),
-        None => None,
-    };
+    let plane = known.1.or_else(|| {
+        room.then(|| bounds::plane_bound(ctx, &left))
+            .flatten()
+            .map(|b| b.actions)
+    });
     (overhand, plane)
 }
 

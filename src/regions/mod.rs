@@ -16,4 +16,4 @@ pub(crate) use decompose::Interrupt;
 pub(crate) use graph::RegionId;
 pub(crate) use parts::Parts;
 pub(crate) use path::{RealizeError, realize, realize_in, realize_trying};
-pub(crate) use space::{Bound, MIN_SIDES, Space, layers, position_radii};
+pub(crate) use space::{Bound, Space, layers, position_radii};

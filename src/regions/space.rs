@@ -31,6 +31,36 @@ pub struct RegionSettings {
     pub proof_tolerance: f64,
 }
 
+/// Most sides the refinement of proofs goes to, whatever the tolerance asks:
+/// the decomposition's cost grows with them.
+const MAX_PROOF_SIDES: usize = 16_384;
+/// The first outer check of a proof uses this many times fewer sides than the
+/// inner decomposition (16 for the default 64).
+const COARSE_FACTOR: usize = 4;
+
+impl RegionSettings {
+    /// The sides of each refinement level of a proof: these settings' own,
+    /// then four times as many per level, up to the first whose disagreement
+    /// band (the inner polygons' overshoot and margin plus the outer ones'
+    /// undershoot) is below [`RegionSettings::proof_tolerance`].
+    pub(crate) fn proof_levels(&self) -> Vec<usize> {
+        let band = |k: usize| overshoot(k) + undershoot(k) + self.margin / 2.0;
+        let mut k = sides(*self);
+        let mut out = vec![k];
+        while band(k) > self.proof_tolerance && k < MAX_PROOF_SIDES {
+            k *= 4;
+            out.push(k);
+        }
+        out
+    }
+
+    /// Sides of the coarse outer decomposition that the first outer check of
+    /// a proof (and the in-plane lower bound) uses.
+    pub(crate) fn coarse_proof_segments(&self) -> usize {
+        (sides(*self) / COARSE_FACTOR).max(MIN_SIDES)
+    }
+}
+
 impl Default for RegionSettings {
     fn default() -> Self {
         RegionSettings {

@@ -615,3 +615,19 @@ fn discs_of_two_sizes_get_a_layer_each_built_either_way_and_grown_spot_by_spot()
         assert_same_walks(&g, &whole, n, &objects, &mut rng);
     }
 }
+
+#[test]
+fn proof_levels_refine_until_the_band_is_below_the_tolerance() {
+    use rearrange::geometry::disc::undershoot;
+    let s = RegionSettings::default();
+    let l = s.proof_levels();
+    assert_eq!(l, vec![64, 256, 1024, 4096]);
+    let k = *l.last().unwrap();
+    assert!(overshoot(k) + undershoot(k) + s.margin / 2.0 <= s.proof_tolerance);
+    let coarse = RegionSettings {
+        proof_tolerance: 1.0,
+        ..s
+    };
+    assert_eq!(coarse.proof_levels(), vec![64]);
+    assert_eq!(s.coarse_proof_segments(), 16);
+}

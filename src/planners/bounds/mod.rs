@@ -8,7 +8,7 @@
 //! overlaps `j`'s start (`j` must leave before `i` arrives): on a cycle, some
 //! object must be put down somewhere else first.
 //!
-//! **In the plane** (`plane_bound`, in every plan's stats) the discs also block each other's ways.
+//! **In the plane** ([`plane_bound`], in every plan's stats) the discs also block each other's ways.
 //! Two facts are proved on the outer decomposition, whose free space contains
 //! the true one (so "no walk there" means no path at all), with every other
 //! disc removed:
@@ -31,7 +31,7 @@
 //!   a proof, no term).
 //!
 //! The feedback vertex set is computed exactly where a work budget allows,
-//! and otherwise bounded from below (see [`fvs`]): still a valid, weaker
+//! and otherwise bounded from below (module `fvs`): still a valid, weaker
 //! bound, marked not [`LowerBound::exact`]. Every step runs under the
 //! caller's [`Limits`]: the overhand bound always returns (a weaker one when
 //! the deadline passes), the in-plane one is `None` when it cannot finish.
@@ -42,8 +42,9 @@ use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::geometry::clearance::overlapping_pairs;
 use crate::instance::{Instance, PositionId, goal_id};
-use crate::planners::Limits;
-use crate::regions::RegionGraph;
+use crate::planners::monotone::dfs_dp;
+use crate::planners::{Context, Limits};
+use crate::regions::{Bound, RegionGraph};
 use petgraph::graph::DiGraph;
 use serde::Serialize;
 
@@ -107,13 +108,78 @@ pub(crate) fn lower_bound_within(inst: &Instance, limits: &Limits) -> LowerBound
     }
 }
 
-/// The in-plane lower bound of `inst` (see the module doc), at least the
-/// overhand one. `outer` is an outer decomposition of the instance's
+/// Search nodes DFS_DP may use (per decomposition) to prove the in-plane
+/// bound's monotone term: non-monotone tables of a few dozen objects are
+/// proved in a few hundred nodes, and a proof that needs far more than this
+/// costs more than one action of bound is worth.
+const MONOTONE_BOUND_NODES: u64 = 20_000;
+
+/// Refinement levels of the outer decomposition the in-plane bound may use.
+const BOUND_LEVELS: usize = 2;
+
+/// The in-plane lower bound of `ctx`'s instance (see the module doc; at least
+/// [`lower_bound`]), on the outer decompositions of its positions (built in
+/// `ctx`, and kept there); `None` when `limits` stop it first.
+///
+/// # Examples
+/// ```
+/// use rearrange::instance::Instance;
+/// use rearrange::planners::{bounds, Context, Limits};
+/// // In a corridor one disc wide with a pocket above its middle, two discs
+/// // that must pass each other (no goal on the other's start): one parks in
+/// // the pocket, one action more than the overhand bound's two.
+/// let inst = Instance::from_json(r#"{"radius": 1, "workspace": {"polygon":
+///     [[0, 0], [14, 0], [14, 2.2], [8.2, 2.2], [8.2, 5], [6, 5], [6, 2.2], [0, 2.2]]},
+///     "starts": [[1.1, 1.1], [11, 1.1]], "goals": [[12.9, 1.1], [3.5, 1.1]]}"#).unwrap();
+/// assert_eq!(bounds::lower_bound(&inst).actions, 2);
+/// let ctx = Context::new(&inst, 0);
+/// assert_eq!(bounds::plane_bound(&ctx, &Limits::default()).unwrap().actions, 3);
+/// ```
+pub fn plane_bound(ctx: &Context, limits: &Limits) -> Option<LowerBound> {
+    let settings = ctx.settings;
+    let coarse = ctx.graph_at(settings.coarse_proof_segments(), Bound::Outer, limits)?;
+    let inner = ctx.graph(limits)?;
+    let levels = settings.proof_levels();
+    // Proved cut: the coarse outer graph has no walk; or it has one, the
+    // conservative graph has none, and a finer outer graph has none either
+    // (the proofs' refinement, its first two levels: the finer ones cost more
+    // than the bound is worth). `None`: a graph was not built within the
+    // limits.
+    let cut = |s, t, forbidden: &PosSet| -> Option<bool> {
+        if !coarse.connected(s, t, forbidden) {
+            return Some(true);
+        }
+        if inner.connected(s, t, forbidden) {
+            return Some(false);
+        }
+        for &k in levels.iter().take(BOUND_LEVELS) {
+            if !ctx
+                .graph_at(k, Bound::Outer, limits)?
+                .connected(s, t, forbidden)
+            {
+                return Some(true);
+            }
+        }
+        Some(false)
+    };
+    let mut bound = plane_bound_on(ctx.instance, &coarse, cut, limits)?;
+    if bound.actions == bound.moving
+        && bound.moving > 0
+        && dfs_dp::proves_not_monotone(ctx, limits, MONOTONE_BOUND_NODES)?
+    {
+        bound.actions += 1;
+        bound.not_monotone = true;
+    }
+    Some(bound)
+}
+
+/// The in-plane lower bound of `inst` (see the module doc) but the monotone
+/// term, at least the overhand one. `outer` is an outer decomposition of the instance's
 /// positions (every position on all walks lies on each of its walks); `cut`
 /// says whether it is proved that no path joins two positions avoiding the
 /// forbidden ones (`None`: not decided within the limits). `None` when
 /// `limits` stop it before it is done.
-pub(crate) fn plane_bound(
+fn plane_bound_on(
     inst: &Instance,
     outer: &RegionGraph,
     mut cut: impl FnMut(PositionId, PositionId, &PosSet) -> Option<bool>,

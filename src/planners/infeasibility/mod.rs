@@ -14,7 +14,6 @@
 
 mod locked;
 
-use super::monotone;
 use crate::geometry::Point;
 use crate::geometry::overlay::shape_contains;
 use crate::instance::{Instance, Workspace};
@@ -113,9 +112,7 @@ fn unreachable(inst: &Instance, settings: &RegionSettings) -> Option<Infeasible>
     }
     // The free space alone is cheap even with many sides: take the finest
     // level of the proofs.
-    let segments = *monotone::proof::levels(settings)
-        .last()
-        .expect("at least one level");
+    let segments = *settings.proof_levels().last().expect("at least one level");
     let settings = RegionSettings {
         segments,
         ..*settings

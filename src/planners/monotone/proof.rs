@@ -9,26 +9,11 @@
 //! that floor the answer is undecided. Solved instances pay nothing: the outer
 //! decomposition is built only when a proof is about to be claimed.
 
-use crate::geometry::disc::{overshoot, undershoot};
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, realize_moves, straight_plan};
-use crate::regions::MIN_SIDES;
-use crate::regions::{Bound, RegionGraph, RegionSettings};
+use crate::regions::{Bound, RegionGraph};
 use std::rc::Rc;
-
-/// Most sides the refinement goes to, whatever the tolerance asks: the
-/// decomposition's cost grows with them.
-const MAX_SEGMENTS: usize = 16_384;
-/// The first outer check uses this many times fewer sides than the inner
-/// decomposition (16 for the default 64).
-const COARSE_FACTOR: usize = 4;
-
-/// Sides of the coarse outer decomposition the first outer check (and the
-/// in-plane lower bound) uses.
-pub(crate) fn coarse_segments(settings: &RegionSettings) -> usize {
-    (settings.segments.max(MIN_SIDES) / COARSE_FACTOR).max(MIN_SIDES)
-}
 
 /// What one monotone search concluded on one decomposition.
 pub(crate) enum Verdict {
@@ -107,21 +92,6 @@ impl Decision {
     }
 }
 
-/// The sides of each refinement level: the settings' own, then four times as
-/// many per level, up to the first whose disagreement band (the inner
-/// polygons' overshoot and margin plus the outer ones' undershoot) is below the
-/// tolerance.
-pub(crate) fn levels(settings: &RegionSettings) -> Vec<usize> {
-    let band = |k: usize| overshoot(k) + undershoot(k) + settings.margin / 2.0;
-    let mut k = settings.segments.max(MIN_SIDES);
-    let mut out = vec![k];
-    while band(k) > settings.proof_tolerance && k < MAX_SEGMENTS {
-        k *= 4;
-        out.push(k);
-    }
-    out
-}
-
 /// Runs `search` on the context's decomposition and, when it fails, on outer
 /// and refined decompositions until it is proved or solved (see the module
 /// doc).
@@ -133,7 +103,7 @@ pub(crate) fn decide(
     let Some(base) = ctx.graph(limits) else {
         return Decision::Stopped(Status::Timeout);
     };
-    let levels = levels(&ctx.settings);
+    let levels = ctx.settings.proof_levels();
     let facts = match search(base, limits) {
         Verdict::Solved(moves) => {
             return Decision::Solved {
@@ -148,7 +118,7 @@ pub(crate) fn decide(
     // A coarse outer decomposition first: cheap to build, and enough for the
     // proofs of almost every instance (a passage must be within a few percent
     // of a disc's width for it to disagree).
-    let coarse = coarse_segments(&ctx.settings);
+    let coarse = ctx.settings.coarse_proof_segments();
     if coarse < levels[0] {
         let Some(outer) = ctx.graph_at(coarse, Bound::Outer, limits) else {
             return Decision::Stopped(Status::Timeout);
@@ -198,24 +168,5 @@ pub(crate) fn decide(
     }
     Decision::Undecided {
         tolerance: ctx.settings.proof_tolerance,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn levels_refine_until_the_band_is_below_the_tolerance() {
-        let s = RegionSettings::default();
-        let l = levels(&s);
-        assert_eq!(l, vec![64, 256, 1024, 4096]);
-        let k = *l.last().unwrap();
-        assert!(overshoot(k) + undershoot(k) + s.margin / 2.0 <= s.proof_tolerance);
-        let coarse = RegionSettings {
-            proof_tolerance: 1.0,
-            ..s
-        };
-        assert_eq!(levels(&coarse), vec![64]);
     }
 }

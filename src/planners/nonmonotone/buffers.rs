@@ -21,6 +21,12 @@ use serde::{Deserialize, Serialize};
 /// the planner's own random choices come from different streams of one seed.
 const SAMPLING_STREAM: u64 = 0xB0FF_E125;
 
+/// Where the spots of `lazy`'s runs come from ([`BufferSettings::lazy_runs`]):
+/// the spots of the first `runs` runs on the graph of the instance's positions,
+/// each with the radius of the disc parked there, within the limits.
+pub(crate) type RunsSpots<'a> =
+    &'a dyn Fn(&RegionGraph, u32, &crate::planners::Limits) -> Vec<(Point, f64)>;
+
 /// Which candidate buffers a planner works with (on top of the instance's own).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct BufferSettings {

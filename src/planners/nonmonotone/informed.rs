@@ -20,7 +20,7 @@
 use super::Problem;
 use super::buffers::BufferSettings;
 use super::edfs_dp::{Exploration, Perturbation, edfs_dp, root_alive};
-use super::optimal::Deepening;
+use super::exhaustive::{self, Deepening};
 use super::tree::Tree;
 use crate::geometry::clearance::discs_overlap;
 use crate::instance::PositionId;
@@ -228,7 +228,7 @@ impl Search<'_, '_> {
         if node == 0 && self.cfg.exact_extra > 0 {
             let bounded = self.limits.capped(self.cfg.exact_nodes);
             if let (Deepening::Found { moves, .. }, _) =
-                super::optimal::deepen(&mut self.prob, 0, self.cfg.exact_extra, &bounded)
+                exhaustive::deepen(&mut self.prob, 0, self.cfg.exact_extra, &bounded)
             {
                 return Step::Found(moves);
             }

@@ -23,6 +23,7 @@
 
 pub(crate) mod buffers;
 pub(crate) mod edfs_dp;
+pub mod exhaustive;
 pub mod informed;
 pub(crate) mod lattice;
 pub mod lazy;

@@ -5,7 +5,7 @@
 //! The first run is greedy (a fast first plan), the second uses the lookahead,
 //! later ones add noise with and without it in turn. Once a plan exists, on
 //! instances with at most [`Lazy::exhaustive_objects`] objects away from their
-//! goals, the exhaustive search of `optimal` over the candidate positions of
+//! goals, the exhaustive search (that of `optimal`) over the candidate positions of
 //! [`Lazy::buffers`] looks for a plan with fewer extra actions (a capped
 //! attempt, descending: first one action fewer than the best plan, then fewer
 //! than the plan it found); on instances with at most
@@ -33,10 +33,10 @@ use super::run::{Run, Stuck, Style, World};
 use super::shorten::{replay_ok, shorten};
 use crate::instance::PositionId;
 use crate::plan::{Action, Status};
-use crate::planners::bounds::LowerBound;
+use crate::planners::bounds::{self, LowerBound};
 use crate::planners::nonmonotone::buffers::BufferedGraph;
+use crate::planners::nonmonotone::exhaustive::{self, Deepening};
 use crate::planners::nonmonotone::lattice;
-use crate::planners::nonmonotone::optimal::{self, Deepening};
 use crate::planners::nonmonotone::{Problem, start_arrangement};
 use crate::planners::{Context, Limits, Outcome, realize_moves, realize_moves_with, straight_plan};
 use crate::regions::{RealizeError, RegionGraph};
@@ -149,13 +149,16 @@ pub(super) struct Anytime<'c> {
     buffered: Option<Rc<BufferedGraph>>,
     /// What the exhaustive searches proved so far, on [`Anytime::buffered`]:
     /// the next one resumes from there.
-    memo: optimal::Memo,
+    memo: exhaustive::Memo,
     /// The objects that park in the plans of the best length, for the
     /// exhaustive search's guide.
     parkers: Parkers,
     /// Whether the best plan is the lattice's and no run has reached the
     /// goals.
     from_lattice: bool,
+    /// The lower bounds, once computed.
+    overhand: Option<LowerBound>,
+    plane: Option<LowerBound>,
 }
 
 impl<'c> Anytime<'c> {
@@ -183,9 +186,11 @@ impl<'c> Anytime<'c> {
             optimal: false,
             stop: None,
             buffered: None,
-            memo: optimal::Memo::default(),
+            memo: exhaustive::Memo::default(),
             parkers: Parkers::default(),
             from_lattice: false,
+            overhand: None,
+            plane: None,
         })
     }
 
@@ -431,13 +436,30 @@ impl<'c> Anytime<'c> {
         }
     }
 
-    /// The in-plane bound within what is left of the limits, or the overhand
-    /// one where they stop it first (weaker, as valid).
-    fn bound(&self) -> LowerBound {
+    /// The overhand bound, computed once (and kept, to be reported, when
+    /// the deadline did not cut it short).
+    fn overhand(&mut self) -> LowerBound {
+        if let Some(b) = self.overhand {
+            return b;
+        }
+        let b = bounds::lower_bound_within(self.ctx.instance, self.limits);
+        if !self.limits.expired() {
+            self.overhand = Some(b);
+        }
+        b
+    }
+
+    /// The in-plane bound within what is left of the limits (computed once),
+    /// or the overhand one where they stop it first (weaker, as valid).
+    fn bound(&mut self) -> LowerBound {
+        if let Some(b) = self.plane {
+            return b;
+        }
         let limits = self.limits.after(self.nodes);
-        self.ctx
-            .plane_bound(&limits)
-            .unwrap_or_else(|| self.ctx.lower_bound_within(&limits))
+        match bounds::plane_bound(self.ctx, &limits) {
+            Some(b) => *self.plane.insert(b),
+            None => self.overhand(),
+        }
     }
 
     /// The loop (see the module doc).
@@ -448,7 +470,7 @@ impl<'c> Anytime<'c> {
         if let Some(actions) = straight_plan(self.ctx.instance) {
             let len = actions.len();
             self.offer(Found { actions });
-            if len <= self.ctx.lower_bound_within(self.limits).actions {
+            if len <= self.overhand().actions {
                 self.stop = Some(Stop::LowerBound);
                 return;
             }
@@ -625,13 +647,16 @@ impl<'c> Anytime<'c> {
             return false;
         }
         let limits = self.limits.after(self.nodes).capped(nodes);
-        let Some(bg) = self.ctx.buffered(self.cfg.buffers, &limits) else {
+        let Some(bg) = self
+            .ctx
+            .buffered_with(self.cfg.buffers, &super::parking_spots, &limits)
+        else {
             return false;
         };
         let mut extra = (best - moving) as u32;
         // What an earlier search proved holds on the same graph only.
         if !self.buffered.as_ref().is_some_and(|g| Rc::ptr_eq(g, &bg)) {
-            self.memo = optimal::Memo::default();
+            self.memo = exhaustive::Memo::default();
         }
         self.buffered = Some(bg.clone());
         let mut prob = Problem::new(self.ctx, &bg);
@@ -655,7 +680,7 @@ impl<'c> Anytime<'c> {
                 .limits
                 .after(self.nodes)
                 .capped(nodes.saturating_sub(used));
-            let (result, spent) = optimal::deepen_resuming(
+            let (result, spent) = exhaustive::deepen_resuming(
                 &mut prob,
                 &mut self.memo,
                 cap,
@@ -690,7 +715,7 @@ impl<'c> Anytime<'c> {
     /// The guide of the exhaustive search on `bg` from the best plan and the
     /// plans of its length (none from the lattice's plan, whose moves are of
     /// another kind).
-    fn guide(&self, bg: &BufferedGraph) -> Option<optimal::Guide> {
+    fn guide(&self, bg: &BufferedGraph) -> Option<exhaustive::Guide> {
         let best = self.best.as_ref().filter(|_| !self.from_lattice)?;
         Some(self.parkers.guide(&bg.graph, &best.actions))
     }
@@ -720,6 +745,8 @@ impl<'c> Anytime<'c> {
         }
         out.stats.first_plan_s = self.first_plan_s;
         out.stats.final_plan_s = self.final_plan_s;
+        out.stats.lower_bound = self.overhand.map(|b| b.actions);
+        out.stats.plane_lower_bound = self.plane.map(|b| b.actions);
         out.stat("runs", self.runs)
             .stat("lattice_plan", self.from_lattice)
             .stat("optimal_among_candidates", self.optimal)

@@ -9,7 +9,7 @@
 
 use crate::instance::PositionId;
 use crate::plan::Action;
-use crate::planners::nonmonotone::optimal::Guide;
+use crate::planners::nonmonotone::exhaustive::Guide;
 use crate::regions::RegionGraph;
 
 /// How many times each object is moved, and the objects moved more than they

@@ -139,7 +139,8 @@ const SPOT_RUN_NODES: u64 = 20_000;
 /// Where the first `runs` runs of `lazy` (greedy, then with the lookahead)
 /// park objects on the graph `base` of an instance's positions: the centres
 /// of the spots their shortened plans use, with the radius of the disc
-/// parked there, for the candidates of the exhaustive search.
+/// parked there, for the candidates of the exhaustive search (the source of
+/// [`BufferSettings::lazy_runs`]).
 pub(crate) fn parking_spots(
     base: &crate::regions::RegionGraph,
     runs: u32,
