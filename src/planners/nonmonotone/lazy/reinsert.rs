@@ -65,207 +65,314 @@ pub(super) fn plan_around(
     fewer_than: usize,
     work: &mut u64,
 ) -> Option<Moves> {
-    let times = others.len();
-    let positions = graph.space().num_positions();
-    // What the others hold before each of their moves (and after the last),
-    // and where each mover starts from.
-    let mut at = start.to_vec();
-    let present = |at: &[PositionId]| -> PosSet {
-        at.iter()
-            .enumerate()
-            .filter(|&(j, _)| j != b && !absent.contains(&j))
-            .map(|(_, &p)| p)
-            .collect()
-    };
-    let mut held: Vec<PosSet> = Vec::with_capacity(times + 1);
-    let mut from: Vec<PositionId> = Vec::with_capacity(times);
-    for &(o, to) in others {
-        held.push(present(&at));
-        from.push(at[o]);
-        at[o] = to;
-    }
-    held.push(present(&at));
-    let free = |t: usize, p: PositionId| {
-        !held[t].contains(p)
-            && graph.position_region[p]
-                .is_some_and(|r| !graph.regions[r as usize].interference.intersects(&held[t]))
-    };
-    // cost[t][p]: fewest moves of `b` to stand at `p` after the others' first
-    // `t` moves; how[t][p]: where that last move came from (or WAITED).
-    let mut cost = vec![vec![UNREACHED; positions]; times + 1];
-    let mut how = vec![vec![UNREACHED; positions]; times + 1];
-    // passed[t][p]: the state at `p` could have waited from time `t - 1` and
-    // was passed over; its check is made only if the plan comes through it.
-    let mut passed = vec![vec![false; positions]; times + 1];
-    // Whether `b` standing at `p` keeps out of the way of the others' move
-    // number `t`: some walk of the mover avoids `p` and what the others hold.
-    let stays = |dict: &mut PathDictionary, t: usize, p: PositionId, moving: &PosSet| {
-        let to = others[t].1;
-        p != to && !moving.contains(to) && dict.reachable(graph, from[t], to, &moving.with(p))
-    };
-    let (first, goal) = (start[b], goals[b]);
-    if !free(0, first) {
+    let mut sweep = Sweep::new(graph, start, others, b, absent, goals[b], fewer_than);
+    let first = start[b];
+    if !sweep.free(0, first) {
         return None;
     }
-    cost[0][first] = 0;
-    how[0][first] = WAITED;
-    // A state is worth keeping only if it can still end below `fewer_than`:
-    // away from the goal, one move more is needed.
-    let worth =
-        |c: u32, p: PositionId| (c as usize).saturating_add(usize::from(p != goal)) < fewer_than;
-    // How many held positions cover each region, kept from one time to the
-    // next (one object moves between them): a region is free when none does,
-    // without a set intersection per region and time.
-    let mut covers: Vec<Vec<u32>> = vec![Vec::new(); positions];
-    for (r, region) in graph.regions.iter().enumerate() {
-        for q in region.interference.iter() {
-            covers[q].push(r as u32);
-        }
-    }
-    let mut covered = vec![0u32; graph.regions.len()];
-    let mut parts = Parts::new(graph.regions.len());
-    for q in held[0].iter() {
-        for &r in &covers[q] {
-            covered[r as usize] += 1;
-        }
-    }
-    // The cheapest state found in each part at the current time.
-    let mut low: Vec<u32> = Vec::new();
-    for t in 0..=times {
-        parts.clear();
-        low.clear();
+    sweep.cost[0][first] = 0;
+    sweep.how[0][first] = WAITED;
+    for t in 0..=others.len() {
         if t > 0 {
-            for q in held[t - 1].iter().filter(|&q| !held[t].contains(q)) {
-                for &r in &covers[q] {
-                    covered[r as usize] -= 1;
-                }
-            }
-            for q in held[t].iter().filter(|&q| !held[t - 1].contains(q)) {
-                for &r in &covers[q] {
-                    covered[r as usize] += 1;
-                }
-            }
-            // Standing through the others' move number `t - 1`, cheapest
-            // states first. A state no cheaper than one more than a state
-            // already kept in its part is passed over: the moves below give
-            // it that cost anyway (and when the plan comes through it, the
-            // walk back checks whether it could have waited, so that the
-            // plan is the one a check of every state gives). Where `b` stands
-            // off one walk of the mover, that walk serves; elsewhere another
-            // is looked for.
-            let (mover, to) = (from[t - 1], others[t - 1].1);
-            let moving = held[t - 1].without(mover);
-            let mut across: Option<Option<PosSet>> = None;
-            let mut waiting: Vec<(u32, PositionId)> = cost[t - 1]
-                .iter()
+            sweep.hold(t);
+            sweep.wait_through(dict, t, work);
+        }
+        if !sweep.move_within_parts(t, work) {
+            return None;
+        }
+    }
+    let end = sweep.cost[others.len()][sweep.goal];
+    if end == UNREACHED || end as usize >= fewer_than {
+        return None;
+    }
+    let mine = sweep.walk_back(dict);
+    Some(interleave(others, b, &mine))
+}
+
+/// The sweep of one object's states over the others' moves (see the module
+/// doc): at each time (before the others' move number `t`, and after the
+/// last) the fewest moves of the object to stand at each position.
+struct Sweep<'g> {
+    graph: &'g RegionGraph,
+    others: &'g [(usize, PositionId)],
+    /// The object's goal.
+    goal: PositionId,
+    /// States that cannot end below this many moves are dropped.
+    fewer_than: usize,
+    /// What the others hold before each of their moves (and after the last).
+    held: Vec<PosSet>,
+    /// Where each of the others' moves starts from.
+    from: Vec<PositionId>,
+    /// `cost[t][p]`: fewest moves to stand at `p` at time `t`; `how[t][p]`:
+    /// where that last move came from (or [`WAITED`]).
+    cost: Vec<Vec<u32>>,
+    how: Vec<Vec<u32>>,
+    /// `passed[t][p]`: the state at `p` could have waited from time `t - 1`
+    /// and was passed over; its check is made only if the plan comes through
+    /// it.
+    passed: Vec<Vec<bool>>,
+    /// The regions each position covers, and how many held positions cover
+    /// each region now (kept from one time to the next, as one object moves
+    /// between them): a region is free when none does, without a set
+    /// intersection per region and time.
+    covers: Vec<Vec<u32>>,
+    covered: Vec<u32>,
+    /// The connected parts of the free regions at the current time.
+    parts: Parts,
+    /// The cheapest state found in each part at the current time.
+    low: Vec<u32>,
+}
+
+impl<'g> Sweep<'g> {
+    fn new(
+        graph: &'g RegionGraph,
+        start: &[PositionId],
+        others: &'g [(usize, PositionId)],
+        b: usize,
+        absent: &[usize],
+        goal: PositionId,
+        fewer_than: usize,
+    ) -> Self {
+        let times = others.len();
+        let positions = graph.space().num_positions();
+        let mut at = start.to_vec();
+        let present = |at: &[PositionId]| -> PosSet {
+            at.iter()
                 .enumerate()
-                .filter(|&(p, &c)| c != UNREACHED && free(t, p))
-                .map(|(p, &c)| (c, p))
-                .collect();
-            waiting.sort_unstable();
-            for (c, p) in waiting {
-                let Some(part) = graph.position_region[p]
-                    .and_then(|r| parts.label(graph, r as usize, |r| covered[r] == 0))
-                else {
-                    continue;
-                };
-                let part = part as usize;
-                if low.len() <= part {
-                    low.resize(part + 1, UNREACHED);
-                }
-                if low[part] != UNREACHED && low[part] < c {
-                    passed[t][p] = true;
-                    continue;
-                }
-                *work += 1;
-                let clear = match across
-                    .get_or_insert_with(|| dict.whole_walk_set(graph, mover, to, &moving))
-                {
-                    Some(set) if !set.contains(p) => p != to && !moving.contains(to),
-                    _ => stays(dict, t - 1, p, &moving),
-                };
-                if clear {
-                    cost[t][p] = c;
-                    how[t][p] = WAITED;
-                    low[part] = low[part].min(c);
-                }
+                .filter(|&(j, _)| j != b && !absent.contains(&j))
+                .map(|(_, &p)| p)
+                .collect()
+        };
+        let mut held: Vec<PosSet> = Vec::with_capacity(times + 1);
+        let mut from: Vec<PositionId> = Vec::with_capacity(times);
+        for &(o, to) in others {
+            held.push(present(&at));
+            from.push(at[o]);
+            at[o] = to;
+        }
+        held.push(present(&at));
+        let mut covers: Vec<Vec<u32>> = vec![Vec::new(); positions];
+        for (r, region) in graph.regions.iter().enumerate() {
+            for q in region.interference.iter() {
+                covers[q].push(r as u32);
             }
         }
-        // States that may still move: to the goal when one move more stays
-        // below `fewer_than`, anywhere when two do. With none alive, `b`
-        // cannot reach its goal any more.
+        let mut covered = vec![0u32; graph.regions.len()];
+        for q in held[0].iter() {
+            for &r in &covers[q] {
+                covered[r as usize] += 1;
+            }
+        }
+        Sweep {
+            graph,
+            others,
+            goal,
+            fewer_than,
+            held,
+            from,
+            cost: vec![vec![UNREACHED; positions]; times + 1],
+            how: vec![vec![UNREACHED; positions]; times + 1],
+            passed: vec![vec![false; positions]; times + 1],
+            covers,
+            covered,
+            parts: Parts::new(graph.regions.len()),
+            low: Vec::new(),
+        }
+    }
+
+    /// Whether the object may stand at `p` at time `t`: no other holds or
+    /// covers it.
+    fn free(&self, t: usize, p: PositionId) -> bool {
+        !self.held[t].contains(p)
+            && self.graph.position_region[p].is_some_and(|r| {
+                !self.graph.regions[r as usize]
+                    .interference
+                    .intersects(&self.held[t])
+            })
+    }
+
+    /// Whether a state of `c` moves at `p` can still end below `fewer_than`:
+    /// away from the goal, one move more is needed.
+    fn worth(&self, c: u32, p: PositionId) -> bool {
+        (c as usize).saturating_add(usize::from(p != self.goal)) < self.fewer_than
+    }
+
+    /// Whether the object standing at `p` keeps out of the way of the
+    /// others' move number `t`: some walk of the mover avoids `p` and what the
+    /// others hold (`moving`).
+    fn stays(&self, dict: &mut PathDictionary, t: usize, p: PositionId, moving: &PosSet) -> bool {
+        let to = self.others[t].1;
+        p != to
+            && !moving.contains(to)
+            && dict.reachable(self.graph, self.from[t], to, &moving.with(p))
+    }
+
+    /// Time `t` begins: the region covers follow the others' move `t - 1`,
+    /// and the parts are found again.
+    fn hold(&mut self, t: usize) {
+        let (before, now) = (&self.held[t - 1], &self.held[t]);
+        for q in before.iter().filter(|&q| !now.contains(q)) {
+            for &r in &self.covers[q] {
+                self.covered[r as usize] -= 1;
+            }
+        }
+        for q in now.iter().filter(|&q| !before.contains(q)) {
+            for &r in &self.covers[q] {
+                self.covered[r as usize] += 1;
+            }
+        }
+    }
+
+    /// The states that stand through the others' move number `t - 1`,
+    /// cheapest first. A state no cheaper than one more than a state already
+    /// kept in its part is passed over: the moves after give it that cost
+    /// anyway (and when the plan comes through it, the walk back checks
+    /// whether it could have waited, so that the plan is the one a check of
+    /// every state gives). Where the object stands off one walk of the mover,
+    /// that walk serves; elsewhere another is looked for.
+    fn wait_through(&mut self, dict: &mut PathDictionary, t: usize, work: &mut u64) {
+        self.parts.clear();
+        self.low.clear();
+        let (mover, to) = (self.from[t - 1], self.others[t - 1].1);
+        let moving = self.held[t - 1].without(mover);
+        let mut across: Option<Option<PosSet>> = None;
+        let mut waiting: Vec<(u32, PositionId)> = self.cost[t - 1]
+            .iter()
+            .enumerate()
+            .filter(|&(p, &c)| c != UNREACHED && self.free(t, p))
+            .map(|(p, &c)| (c, p))
+            .collect();
+        waiting.sort_unstable();
+        for (c, p) in waiting {
+            let covered = &self.covered;
+            let Some(part) = self.graph.position_region[p].and_then(|r| {
+                self.parts
+                    .label(self.graph, r as usize, |r| covered[r] == 0)
+            }) else {
+                continue;
+            };
+            let part = part as usize;
+            if self.low.len() <= part {
+                self.low.resize(part + 1, UNREACHED);
+            }
+            if self.low[part] != UNREACHED && self.low[part] < c {
+                self.passed[t][p] = true;
+                continue;
+            }
+            *work += 1;
+            let clear = match across
+                .get_or_insert_with(|| dict.whole_walk_set(self.graph, mover, to, &moving))
+            {
+                Some(set) if !set.contains(p) => p != to && !moving.contains(to),
+                _ => self.stays(dict, t - 1, p, &moving),
+            };
+            if clear {
+                self.cost[t][p] = c;
+                self.how[t][p] = WAITED;
+                self.low[part] = self.low[part].min(c);
+            }
+        }
+    }
+
+    /// The states of time `t` move within their parts: to the goal when one
+    /// move more stays below `fewer_than`, anywhere when two do (and when
+    /// they may only go home, only while the goal is free). `false` when no
+    /// state is left: the object cannot reach its goal any more.
+    fn move_within_parts(&mut self, t: usize, work: &mut u64) -> bool {
+        if t == 0 {
+            self.parts.clear();
+            self.low.clear();
+        }
+        let goal = self.goal;
         let (mut alive, mut roams) = (false, false);
-        for (p, &c) in cost[t].iter().enumerate() {
+        for p in 0..self.cost[t].len() {
+            let c = self.cost[t][p];
             if c == UNREACHED {
                 continue;
             }
             alive = true;
-            if worth(c + 1, goal) {
-                if let Some(r) = graph.position_region[p] {
-                    parts.label(graph, r as usize, |r| covered[r] == 0);
+            if self.worth(c + 1, goal) {
+                if let Some(r) = self.graph.position_region[p] {
+                    let covered = &self.covered;
+                    self.parts
+                        .label(self.graph, r as usize, |r| covered[r] == 0);
                 }
-                roams |= c as usize + 2 < fewer_than;
+                roams |= c as usize + 2 < self.fewer_than;
             }
         }
         if !alive {
-            return None;
+            return false;
         }
-        // The states move within their parts; when they may only go home,
-        // only while the goal is free.
-        if roams || free(t, goal) {
-            let part_of =
-                |p: PositionId| graph.position_region[p].and_then(|r| parts.of(r as usize));
-            // The cheapest position of each part, before any move at this time.
-            let mut best: Vec<Option<(u32, PositionId)>> = vec![None; parts.count()];
-            for (p, &c) in cost[t].iter().enumerate() {
-                if c != UNREACHED
-                    && worth(c + 1, goal)
-                    && let Some(part) = part_of(p)
-                {
-                    let e = &mut best[part as usize];
-                    if e.is_none_or(|(bc, _)| c < bc) {
-                        *e = Some((c, p));
-                    }
-                }
-            }
-            let targets = if roams { 0..positions } else { goal..goal + 1 };
-            for q in targets {
-                *work += 1;
-                let Some((c, p)) = part_of(q).and_then(|part| best[part as usize]) else {
-                    continue;
-                };
-                if c + 1 < cost[t][q] && worth(c + 1, q) && free(t, q) {
-                    cost[t][q] = c + 1;
-                    how[t][q] = p as u32;
-                }
-            }
+        if !roams && !self.free(t, goal) {
+            return true;
         }
-    }
-    if cost[times][goal] == UNREACHED || cost[times][goal] as usize >= fewer_than {
-        return None;
-    }
-    // Walk back from the goal at the end: `b`'s moves, each with the time it
-    // is made at.
-    let mut mine: Vec<(usize, PositionId)> = Vec::new();
-    let (mut t, mut p) = (times, goal);
-    loop {
-        match how[t][p] {
-            WAITED if t == 0 => break,
-            WAITED => t -= 1,
-            // Waiting is preferred to a move of the same cost at this time.
-            _ if passed[t][p]
-                && cost[t - 1][p] == cost[t][p]
-                && stays(dict, t - 1, p, &held[t - 1].without(from[t - 1])) =>
+        let part_of =
+            |p: PositionId| self.graph.position_region[p].and_then(|r| self.parts.of(r as usize));
+        // The cheapest position of each part, before any move at this time.
+        let mut best: Vec<Option<(u32, PositionId)>> = vec![None; self.parts.count()];
+        for (p, &c) in self.cost[t].iter().enumerate() {
+            if c != UNREACHED
+                && self.worth(c + 1, goal)
+                && let Some(part) = part_of(p)
             {
-                t -= 1
-            }
-            q => {
-                mine.push((t, p));
-                p = q as usize;
+                let e = &mut best[part as usize];
+                if e.is_none_or(|(bc, _)| c < bc) {
+                    *e = Some((c, p));
+                }
             }
         }
+        let targets = if roams {
+            0..self.cost[t].len()
+        } else {
+            goal..goal + 1
+        };
+        let mut reached: Vec<(PositionId, u32, PositionId)> = Vec::new();
+        for q in targets {
+            *work += 1;
+            let Some((c, p)) = part_of(q).and_then(|part| best[part as usize]) else {
+                continue;
+            };
+            if c + 1 < self.cost[t][q] && self.worth(c + 1, q) && self.free(t, q) {
+                reached.push((q, c + 1, p));
+            }
+        }
+        for (q, c, p) in reached {
+            self.cost[t][q] = c;
+            self.how[t][q] = p as u32;
+        }
+        true
     }
-    mine.reverse();
+
+    /// The object's moves, each with the time it is made at: walked back
+    /// from the goal at the end.
+    fn walk_back(&self, dict: &mut PathDictionary) -> Vec<(usize, PositionId)> {
+        let mut mine: Vec<(usize, PositionId)> = Vec::new();
+        let (mut t, mut p) = (self.others.len(), self.goal);
+        loop {
+            match self.how[t][p] {
+                WAITED if t == 0 => break,
+                WAITED => t -= 1,
+                // Waiting is preferred to a move of the same cost at this time.
+                _ if self.passed[t][p]
+                    && self.cost[t - 1][p] == self.cost[t][p]
+                    && self.stays(dict, t - 1, p, &self.held[t - 1].without(self.from[t - 1])) =>
+                {
+                    t -= 1
+                }
+                q => {
+                    mine.push((t, p));
+                    p = q as usize;
+                }
+            }
+        }
+        mine.reverse();
+        mine
+    }
+}
+
+/// The plan `others` with object `b`'s moves `mine` (each with the number of
+/// the others' moves made before it) inserted.
+fn interleave(others: &[(usize, PositionId)], b: usize, mine: &[(usize, PositionId)]) -> Moves {
     let mut out = Moves::with_capacity(others.len() + mine.len());
     let mut k = 0;
     for (t, m) in others.iter().enumerate() {
@@ -276,7 +383,7 @@ pub(super) fn plan_around(
         out.push(*m);
     }
     out.extend(mine[k..].iter().map(|&(_, q)| (b, q)));
-    Some(out)
+    out
 }
 
 #[cfg(test)]
