@@ -1,6 +1,7 @@
 //! Region decomposition (the paper's Alg. 1) and the region graph (Sec. IV);
 //! walks with forbidden positions; turning a walk into an exact polyline.
 
+mod adjacency;
 mod decompose;
 mod graph;
 mod parts;
@@ -8,6 +9,7 @@ mod path;
 mod space;
 #[cfg(test)]
 mod tests;
+mod walks;
 
 pub use graph::RegionGraph;
 pub use space::RegionSettings;

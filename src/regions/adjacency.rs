@@ -1,0 +1,242 @@
+//! Which regions are adjacent (share boundary of positive length), and an
+//! index of the regions by place for locating many points at once.
+
+use super::decompose::Region;
+use super::graph::RegionId;
+use super::space::Space;
+use crate::geometry::overlay::IntPoint;
+use rustc_hash::FxHashMap;
+
+/// The regions by the cells of a uniform grid that their bounding boxes
+/// meet, for locating many points at once: the regions that may hold a
+/// point are those of its cell, in increasing id (the order a scan of every
+/// region has).
+pub(super) struct RegionIndex {
+    lo: IntPoint<i32>,
+    cell: i64,
+    columns: i64,
+    cells: Vec<Vec<RegionId>>,
+}
+
+impl RegionIndex {
+    /// Cells along the longer side of the regions' bounding box: a region
+    /// spanning the whole table is listed in at most this many squared.
+    const SIDE: i64 = 512;
+
+    pub(super) fn new(regions: &[Region]) -> Self {
+        let mut lo = IntPoint::new(i32::MAX, i32::MAX);
+        let mut hi = IntPoint::new(i32::MIN, i32::MIN);
+        for r in regions.iter().filter(|r| !r.shape.is_empty()) {
+            lo = IntPoint::new(lo.x.min(r.lo.x), lo.y.min(r.lo.y));
+            hi = IntPoint::new(hi.x.max(r.hi.x), hi.y.max(r.hi.y));
+        }
+        let extent = (hi.x as i64 - lo.x as i64)
+            .max(hi.y as i64 - lo.y as i64)
+            .max(1);
+        let cell = (extent / Self::SIDE + 1).max(1);
+        let columns = extent / cell + 1;
+        let mut index = RegionIndex {
+            lo,
+            cell,
+            columns,
+            cells: vec![Vec::new(); (columns * columns) as usize],
+        };
+        for (i, r) in regions.iter().enumerate() {
+            if r.shape.is_empty() {
+                continue;
+            }
+            let (a, b) = (index.key(r.lo), index.key(r.hi));
+            for cy in a.1..=b.1 {
+                for cx in a.0..=b.0 {
+                    index.cells[(cy * columns + cx) as usize].push(i as RegionId);
+                }
+            }
+        }
+        index
+    }
+
+    fn key(&self, p: IntPoint<i32>) -> (i64, i64) {
+        let at = |v: i32, lo: i32| ((v as i64 - lo as i64) / self.cell).clamp(0, self.columns - 1);
+        (at(p.x, self.lo.x), at(p.y, self.lo.y))
+    }
+
+    /// The regions whose bounding boxes may hold `p`, in increasing id.
+    pub(super) fn candidates(&self, p: IntPoint<i32>) -> impl Iterator<Item = RegionId> + '_ {
+        let inside = p.x >= self.lo.x && p.y >= self.lo.y;
+        let (cx, cy) = self.key(p);
+        let list: &[RegionId] = if inside && !self.cells.is_empty() {
+            &self.cells[(cy * self.columns + cx) as usize]
+        } else {
+            &[]
+        };
+        list.iter().copied()
+    }
+}
+
+/// Region pairs that share boundary of length at least `min_shared * r`, for
+/// regions cut from one slice of the free space: neighbouring faces of one
+/// planar subdivision have the same boundary segments, walked in opposite
+/// directions, so shared pieces are found by exact segment keys.
+pub(super) fn shared_segment_adjacency(space: &Space, regions: &[Region]) -> Vec<Vec<RegionId>> {
+    let mut owner: FxHashMap<(IntPoint<i32>, IntPoint<i32>), RegionId> = Default::default();
+    let mut shared: FxHashMap<(RegionId, RegionId), f64> = Default::default();
+    for (i, r) in regions.iter().enumerate() {
+        for ring in &r.shape {
+            for k in 0..ring.len() {
+                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                if a == b {
+                    continue;
+                }
+                // The neighbour walks the segment the other way.
+                if let Some(j) = owner.remove(&(b, a)) {
+                    if j != i as RegionId {
+                        let len = (b.x as f64 - a.x as f64).hypot(b.y as f64 - a.y as f64);
+                        let key = (j.min(i as RegionId), j.max(i as RegionId));
+                        *shared.entry(key).or_default() += len;
+                    }
+                } else {
+                    owner.insert((a, b), i as RegionId);
+                }
+            }
+        }
+    }
+    let min_len = min_shared_steps(space);
+    let mut adj = vec![Vec::new(); regions.len()];
+    for ((a, b), l) in shared {
+        if l >= min_len {
+            adj[a as usize].push(b);
+            adj[b as usize].push(a);
+        }
+    }
+    for v in &mut adj {
+        v.sort_unstable();
+    }
+    adj
+}
+
+/// Pairs among the regions `ids` that share boundary of length at least
+/// `min_shared * r`, each pair once (smaller id first).
+///
+/// Boundaries of regions that come from separate boolean operations need not
+/// share vertices exactly, so shared pieces are found geometrically:
+/// anti-parallel edges of two regions lying within two grid steps of each other,
+/// with the length of their overlap summed per pair.
+pub(super) fn adjacent_pairs(
+    space: &Space,
+    regions: &[Region],
+    ids: &[RegionId],
+    wanted: impl Fn(RegionId, RegionId) -> bool,
+) -> Vec<(RegionId, RegionId)> {
+    struct Edge {
+        region: RegionId,
+        a: IntPoint<i32>,
+        b: IntPoint<i32>,
+        /// Cell range of the edge's bounding box.
+        cells: (i32, i32, i32, i32),
+    }
+    let cell = (space.radius / space.grid.step() * 0.5).max(64.0);
+    let to_cell = |v: i32| (v as f64 / cell).floor() as i32;
+    let mut edges: Vec<Edge> = Vec::new();
+    for &i in ids {
+        for ring in &regions[i as usize].shape {
+            for k in 0..ring.len() {
+                let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                if a != b {
+                    let cells = (
+                        to_cell(a.x.min(b.x)),
+                        to_cell(a.x.max(b.x)),
+                        to_cell(a.y.min(b.y)),
+                        to_cell(a.y.max(b.y)),
+                    );
+                    edges.push(Edge {
+                        region: i,
+                        a,
+                        b,
+                        cells,
+                    });
+                }
+            }
+        }
+    }
+    let mut buckets: FxHashMap<(i32, i32), Vec<u32>> = Default::default();
+    for (e_idx, e) in edges.iter().enumerate() {
+        let (cx0, cx1, cy0, cy1) = e.cells;
+        for cx in cx0..=cx1 {
+            for cy in cy0..=cy1 {
+                buckets.entry((cx, cy)).or_default().push(e_idx as u32);
+            }
+        }
+    }
+    let tol = 2.0_f64;
+    let overlap = |e: &Edge, f: &Edge| -> f64 {
+        let (dx, dy) = ((e.b.x - e.a.x) as f64, (e.b.y - e.a.y) as f64);
+        let (fx, fy) = ((f.b.x - f.a.x) as f64, (f.b.y - f.a.y) as f64);
+        if dx * fx + dy * fy >= 0.0 {
+            return 0.0;
+        }
+        let len = (dx * dx + dy * dy).sqrt();
+        let flen = (fx * fx + fy * fy).sqrt();
+        // Project the shorter onto the longer.
+        let (base, other, blen) = if len >= flen {
+            (e, f, len)
+        } else {
+            (f, e, flen)
+        };
+        let (bx, by) = (base.a.x as f64, base.a.y as f64);
+        let (ux, uy) = (
+            (base.b.x - base.a.x) as f64 / blen,
+            (base.b.y - base.a.y) as f64 / blen,
+        );
+        let off = |p: IntPoint<i32>| {
+            let (px, py) = (p.x as f64 - bx, p.y as f64 - by);
+            (px * ux + py * uy, (py * ux - px * uy).abs())
+        };
+        let (t0, d0) = off(other.a);
+        let (t1, d1) = off(other.b);
+        if d0 > tol || d1 > tol {
+            return 0.0;
+        }
+        let (lo, hi) = (t0.min(t1).max(0.0), t0.max(t1).min(blen));
+        (hi - lo).max(0.0)
+    };
+    let mut shared: FxHashMap<(RegionId, RegionId), f64> = Default::default();
+    for (&(cx, cy), list) in &buckets {
+        for (i, &ei) in list.iter().enumerate() {
+            for &ej in &list[i + 1..] {
+                let (e, f) = (&edges[ei as usize], &edges[ej as usize]);
+                if e.region == f.region || !wanted(e.region, f.region) {
+                    continue;
+                }
+                // Two edges meet in several cells when both span them: count
+                // the pair in the lowest cell the two share only.
+                if (e.cells.0.max(f.cells.0), e.cells.2.max(f.cells.2)) != (cx, cy) {
+                    continue;
+                }
+                let l = overlap(e, f);
+                if l > 0.0 {
+                    let pk = (e.region.min(f.region), e.region.max(f.region));
+                    *shared.entry(pk).or_default() += l;
+                }
+            }
+        }
+    }
+    let min_len = min_shared_steps(space);
+    let mut pairs: Vec<(RegionId, RegionId)> = shared
+        .into_iter()
+        .filter(|&(_, l)| l >= min_len)
+        .map(|(k, _)| k)
+        .collect();
+    pairs.sort_unstable();
+    pairs
+}
+
+/// The shortest shared boundary, in grid steps, that makes two regions
+/// adjacent: on the outer side any boundary of positive length does.
+fn min_shared_steps(space: &Space) -> f64 {
+    match space.bound {
+        super::Bound::Inner => {
+            (space.settings.min_shared * space.radius / space.grid.step()).max(8.0)
+        }
+        super::Bound::Outer => f64::MIN_POSITIVE,
+    }
+}

@@ -1,0 +1,247 @@
+//! Walks on the region graph: the cheapest walk avoiding forbidden
+//! positions (by several costs), the regions reachable, and a proof of
+//! separation when no walk exists.
+
+use super::graph::{RegionGraph, RegionId, Walk};
+use crate::bitset::PosSet;
+use crate::instance::PositionId;
+use crate::search::{Bfs, best_first};
+use std::collections::VecDeque;
+
+impl RegionGraph {
+    /// A walk from the region of position `from` to the region of position `to`
+    /// through regions that overlap no `forbidden` position; among such walks, one
+    /// that prefers regions with small interference sets, so that the walk's
+    /// interference set tends to be small. `None` when no walk exists.
+    ///
+    /// # Complexity
+    /// O(R log R) for R regions.
+    pub(crate) fn walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Option<Walk> {
+        self.walk_or_separation(from, to, forbidden).ok()
+    }
+
+    /// [`RegionGraph::walk`], or when there is none, a part of `forbidden`
+    /// that alone keeps `from` and `to` apart (see [`RegionGraph::separation`]).
+    pub(crate) fn walk_or_separation(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Result<Walk, PosSet> {
+        // Most walks a search asks for do not exist: a flood from both ends,
+        // which stops when the smaller side is exhausted, says so for less
+        // than the cheapest walk's search through the whole component.
+        if let Some(apart) = self.separation(from, to, forbidden) {
+            return Err(apart);
+        }
+        // The cost of entering a region = 1 + size of its interference set.
+        self.cheapest_walk(from, to, forbidden, |_, nb| {
+            1 + self.regions[nb as usize].interference.len() as u64
+        })
+        .ok_or_else(|| forbidden.clone())
+    }
+
+    /// Dijkstra from the region of `from` to the region of `to` through regions
+    /// that overlap no `forbidden` position, where entering region `nb` from
+    /// region `r` costs `step(Some(r), nb)` and starting in region `s` costs
+    /// `step(None, s)`. `None` when no walk exists.
+    fn cheapest_walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        step: impl Fn(Option<RegionId>, RegionId) -> u64,
+    ) -> Option<Walk> {
+        let s = self.position_region[from]?;
+        let t = self.position_region[to]?;
+        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(forbidden);
+        if !allowed(s) || !allowed(t) {
+            return None;
+        }
+        let found = best_first(
+            self.regions.len(),
+            s as usize,
+            step(None, s),
+            Some(t as usize),
+            |_| 0,
+            |_| (),
+            |r, d, relax| {
+                for &nb in &self.adjacency[r] {
+                    if allowed(nb) {
+                        relax.offer(nb as usize, d + step(Some(r as RegionId), nb));
+                    }
+                }
+            },
+        );
+        if !found.reached(t as usize) {
+            return None;
+        }
+        let regions: Vec<RegionId> = found
+            .path_to(t as usize)
+            .into_iter()
+            .map(|r| r as RegionId)
+            .collect();
+        let mut interference = PosSet::new();
+        for &r in &regions {
+            interference.union_with(&self.regions[r as usize].interference);
+        }
+        Some(Walk {
+            regions,
+            interference,
+        })
+    }
+
+    /// A walk from `from` to `to` avoiding `forbidden` that approximately minimises
+    /// the number of positions outside `ignore` it interferes with (a minimum
+    /// constraint removal path, as fmRS needs): [`RegionGraph::min_weight_walk`]
+    /// with weight one for each such position.
+    pub(crate) fn min_constraint_walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        ignore: &PosSet,
+    ) -> Option<Walk> {
+        let weight = |q: PositionId| u64::from(!ignore.contains(q));
+        self.min_weight_walk(from, to, forbidden, &weight)
+    }
+
+    /// A walk from `from` to `to` avoiding `forbidden` that approximately
+    /// minimises the summed `weight` of the positions it interferes with (each
+    /// counted once along a run of regions that keep it): Dijkstra where entering
+    /// a region costs the weights of the positions it adds to those of the region
+    /// it is entered from, plus one per region so that shorter walks win ties. A
+    /// planner clearing a way for one object weighs the positions other objects
+    /// stand on by what moving them costs.
+    ///
+    /// # Complexity
+    /// O(R log R) for R regions.
+    pub(crate) fn min_weight_walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        weight: &dyn Fn(PositionId) -> u64,
+    ) -> Option<Walk> {
+        // One region step weighs far less than any position: no walk has this
+        // many regions.
+        const STEP: u64 = 1;
+        const UNIT: u64 = 1 << 24;
+        self.cheapest_walk(from, to, forbidden, |r, nb| {
+            let entered = &self.regions[nb as usize].interference;
+            match r {
+                None => entered.iter().map(weight).sum::<u64>() * UNIT,
+                Some(r) => {
+                    let left = &self.regions[r as usize].interference;
+                    STEP + entered.iter_minus(left).map(weight).sum::<u64>() * UNIT
+                }
+            }
+        })
+    }
+
+    /// The regions reachable from the region of position `from` through regions
+    /// that overlap no `forbidden` position (none when `from`'s own does).
+    pub(crate) fn reachable_regions(&self, from: PositionId, forbidden: &PosSet) -> Vec<RegionId> {
+        let Some(s) = self.position_region[from] else {
+            return Vec::new();
+        };
+        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(forbidden);
+        if !allowed(s) {
+            return Vec::new();
+        }
+        let mut bfs = Bfs::new(self.regions.len());
+        bfs.run([s as usize], |r, frontier| {
+            for &nb in &self.adjacency[r] {
+                if !frontier.reached(nb as usize) && allowed(nb) {
+                    frontier.reach(nb as usize);
+                }
+            }
+            true
+        })
+        .to_vec()
+    }
+
+    /// Whether some walk joins the regions of positions `from` and `to`
+    /// through regions that overlap no `forbidden` position (see
+    /// [`RegionGraph::separation`]).
+    pub(crate) fn connected(&self, from: PositionId, to: PositionId, forbidden: &PosSet) -> bool {
+        self.separation(from, to, forbidden).is_none()
+    }
+
+    /// `None` when some walk joins the regions of positions `from` and `to`
+    /// through regions that overlap no `forbidden` position; otherwise a part
+    /// of `forbidden` that keeps them apart by itself, so that every superset
+    /// of it does too: for each region next to the shut-in side, one forbidden
+    /// position it overlaps (the region stays closed while that position is
+    /// forbidden, and the side cannot grow past it).
+    ///
+    /// Two floods, one from each end, grow a region at a time in turn until
+    /// they meet (a walk) or one has nothing left to grow into: cheaper than
+    /// [`RegionGraph::walk`], and when one end is shut in, than a flood from
+    /// the other end.
+    pub(crate) fn separation(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+    ) -> Option<PosSet> {
+        let (Some(s), Some(t)) = (self.position_region[from], self.position_region[to]) else {
+            return Some(PosSet::new());
+        };
+        let interference = |r: RegionId| &self.regions[r as usize].interference;
+        // One forbidden position of each closed region, the lowest not yet taken.
+        let apart = |closed: &[RegionId]| {
+            let mut set = PosSet::new();
+            for &r in closed {
+                if !interference(r).intersects(&set)
+                    && let Some(q) = interference(r).iter().find(|&q| forbidden.contains(q))
+                {
+                    set.insert(q);
+                }
+            }
+            set
+        };
+        for end in [s, t] {
+            if interference(end).intersects(forbidden) {
+                return Some(apart(&[end]));
+            }
+        }
+        if s == t {
+            return None;
+        }
+        // Per region: 0 unseen, 1 reached from `s`, 2 from `t`, 3 closed.
+        let mut mark = vec![0u8; self.regions.len()];
+        mark[s as usize] = 1;
+        mark[t as usize] = 2;
+        let mut queues = [VecDeque::from([s]), VecDeque::from([t])];
+        // The closed regions each side has met.
+        let mut closed: [Vec<RegionId>; 2] = Default::default();
+        let mut side = 0;
+        loop {
+            let own = side as u8 + 1;
+            let Some(r) = queues[side].pop_front() else {
+                return Some(apart(&closed[side]));
+            };
+            for &nb in &self.adjacency[r as usize] {
+                match mark[nb as usize] {
+                    0 if !interference(nb).intersects(forbidden) => {
+                        mark[nb as usize] = own;
+                        queues[side].push_back(nb);
+                    }
+                    0 | 3 => {
+                        mark[nb as usize] = 3;
+                        closed[side].push(nb);
+                    }
+                    m if m == 3 - own => return None,
+                    _ => {}
+                }
+            }
+            side = 1 - side;
+        }
+    }
+}
