@@ -368,20 +368,10 @@ fn culprits_layer(inst: &Instance, plan: &Plan, f: &Frame) -> Group {
             continue;
         }
         let r = f.len(inst.radius_of(i));
-        g = g.add(dashed_ring(
-            f.map(inst.starts[i]),
-            r + 3.0,
-            INVALID,
-            3.0,
-            "none",
-        ));
-        g = g.add(dashed_ring(
-            f.map(inst.goals[i]),
-            r + 3.0,
-            INVALID,
-            2.0,
-            "4,3",
-        ));
+        // The start ringed solid, the goal dashed.
+        for (at, width, dashes) in [(inst.starts[i], 3.0, "none"), (inst.goals[i], 2.0, "4,3")] {
+            g = g.add(dashed_ring(f.map(at), r + 3.0, INVALID, width, dashes));
+        }
     }
     g
 }

@@ -144,12 +144,10 @@ impl PathDictionary {
     pub fn whole_walk_set(
         &mut self,
         graph: &RegionGraph,
-        from: PositionId,
-        to: PositionId,
+        (from, to): (PositionId, PositionId),
         forbidden: &PosSet,
     ) -> Option<PosSet> {
-        let newest = graph.space().num_positions();
-        self.walk_set_since(graph, from, to, forbidden, newest)
+        self.walk_set_since(graph, from, to, forbidden, graph.space().num_positions())
     }
 
     /// A walk set that speaks of the positions below `newest` (at least those

@@ -545,7 +545,7 @@ mod tests {
                 sizes: Vec::new(),
             })
             .unwrap();
-            let space = Space::new(&inst, Default::default());
+            let space = crate::regions::testing::space(&inst, Default::default());
             let regions = decompose(&space, &()).unwrap();
             for r in &regions {
                 for disc in &space.discs {

@@ -76,16 +76,6 @@ impl RegionGraph {
         )
     }
 
-    /// Builds the region graph of a prepared [`Space`]; `None` when interrupted.
-    ///
-    /// # Complexity
-    /// One overlay of every disc polygon with the free space (see
-    /// [`decompose`]), then linear in the regions' boundary segments.
-    #[cfg(test)]
-    pub(crate) fn build_interruptible(space: &Space, interrupt: &dyn Interrupt) -> Option<Self> {
-        Self::build_layers(vec![space.clone()], interrupt)
-    }
-
     /// Builds the region graph of several layers of one set of positions
     /// (one per radius of a moving disc, see [`Space::layer`]): each
     /// decomposed on its own, their regions side by side; `None` when
@@ -184,14 +174,8 @@ impl RegionGraph {
         ))
     }
 
-    /// [`RegionGraph::build_by_splits`] on a prepared [`Space`].
-    #[cfg(test)]
-    pub(crate) fn by_splits(space: &Space) -> Self {
-        Self::by_splits_layers(vec![space.clone()])
-    }
-
     /// [`RegionGraph::build_by_splits`] on prepared layers, each split on its own.
-    fn by_splits_layers(mut layers: Vec<Space>) -> Self {
+    pub(super) fn by_splits_layers(mut layers: Vec<Space>) -> Self {
         let mut regions = Vec::new();
         for (k, space) in layers.iter_mut().enumerate() {
             space.layer = k;

@@ -8,6 +8,8 @@ mod parts;
 mod path;
 mod space;
 #[cfg(test)]
+pub(crate) mod testing;
+#[cfg(test)]
 mod tests;
 mod walks;
 

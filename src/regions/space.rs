@@ -156,40 +156,6 @@ pub(crate) struct Space {
 }
 
 impl Space {
-    /// Builds the conservative geometry for the instance's positions, for
-    /// a moving disc of the instance's [`Instance::radius`].
-    #[cfg(test)]
-    pub(crate) fn new(inst: &Instance, settings: RegionSettings) -> Self {
-        Self::with_positions(inst, &inst.positions(), settings)
-    }
-
-    /// Same as [`Space::new`] for an explicit list of position centres
-    /// (the instance's own followed by planner-chosen buffers), every
-    /// buffer a disc of the smallest object's radius (see [`position_radii`]).
-    #[cfg(test)]
-    pub(crate) fn with_positions(
-        inst: &Instance,
-        centres: &[Point],
-        settings: RegionSettings,
-    ) -> Self {
-        Self::bounded(inst, centres, settings, Bound::Inner)
-    }
-
-    /// The geometry on the given side of the true one: [`Bound::Inner`] is
-    /// [`Space::with_positions`]; [`Bound::Outer`] uses polygons inscribed in
-    /// the discs and a free space that contains the true one, and the
-    /// positions' centres as their anchors.
-    #[cfg(test)]
-    pub(crate) fn bounded(
-        inst: &Instance,
-        centres: &[Point],
-        settings: RegionSettings,
-        bound: Bound,
-    ) -> Self {
-        let radii = position_radii(inst, centres.len());
-        Self::layer(inst, centres, &radii, inst.radius, settings, bound)
-    }
-
     /// The geometry for a moving disc of radius `moving` among discs of
     /// radius `radii[p]` at `centres[p]`: one layer of a region graph of
     /// discs of different sizes. Positions whose radius is not `moving` are
@@ -295,6 +261,13 @@ impl Space {
     /// position's centre and radius.
     pub(crate) fn disc_at(&self, p: PositionId) -> (Point, f64) {
         (self.centres[p], self.radii[p])
+    }
+
+    /// Whether object `i`'s start is its goal (the checker's test, see
+    /// [`Instance::stays`]).
+    pub(crate) fn stays(&self, i: usize) -> bool {
+        let goal = crate::instance::goal_id(self.n, i);
+        crate::geometry::clearance::same_place(self.centres[i], self.centres[goal], self.largest)
     }
 
     /// Number of positions.

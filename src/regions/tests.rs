@@ -16,7 +16,7 @@ use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
 use rearrange::geometry::disc::overshoot;
 use rearrange::instance::Instance;
-use rearrange::regions::{Bound, RegionGraph, RegionSettings, Space, realize};
+use rearrange::regions::{Bound, RegionGraph, RegionSettings, realize, testing};
 
 fn random_instances() -> Vec<Instance> {
     let mut v = Vec::new();
@@ -392,11 +392,10 @@ fn signature(g: &RegionGraph) -> Signature {
 
 #[test]
 fn the_sweep_gives_the_regions_and_adjacency_of_the_literal_alg1() {
-    use rearrange::regions::Space;
     for inst in random_instances().iter().chain(hand_made().iter()) {
-        let space = Space::new(inst, RegionSettings::default());
+        let space = testing::space(inst, RegionSettings::default());
         let sweep = RegionGraph::build(inst, RegionSettings::default());
-        let literal = RegionGraph::by_splits(&space);
+        let literal = testing::graph_by_splits(&space);
         assert_eq!(signature(&sweep), signature(&literal), "{}", inst.to_json());
         let (a, b): (f64, f64) = (
             sweep.regions.iter().map(|r| r.area).sum(),
@@ -408,7 +407,6 @@ fn the_sweep_gives_the_regions_and_adjacency_of_the_literal_alg1() {
 
 #[test]
 fn positions_added_one_by_one_give_the_graph_built_with_them() {
-    use rearrange::regions::Space;
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let mut added = 0;
     for inst in random_instances().iter().chain(hand_made().iter()) {
@@ -428,8 +426,8 @@ fn positions_added_one_by_one_give_the_graph_built_with_them() {
         }
         let mut centres = inst.positions();
         centres.extend(&spots);
-        let whole = RegionGraph::build_interruptible(
-            &Space::with_positions(inst, &centres, RegionSettings::default()),
+        let whole = testing::graph_of(
+            &testing::space_with_positions(inst, &centres, RegionSettings::default()),
             &(),
         )
         .unwrap();
@@ -477,7 +475,7 @@ impl rearrange::regions::Interrupt for StopAfter {
 
 #[test]
 fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
-    use rearrange::regions::{RegionGraph, RegionSettings, Space};
+    use rearrange::regions::RegionSettings;
     let big = generate(&GenerateSpec {
         objects: 60,
         density: 0.3,
@@ -486,10 +484,10 @@ fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
         sizes: Vec::new(),
     })
     .unwrap();
-    let space = Space::new(&big, RegionSettings::default());
+    let space = testing::space(&big, RegionSettings::default());
     // Stopped after 10 reads of the deadline, well before the end: no graph.
-    assert!(RegionGraph::build_interruptible(&space, &StopAfter(10.into())).is_none());
-    assert!(RegionGraph::build_interruptible(&space, &StopAfter(u32::MAX.into())).is_some());
+    assert!(testing::graph_of(&space, &StopAfter(10.into())).is_none());
+    assert!(testing::graph_of(&space, &StopAfter(u32::MAX.into())).is_some());
 }
 
 /// The instances of the proofs' test of the two sides.
@@ -516,8 +514,8 @@ fn inner_walks_are_outer_walks_and_the_true_free_space_lies_between() {
         let positions = inst.positions();
         let settings = RegionSettings::default();
         let inner = RegionGraph::build(&inst, settings);
-        let outer = RegionGraph::build_interruptible(
-            &Space::bounded(&inst, &positions, settings, Bound::Outer),
+        let outer = testing::graph_of(
+            &testing::bounded_space(&inst, &positions, settings, Bound::Outer),
             &(),
         )
         .unwrap();

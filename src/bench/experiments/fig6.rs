@@ -53,9 +53,7 @@ pub(crate) fn buffer_class(inst: &Instance, row: &Row) -> Class {
     if row.status != Status::Solved {
         return Class::Other;
     }
-    let moving = (0..inst.n())
-        .filter(|&i| inst.starts[i] != inst.goals[i])
-        .count();
+    let moving = inst.moving().len();
     match row.actions.checked_sub(moving) {
         Some(1) => Class::OneBuffer,
         Some(2) => Class::TwoBuffer,

@@ -280,9 +280,7 @@ fn demo(out: Option<PathBuf>, seed: u64) -> Result<ExitCode> {
     let dir = out.unwrap_or_else(|| new_dir("rearrange-demo"));
     let report = rearrange::demo::demo(&dir, seed).map_err(bad)?;
     let (instance, plan) = (&report.instance, &report.plan);
-    let moving = (0..instance.n())
-        .filter(|&i| instance.starts[i] != instance.goals[i])
-        .count();
+    let moving = (0..instance.n()).filter(|&i| !instance.stays(i)).count();
     println!(
         "instance: {} objects, density {:.3}, seed {}: not monotone (DFS_DP proof)",
         instance.n(),

@@ -13,9 +13,7 @@ use crate::instance::{Instance, PositionId};
 
 /// Objects whose start equals their goal: obstacles that never move.
 pub(crate) fn immobile(inst: &Instance) -> ObjSet {
-    (0..inst.n())
-        .filter(|&i| inst.starts[i] == inst.goals[i])
-        .collect()
+    (0..inst.n()).filter(|&i| inst.stays(i)).collect()
 }
 
 /// The monotone view of a (sub)problem: each movable object goes from its

@@ -97,7 +97,7 @@ pub(crate) fn free_space_spots_in(graph: &RegionGraph, layer: usize, max: usize)
     let space = &graph.layers[layer];
     let (n, r) = (space.n, space.radius);
     let ways: Vec<Vec<Point>> = (0..n)
-        .filter(|&i| space.centres[i] != space.centres[goal_id(n, i)])
+        .filter(|&i| !space.stays(i))
         .filter_map(|i| crate::regions::realize(graph, i, goal_id(n, i), &Default::default()).ok())
         .collect();
     // A spot whose polygon reaches a way blocks it.

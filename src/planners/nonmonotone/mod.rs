@@ -36,7 +36,7 @@ use crate::instance::{PositionId, goal_id, goal_ids};
 use crate::plan::Status;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::{Context, Limits, Outcome, realize_moves};
-use buffers::BufferedGraph;
+use buffers::{BufferSettings, BufferedGraph};
 use tree::Tree;
 
 /// Most arrangements a failed local planner call adds to the tree in the random
@@ -140,18 +140,32 @@ impl<'a> Problem<'a> {
     }
 }
 
+/// A random tree search over the candidate positions of `buffers` (the
+/// baselines of Sec. VII-B): `search` gets the problem, the seeded random
+/// numbers of `ctx` and a tree rooted at the start arrangement, and makes the
+/// outcome; `timeout` when the limits stop the candidates' graph first.
+pub(crate) fn random_tree_search(
+    ctx: &Context,
+    buffers: BufferSettings,
+    limits: &Limits,
+    search: impl FnOnce(&mut Problem, &mut rand_chacha::ChaCha8Rng, Tree) -> Outcome,
+) -> Outcome {
+    use rand::SeedableRng;
+    let Some(bg) = ctx.buffered(buffers, limits) else {
+        return Outcome::unsolved(Status::Timeout);
+    };
+    let mut prob = Problem::new(ctx, &bg);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(ctx.seed);
+    let tree = Tree::new(&prob.start(), &prob.goals);
+    search(&mut prob, &mut rng, tree)
+}
+
 /// The start arrangement: each object on its start, except that an object
 /// whose start is its goal stands on its goal position (the same place), so
 /// that it counts as at its goal.
 pub(crate) fn start_arrangement(space: &crate::regions::Space) -> Vec<PositionId> {
     let n = space.n;
     (0..n)
-        .map(|i| {
-            if space.centres[i] == space.centres[goal_id(n, i)] {
-                goal_id(n, i)
-            } else {
-                i
-            }
-        })
+        .map(|i| if space.stays(i) { goal_id(n, i) } else { i })
         .collect()
 }

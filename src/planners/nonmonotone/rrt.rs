@@ -10,14 +10,13 @@
 use super::buffers::BufferSettings;
 use super::edfs_dp::{Exploration, edfs_dp};
 use super::tree::Tree;
-use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, Problem};
+use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, Problem, random_tree_search};
 use crate::bitset::ObjSet;
 use crate::instance::PositionId;
 use crate::plan::Status;
 use crate::planners::monotone::{MonotoneProblem, fmrs, mrs};
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand::Rng;
 use serde::Serialize;
 
 /// The monotone local planner of an RRT baseline.
@@ -114,41 +113,36 @@ impl Planner for Rrt {
     planner_settings!(specs: Specs::NON_MONOTONE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
-        let Some(bg) = ctx.buffered(self.buffers, limits) else {
-            return Outcome::unsolved(Status::Timeout);
-        };
-        let mut prob = Problem::new(ctx, &bg);
-        let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed);
-        let start = prob.start();
-        let mut tree = Tree::new(&start, &prob.goals);
-        let mut calls = 1u64;
-        if let Some(moves) = local_plan(self, &mut prob, &mut tree, 0, limits) {
-            let out = prob.finish(&moves);
-            return prob.report(out, &tree, calls);
-        }
-        for _ in 0..self.max_perturbations {
-            if let Some(out) = prob.stopped(limits, &tree) {
-                return prob.report(out, &tree, calls);
-            }
-            let node = rng.random_range(0..tree.len()) as u32;
-            let at = tree.arrangement(node);
-            let Some((o, b)) = prob.random_perturbation(&at, &mut rng) else {
-                continue;
-            };
-            if !prob.can_move(&at, o, b) {
-                continue;
-            }
-            let before = tree.len();
-            let child = tree.add(node, o, b);
-            if tree.len() == before {
-                continue; // already in the tree
-            }
-            calls += 1;
-            if let Some(moves) = local_plan(self, &mut prob, &mut tree, child, limits) {
+        random_tree_search(ctx, self.buffers, limits, |prob, rng, mut tree| {
+            let mut calls = 1u64;
+            if let Some(moves) = local_plan(self, prob, &mut tree, 0, limits) {
                 let out = prob.finish(&moves);
                 return prob.report(out, &tree, calls);
             }
-        }
-        prob.report(Outcome::unsolved(Status::Exhausted), &tree, calls)
+            for _ in 0..self.max_perturbations {
+                if let Some(out) = prob.stopped(limits, &tree) {
+                    return prob.report(out, &tree, calls);
+                }
+                let node = rng.random_range(0..tree.len()) as u32;
+                let at = tree.arrangement(node);
+                let Some((o, b)) = prob.random_perturbation(&at, rng) else {
+                    continue;
+                };
+                if !prob.can_move(&at, o, b) {
+                    continue;
+                }
+                let before = tree.len();
+                let child = tree.add(node, o, b);
+                if tree.len() == before {
+                    continue; // already in the tree
+                }
+                calls += 1;
+                if let Some(moves) = local_plan(self, prob, &mut tree, child, limits) {
+                    let out = prob.finish(&moves);
+                    return prob.report(out, &tree, calls);
+                }
+            }
+            prob.report(Outcome::unsolved(Status::Exhausted), &tree, calls)
+        })
     }
 }

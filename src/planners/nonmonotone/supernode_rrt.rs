@@ -5,12 +5,10 @@
 
 use super::buffers::BufferSettings;
 use super::edfs_dp::{Exploration, Perturbation, edfs_dp};
-use super::tree::Tree;
-use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, Problem};
+use super::{BASELINE_EXPLORE, BASELINE_PERTURBATIONS, random_tree_search};
 use crate::plan::Status;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
+use rand::Rng;
 use serde::Serialize;
 
 /// Settings of Super-Node-RRT(EDFS_DP).
@@ -38,48 +36,45 @@ impl Planner for SupernodeRrt {
     planner_settings!(name: "supernode-rrt", specs: Specs::NON_MONOTONE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
-        let Some(bg) = ctx.buffered(self.buffers, limits) else {
-            return Outcome::unsolved(Status::Timeout);
-        };
-        let mut prob = Problem::new(ctx, &bg);
-        let mut rng = ChaCha8Rng::seed_from_u64(ctx.seed);
-        let start = prob.start();
-        let mut tree = Tree::new(&start, &prob.goals);
-        let explore = Exploration::Explore {
-            states: self.explore,
-        };
-        let (sched, res) = edfs_dp(&mut prob, &start, &[], explore, limits);
-        let mut calls = 1u64;
-        if res.status == Status::Solved {
-            let out = prob.finish(&tree.solved_moves(0, &sched, &res));
-            return prob.report(out, &tree, calls);
-        }
-        tree.graft(0, &sched, &res);
-        let mut roots: Vec<u32> = vec![0];
-        let mut known = tree.len();
-        for _ in 0..self.max_perturbations {
-            if let Some(out) = prob.stopped(limits, &tree) {
-                return prob.report(out, &tree, calls);
-            }
-            let node = roots[rng.random_range(0..roots.len())];
-            let at = tree.arrangement(node);
-            let Some((o, b)) = prob.random_perturbation(&at, &mut rng) else {
-                continue;
+        random_tree_search(ctx, self.buffers, limits, |prob, rng, mut tree| {
+            let start = prob.start();
+            let explore = Exploration::Explore {
+                states: self.explore,
             };
-            let (sched, res) = edfs_dp(&mut prob, &at, &[Perturbation::new(o, b)], explore, limits);
-            calls += 1;
+            let (sched, res) = edfs_dp(prob, &start, &[], explore, limits);
+            let mut calls = 1u64;
             if res.status == Status::Solved {
-                let out = prob.finish(&tree.solved_moves(node, &sched, &res));
+                let out = prob.finish(&tree.solved_moves(0, &sched, &res));
                 return prob.report(out, &tree, calls);
             }
-            tree.graft(node, &sched, &res);
-            roots.extend(
-                (known..tree.len())
-                    .filter(|&i| tree.nodes[i].root)
-                    .map(|i| i as u32),
-            );
-            known = tree.len();
-        }
-        prob.report(Outcome::unsolved(Status::Exhausted), &tree, calls)
+            tree.graft(0, &sched, &res);
+            let mut roots: Vec<u32> = vec![0];
+            let mut known = tree.len();
+            for _ in 0..self.max_perturbations {
+                if let Some(out) = prob.stopped(limits, &tree) {
+                    return prob.report(out, &tree, calls);
+                }
+                let node = roots[rng.random_range(0..roots.len())];
+                let at = tree.arrangement(node);
+                let Some((o, b)) = prob.random_perturbation(&at, rng) else {
+                    continue;
+                };
+                let perturbation = [Perturbation::new(o, b)];
+                let (sched, res) = edfs_dp(prob, &at, &perturbation, explore, limits);
+                calls += 1;
+                if res.status == Status::Solved {
+                    let out = prob.finish(&tree.solved_moves(node, &sched, &res));
+                    return prob.report(out, &tree, calls);
+                }
+                tree.graft(node, &sched, &res);
+                roots.extend(
+                    (known..tree.len())
+                        .filter(|&i| tree.nodes[i].root)
+                        .map(|i| i as u32),
+                );
+                known = tree.len();
+            }
+            prob.report(Outcome::unsolved(Status::Exhausted), &tree, calls)
+        })
     }
 }

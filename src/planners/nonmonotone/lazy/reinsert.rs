@@ -261,7 +261,7 @@ impl<'g> Sweep<'g> {
             }
             *work += 1;
             let clear = match across
-                .get_or_insert_with(|| dict.whole_walk_set(self.graph, mover, to, &moving))
+                .get_or_insert_with(|| dict.whole_walk_set(self.graph, (mover, to), &moving))
             {
                 Some(set) if !set.contains(p) => p != to && !moving.contains(to),
                 _ => self.stays(dict, t - 1, p, &moving),
@@ -431,13 +431,12 @@ mod tests {
     /// to, and each waits through the next move when the mover's walk avoids
     /// it; no parts, no pruning.
     fn fewest_plainly(
-        graph: &RegionGraph,
-        dict: &mut PathDictionary,
-        start: &[PositionId],
-        goals: &[PositionId],
+        w: &mut super::super::run::World,
+        (start, goals): (&[PositionId], &[PositionId]),
         others: &[(usize, PositionId)],
         b: usize,
     ) -> Option<u32> {
+        let (graph, dict) = (&w.graph, &mut w.dict);
         let n = graph.space().num_positions();
         let mut at = start.to_vec();
         let held = |at: &[PositionId]| crate::planners::held_by_others(at, b);
@@ -483,28 +482,21 @@ mod tests {
     /// object as few moves as the plain one, and its plan is valid.
     #[test]
     fn the_sweep_finds_the_fewest_moves_of_the_plain_sweep() {
-        use super::super::run::{Run, World, tests::generated, tests::greedy};
+        use super::super::run::{World, tests::generated, tests::greedy_run};
         let mut compared = 0;
         for seed in 0..6 {
             let (g, start, goals) = generated(7, 0.3, seed);
             let cfg = crate::planners::nonmonotone::lazy::Lazy::default();
             let limits = crate::planners::Limits::default();
             let mut w = World::new(&g);
-            let mut run = Run::new(
-                &mut w,
-                &cfg,
-                start.clone(),
-                goals.clone(),
-                greedy(),
-                &limits,
-            );
+            let mut run = greedy_run(&mut w, &cfg, &start, &goals, &limits);
             if run.run().is_err() {
                 continue;
             }
             let plan = run.decisions();
             for b in 0..goals.len() {
                 let others: Moves = plan.iter().copied().filter(|m| m.0 != b).collect();
-                let plain = fewest_plainly(&w.graph, &mut w.dict, &start, &goals, &others, b);
+                let plain = fewest_plainly(&mut w, (&start, &goals), &others, b);
                 let mut work = 0;
                 let swept = plan_around(
                     &w.graph,

@@ -41,6 +41,17 @@ pub(in crate::planners::nonmonotone::lazy) fn greedy() -> Style {
     }
 }
 
+/// The greedy run of `cfg` in `w` from `start` to `goals`.
+pub(in crate::planners::nonmonotone::lazy) fn greedy_run<'w>(
+    w: &'w mut World,
+    cfg: &'w Lazy,
+    start: &[PositionId],
+    goals: &[PositionId],
+    limits: &'w Limits,
+) -> Run<'w> {
+    Run::new(w, cfg, start.to_vec(), goals.to_vec(), greedy(), limits)
+}
+
 fn no_limits() -> Limits {
     Limits::default()
 }
@@ -80,14 +91,7 @@ fn a_run_takes_the_next_option_when_a_step_has_none() {
             ..Lazy::default()
         };
         let mut w = World::new(&g);
-        let mut run = Run::new(
-            &mut w,
-            &cfg,
-            start.clone(),
-            goals.clone(),
-            greedy(),
-            &limits,
-        );
+        let mut run = greedy_run(&mut w, &cfg, &start, &goals, &limits);
         let result = run.run();
         (result, run.pending().is_empty())
     };
