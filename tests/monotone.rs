@@ -58,9 +58,7 @@ fn solved_monotone_plans_pass_the_checker_with_one_action_per_moving_object() {
         let plan = planners::solve(p.as_ref(), &ctx, &Limits::default());
         if plan.status == Status::Solved {
             common::assert_valid(&inst, &plan, "dfs-dp");
-            let moving = (0..inst.n())
-                .filter(|&i| inst.starts[i] != inst.goals[i])
-                .count();
+            let moving = (0..inst.n()).filter(|&i| !inst.stays(i)).count();
             assert_eq!(plan.actions.len(), moving);
         } else {
             assert_eq!(plan.status, Status::NotMonotone);
@@ -135,13 +133,17 @@ fn ring(k: usize) -> Instance {
 
 const COMPLETE: [&str; 3] = ["dfs-dp", "mrs", "ip"];
 
+/// Search nodes per run: far more than the complete planners need on these
+/// tables. No deadline: the same verdicts at any machine load.
+const NODES: u64 = 200_000;
+
 fn run(inst: &Instance, name: &str) -> rearrange::plan::Plan {
     let ctx = Context::new(inst, 0);
-    let plan = planners::solve(
-        planners::by_name(name).unwrap().as_ref(),
-        &ctx,
-        &Limits::with_time(Some(60.0)),
-    );
+    let limits = Limits {
+        max_nodes: Some(NODES),
+        ..Limits::default()
+    };
+    let plan = planners::solve(planners::by_name(name).unwrap().as_ref(), &ctx, &limits);
     common::assert_valid(inst, &plan, name);
     plan
 }
@@ -242,28 +244,35 @@ fn objects_at_their_goals_are_obstacles_and_never_move() {
 
 #[test]
 fn complete_planners_agree_and_fmrs_is_never_wrong() {
+    let (mut yes, mut no) = (0, 0);
     for inst in small_random().into_iter().filter(|i| i.n() <= 8) {
         let verdicts: Vec<Status> = COMPLETE
             .iter()
             .map(|name| run(&inst, name).status)
             .collect();
-        let decided: Vec<&Status> = verdicts
-            .iter()
-            .filter(|s| **s != Status::Exhausted)
-            .collect();
+        // Each decides within the budget, and all the same way.
         assert!(
-            decided.windows(2).all(|w| w[0] == w[1]),
+            verdicts
+                .iter()
+                .all(|s| matches!(s, Status::Solved | Status::NotMonotone)),
+            "{verdicts:?}\n{}",
+            inst.to_json()
+        );
+        assert!(
+            verdicts.windows(2).all(|w| w[0] == w[1]),
             "{verdicts:?}\n{}",
             inst.to_json()
         );
         let dfs = verdicts[0];
+        match dfs {
+            Status::Solved => yes += 1,
+            _ => no += 1,
+        }
         let f = run(&inst, "fmrs").status;
         assert!(
             f == Status::Exhausted || f == dfs,
             "fmrs said {f}, dfs-dp {dfs}"
         );
-        if f == Status::Solved {
-            assert_eq!(dfs, Status::Solved);
-        }
     }
+    assert!(yes > 5 && no > 5, "{yes} monotone, {no} not");
 }

@@ -220,15 +220,69 @@ fn random_instances() -> Vec<Instance> {
         .collect()
 }
 
+/// Whether some order of single moves takes every object home in the
+/// tests' own geometry, on a grid of step `h` whose points keep `h` of
+/// clearance (so that the segments between neighbouring points are truly
+/// clear): a subset of the true plans, searched over the sets of objects at
+/// their goals. `true` means a monotone plan exists.
+fn monotone_on_a_grid(inst: &Instance, h: f64) -> bool {
+    let n = inst.n();
+    let mut reached = vec![false; 1 << n];
+    reached[0] = true;
+    for set in 0..(1usize << n) {
+        if !reached[set] {
+            continue;
+        }
+        for i in (0..n).filter(|&i| set & (1 << i) == 0) {
+            let others: Vec<Point> = (0..n)
+                .filter(|&j| j != i)
+                .map(|j| {
+                    if set & (1 << j) != 0 {
+                        inst.goals[j]
+                    } else {
+                        inst.starts[j]
+                    }
+                })
+                .collect();
+            if common::flood_connected(inst, inst.starts[i], inst.goals[i], &others, h, h) {
+                reached[set | 1 << i] = true;
+            }
+        }
+    }
+    reached[(1 << n) - 1]
+}
+
 #[test]
 fn proofs_on_random_instances_agree_with_the_outer_check() {
-    // Complete planners still agree, and every proof names the sides it used.
+    // The complete planners agree; every proof names the sides it used, and
+    // no order of single moves found on a grid of the tests' own geometry
+    // (a subset of the true ways) contradicts it.
+    let (mut proved, mut seen_monotone) = (0, 0);
     for inst in random_instances() {
         let d = solve(&inst, "dfs-dp");
         let m = solve(&inst, "mrs");
+        assert!(
+            matches!(d.status, Status::Solved | Status::NotMonotone),
+            "{}",
+            d.status
+        );
         assert_eq!(d.status, m.status);
         if d.status == Status::NotMonotone {
+            proved += 1;
             assert!(d.stats.extra.contains_key("proof_segments"));
+            assert!(
+                !monotone_on_a_grid(&inst, 0.05 * inst.radius),
+                "a monotone order exists: {}",
+                inst.to_json()
+            );
+        } else if monotone_on_a_grid(&inst, 0.05 * inst.radius) {
+            seen_monotone += 1;
         }
     }
+    // The grid check finds the monotone orders where they exist: it is not
+    // blind.
+    assert!(
+        proved >= 3 && seen_monotone >= 1,
+        "{proved} proofs, {seen_monotone} seen"
+    );
 }
