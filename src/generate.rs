@@ -164,6 +164,7 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
         starts,
         goals,
         buffers: Vec::new(),
+        shapes: Default::default(),
     })
 }
 

@@ -280,14 +280,14 @@ mod tests {
         let plan = Plan {
             status: Status::Solved,
             planner: "informed".into(),
-            actions: vec![Action {
-                object: 0,
-                path: vec![
+            actions: vec![Action::sliding(
+                0,
+                vec![
                     Point::new(2.0, 2.0),
                     Point::new(5.0, 2.5),
                     Point::new(8.0, 2.0),
                 ],
-            }],
+            )],
             stats: Default::default(),
         };
         let html = viewer_html(&inst, &plan);

@@ -30,6 +30,7 @@ fn ring_strip(n: usize) -> Instance {
         starts,
         goals,
         buffers: Vec::new(),
+        shapes: Default::default(),
     };
     inst.validate().unwrap();
     inst

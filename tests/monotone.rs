@@ -103,6 +103,7 @@ fn chain() -> Instance {
         starts: pts(&[(1.5, 1.2), (3.7, 1.2), (5.9, 1.2), (8.1, 1.2)]),
         goals: pts(&[(12.0, 4.0), (12.5, 6.5), (14.5, 4.5), (14.5, 1.5)]),
         buffers: vec![],
+        shapes: Default::default(),
     };
     inst.validate().unwrap();
     inst
@@ -126,6 +127,7 @@ fn ring(k: usize) -> Instance {
         starts: (0..k).map(at).collect(),
         goals: (0..k).map(|i| at((i + 1) % k)).collect(),
         buffers: vec![],
+        shapes: Default::default(),
     };
     inst.validate().unwrap();
     inst
@@ -178,6 +180,7 @@ fn l_room_order_matters() {
         starts: pts(&[(1.5, 5.0), (1.5, 1.5)]),
         goals: pts(&[(1.5, 8.5), (8.5, 1.5)]),
         buffers: vec![],
+        shapes: Default::default(),
     };
     inst.validate().unwrap();
     for name in COMPLETE {

@@ -45,6 +45,7 @@ fn tray(cols: usize, rows: usize, r: f64, widen: f64, empty: &[(usize, usize)]) 
         goals: starts.clone(),
         starts,
         buffers: Vec::new(),
+        shapes: Default::default(),
     }
 }
 

@@ -112,6 +112,7 @@ fn tiny_and_huge_scales_give_the_same_answers() {
             starts: ring.starts.iter().map(scale).collect(),
             goals: ring.goals.iter().map(scale).collect(),
             buffers: Vec::new(),
+            shapes: Default::default(),
         };
         i.validate().unwrap();
         let plans = all_planners(&i, 20_000);

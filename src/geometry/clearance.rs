@@ -16,9 +16,13 @@
 //!   exact form ([`SQUARED_SAFETY`]), so that what it passes the exact form
 //!   passes too.
 //!
+//! Objects of any shape (`super::shape`) follow the same rule: interiors may
+//! not overlap by more than [`body_tolerance`].
+//!
 //! The independent judge of both is the test suite's own replay
 //! (`tests/common`), which shares no code with this module.
 
+use super::shape::{Piece, convex_pieces, inner_point, pieces_gap};
 use super::{
     Point, PointGrid, point_in_ring, point_segment_distance, point_segment_distance_sq, ring_edges,
     segment_ring_distance,
@@ -340,6 +344,89 @@ impl Walls {
             .into_iter()
             .any(|(c, rj)| segment.near_within(c, dmin(rj)))
     }
+}
+
+/// The tolerance of a contact between objects reaching `ra` and `rb` from
+/// their reference points: interiors that overlap by less than this only
+/// touch (the contact rule of discs, [`contact`], for objects of any shape).
+#[inline]
+pub(crate) fn body_tolerance(ra: f64, rb: f64) -> f64 {
+    (ra + rb) * CONTACT_TOLERANCE
+}
+
+/// The workspace boundary's edges and the obstacles' convex pieces, as the
+/// tests of objects of any shape take them.
+#[derive(Clone, Debug)]
+pub(crate) struct WallPieces {
+    /// The workspace boundary.
+    pub(crate) ring: Vec<Point>,
+    /// Its edges, as segments.
+    pub(crate) edges: Vec<Piece>,
+    /// Each obstacle's convex pieces.
+    pub(crate) obstacles: Vec<Vec<Piece>>,
+}
+
+impl WallPieces {
+    /// The walls of a workspace of boundary `ring` with `obstacles` (simple
+    /// counter-clockwise polygons).
+    pub(crate) fn new(ring: Vec<Point>, obstacles: &[Vec<Point>]) -> Self {
+        let edges = ring_edges(&ring)
+            .map(|(a, b)| Piece {
+                core: vec![a, b],
+                r: 0.0,
+            })
+            .collect();
+        let obstacles = obstacles
+            .iter()
+            .map(|o| {
+                convex_pieces(o)
+                    .into_iter()
+                    .map(|core| Piece { core, r: 0.0 })
+                    .collect()
+            })
+            .collect();
+        WallPieces {
+            ring,
+            edges,
+            obstacles,
+        }
+    }
+
+    /// How an object of `pieces` (placed, or sweeping its way) breaks the
+    /// walls, first found: a point of it outside the workspace, a boundary
+    /// edge or an obstacle overlapping it by more than `tol`.
+    pub(crate) fn hit(&self, pieces: &[Piece], tol: f64) -> Option<WallHit> {
+        if !point_in_ring(inner_point(pieces), &self.ring) {
+            return Some(WallHit::Outside);
+        }
+        let edges = pieces_gap(pieces, &self.edges, f64::INFINITY);
+        if edges < -tol {
+            return Some(WallHit::NearWall { distance: edges });
+        }
+        for (obstacle, o) in self.obstacles.iter().enumerate() {
+            let g = pieces_gap(pieces, o, f64::INFINITY);
+            if g < -tol {
+                return Some(WallHit::NearObstacle {
+                    obstacle,
+                    distance: g,
+                });
+            }
+        }
+        None
+    }
+
+    /// Every wall as one list of pieces: the edges, then the obstacles'.
+    pub(crate) fn all(&self) -> Vec<Piece> {
+        let mut out = self.edges.clone();
+        out.extend(self.obstacles.iter().flatten().cloned());
+        out
+    }
+}
+
+/// What an object of `pieces` (placed at the start of the slide) sweeps
+/// sliding by `d`.
+pub(crate) fn swept(pieces: &[Piece], d: Point) -> Vec<Piece> {
+    pieces.iter().map(|p| p.swept(d)).collect()
 }
 
 /// Whether a ring turns the same way at every corner (collinear corners

@@ -7,6 +7,7 @@
 pub(crate) mod clearance;
 pub(crate) mod disc;
 pub(crate) mod overlay;
+pub mod shape;
 
 use serde::{Deserialize, Serialize};
 

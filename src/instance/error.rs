@@ -3,6 +3,7 @@
 
 use super::PositionKind;
 use crate::geometry::Point;
+use crate::geometry::shape::Pose;
 
 /// Why an instance was rejected.
 #[derive(Debug, thiserror::Error)]
@@ -99,6 +100,56 @@ pub enum InstanceError {
         radii: usize,
         /// Number of objects.
         objects: usize,
+    },
+    /// An object of some shape is not inside the workspace.
+    #[error("{kind} {index} at ({x}, {y}, angle {theta}) is not inside the workspace (its shape must fit)", x = pose.at.x, y = pose.at.y, theta = pose.theta)]
+    ShapeOutsideWorkspace {
+        /// Start or goal.
+        kind: PositionKind,
+        /// Object index.
+        index: usize,
+        /// Its pose.
+        pose: Pose,
+    },
+    /// Two objects of some shape overlap at their starts or goals.
+    #[error("{kind}s of objects {a} and {b} overlap (by {depth})")]
+    ShapesOverlap {
+        /// Start or goal.
+        kind: PositionKind,
+        /// First object.
+        a: usize,
+        /// Second object.
+        b: usize,
+        /// How far they would have to be pushed apart.
+        depth: f64,
+    },
+    /// An object's outline is not a usable shape.
+    #[error("the shape of object {object} {defect}")]
+    BadShape {
+        /// The object.
+        object: usize,
+        /// What is wrong with it.
+        defect: String,
+    },
+    /// A list of the shapes or angles does not have one entry per object.
+    #[error("{given} {what} for {objects} objects: one per object")]
+    ShapesLength {
+        /// `shapes`, or the angles of `starts` ...
+        what: String,
+        /// Its length.
+        given: usize,
+        /// Entries needed.
+        objects: usize,
+    },
+    /// A named shape of a HeteTORO file is not in its shapes folder.
+    #[error("object {object}: no outline for shape {name:?} in {folder}")]
+    UnknownShape {
+        /// The object.
+        object: usize,
+        /// The shape's name.
+        name: String,
+        /// The folder searched.
+        folder: String,
     },
     /// The two TRLB files do not describe the same setting.
     #[error("TRLB start and goal files disagree on {0}")]

@@ -1,7 +1,8 @@
 //! The instance file (JSON): reading, checking and writing it.
 
-use super::{Instance, InstanceError, Workspace};
+use super::{Instance, InstanceError, PositionKind, Shapes, Workspace};
 use crate::geometry::Point;
+use crate::geometry::shape::Shape;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -13,12 +14,50 @@ struct InstanceJson {
     workspace: WorkspaceJson,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     obstacles: Vec<Vec<[f64; 2]>>,
-    starts: Vec<[f64; 2]>,
-    goals: Vec<[f64; 2]>,
+    starts: Vec<Vec<f64>>,
+    goals: Vec<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    buffers: Vec<[f64; 2]>,
+    buffers: Vec<Vec<f64>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     radii: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    shapes: Option<Vec<Shape>>,
+}
+
+/// Poses `[x, y]` or `[x, y, theta]` as centres and angles (0 when left out).
+fn poses(kind: PositionKind, v: &[Vec<f64>]) -> Result<(Vec<Point>, Vec<f64>), InstanceError> {
+    let mut at = Vec::with_capacity(v.len());
+    let mut angles = Vec::with_capacity(v.len());
+    for (i, p) in v.iter().enumerate() {
+        match p.as_slice() {
+            [x, y] => {
+                at.push(Point::new(*x, *y));
+                angles.push(0.0);
+            }
+            [x, y, theta] => {
+                at.push(Point::new(*x, *y));
+                angles.push(*theta);
+            }
+            _ => {
+                return Err(InstanceError::Json(format!(
+                    "{kind} {i} has {} numbers: a pose is [x, y] or [x, y, theta]",
+                    p.len()
+                )));
+            }
+        }
+    }
+    Ok((at, angles))
+}
+
+/// The poses as JSON arrays: `[x, y]` where the angle is 0.
+fn pose_arrays(at: &[Point], angles: &[f64]) -> Vec<Vec<f64>> {
+    at.iter()
+        .enumerate()
+        .map(|(i, p)| match angles.get(i).copied().unwrap_or(0.0) {
+            0.0 => vec![p.x, p.y],
+            t => vec![p.x, p.y, t],
+        })
+        .collect()
 }
 
 #[derive(Serialize, Deserialize)]
@@ -60,6 +99,24 @@ impl Instance {
             (None, None, Some(p)) => Workspace::Polygon(ccw(points(&p))),
             _ => return Err(InstanceError::WorkspaceForm),
         };
+        let (starts, start_angles) = poses(PositionKind::Start, &raw.starts)?;
+        let (goals, goal_angles) = poses(PositionKind::Goal, &raw.goals)?;
+        let (buffers, buffer_angles) = poses(PositionKind::Buffer, &raw.buffers)?;
+        let obstacles = raw.obstacles.iter().map(|o| ccw(points(o))).collect();
+        if let Some(outlines) = raw.shapes {
+            if raw.radius.is_some() || raw.radii.is_some() {
+                return Err(InstanceError::Json(
+                    "give `shapes` or `radius` / `radii`, not both".into(),
+                ));
+            }
+            let shapes = Shapes {
+                outlines,
+                start_angles,
+                goal_angles,
+                buffer_angles,
+            };
+            return Instance::with_shapes(workspace, obstacles, starts, goals, buffers, shapes);
+        }
         let (radius, radii) = match (raw.radius, raw.radii) {
             (None, None) => return Err(InstanceError::Json("missing field `radius`".into())),
             (None, Some(radii)) if radii.is_empty() => {
@@ -78,17 +135,78 @@ impl Instance {
                 (largest, radii)
             }
         };
+        // Discs: angles say nothing.
         let mut inst = Instance {
             radius,
             radii,
             workspace,
-            obstacles: raw.obstacles.iter().map(|o| ccw(points(o))).collect(),
-            starts: points(&raw.starts),
-            goals: points(&raw.goals),
-            buffers: points(&raw.buffers),
+            obstacles,
+            starts,
+            goals,
+            buffers,
+            shapes: Shapes::default(),
         };
         if inst.radii.len() == inst.starts.len() && inst.radii.iter().all(|&r| r == inst.radius) {
             inst.radii.clear();
+        }
+        inst.validate()?;
+        Ok(inst)
+    }
+
+    /// The instance of objects of the given shapes (see [`Shapes`]), checked;
+    /// when every shape is a disc, the instance of those discs (angles
+    /// dropped), as [`Instance::from_json`] reads a file with `radii`.
+    ///
+    /// # Errors
+    /// Everything [`Instance::validate`] rejects.
+    pub fn with_shapes(
+        workspace: Workspace,
+        obstacles: Vec<Vec<Point>>,
+        starts: Vec<Point>,
+        goals: Vec<Point>,
+        buffers: Vec<Point>,
+        mut shapes: Shapes,
+    ) -> Result<Self, InstanceError> {
+        let discs: Option<Vec<f64>> = shapes
+            .outlines
+            .iter()
+            .map(|s| match s {
+                Shape::Disc(r) => Some(*r),
+                _ => None,
+            })
+            .collect();
+        let radii = discs.unwrap_or_default();
+        let all_discs = radii.len() == shapes.outlines.len() && !radii.is_empty();
+        if all_discs {
+            shapes = Shapes::default();
+        }
+        // The largest object's reach: the scale of the grid and of the
+        // tolerances.
+        let radius = if all_discs {
+            radii.iter().copied().fold(0.0, f64::max)
+        } else {
+            shapes.outlines.iter().map(Shape::reach).fold(0.0, f64::max)
+        };
+        let mut inst = Instance {
+            radius: if radius > 0.0 { radius } else { 1.0 },
+            radii: if all_discs { radii } else { Vec::new() },
+            workspace,
+            obstacles,
+            starts,
+            goals,
+            buffers,
+            shapes,
+        };
+        if inst.radii.len() == inst.starts.len() && inst.radii.iter().all(|&r| r == inst.radius) {
+            inst.radii.clear();
+        }
+        if inst.shapes.start_angles.iter().all(|&a| a == 0.0)
+            && inst.shapes.goal_angles.iter().all(|&a| a == 0.0)
+            && inst.shapes.buffer_angles.iter().all(|&a| a == 0.0)
+        {
+            inst.shapes.start_angles.clear();
+            inst.shapes.goal_angles.clear();
+            inst.shapes.buffer_angles.clear();
         }
         inst.validate()?;
         Ok(inst)
@@ -121,14 +239,16 @@ impl Instance {
                 polygon: Some(arr(p)),
             },
         };
+        let sh = &self.shapes;
         let raw = InstanceJson {
-            radius: Some(self.radius),
+            radius: (!self.is_shaped()).then_some(self.radius),
             radii: (!self.radii.is_empty()).then(|| self.radii.clone()),
             workspace,
             obstacles: self.obstacles.iter().map(|o| arr(o)).collect(),
-            starts: arr(&self.starts),
-            goals: arr(&self.goals),
-            buffers: arr(&self.buffers),
+            starts: pose_arrays(&self.starts, &sh.start_angles),
+            goals: pose_arrays(&self.goals, &sh.goal_angles),
+            buffers: pose_arrays(&self.buffers, &sh.buffer_angles),
+            shapes: self.is_shaped().then(|| sh.outlines.clone()),
         };
         serde_json::to_string_pretty(&raw).expect("instance serialises")
     }

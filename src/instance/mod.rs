@@ -4,9 +4,11 @@
 
 use crate::geometry::Point;
 use crate::geometry::clearance;
+use crate::geometry::shape::{Pose, Shape};
 use std::fmt;
 
 mod error;
+mod hetetoro;
 mod json;
 #[cfg(test)]
 mod tests;
@@ -110,6 +112,43 @@ pub struct Instance {
     pub goals: Vec<Point>,
     /// Extra candidate buffer centres.
     pub buffers: Vec<Point>,
+    /// The objects' shapes and angles, when they are not all discs (see
+    /// [`Shapes`]; empty for discs).
+    pub shapes: Shapes,
+}
+
+/// The objects' outlines and the angles of the starts, goals and buffers, for
+/// objects that are not all discs. Empty (the default) for discs, which
+/// [`Instance::radius`] and [`Instance::radii`] describe; a table whose
+/// shapes are all discs is read as discs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Shapes {
+    /// Object `i`'s outline in its own frame (empty: discs).
+    pub outlines: Vec<Shape>,
+    /// The angle of each start (radians, counter-clockwise; empty: all 0).
+    pub start_angles: Vec<f64>,
+    /// The angle of each goal (empty: all 0).
+    pub goal_angles: Vec<f64>,
+    /// The angle of each instance buffer (empty: all 0).
+    pub buffer_angles: Vec<f64>,
+}
+
+impl Shapes {
+    /// Whether the objects are discs.
+    pub fn is_empty(&self) -> bool {
+        self.outlines.is_empty()
+    }
+}
+
+/// Whether angles `a` and `b` give `shape` the same outline: they differ by
+/// a multiple of its symmetry (within a relative `1e-9` of a turn; any angle
+/// for a disc).
+pub(crate) fn same_angle(shape: &Shape, a: f64, b: f64) -> bool {
+    let Some(period) = shape.symmetry() else {
+        return true;
+    };
+    let k = ((a - b) / period).round();
+    ((a - b) - k * period).abs() <= 1e-9 * std::f64::consts::TAU
 }
 
 /// What a position is, for error messages and pictures.
@@ -164,6 +203,40 @@ impl Instance {
         goal_ids(self.n())
     }
 
+    /// Whether the objects have shapes other than discs (see [`Shapes`]).
+    pub fn is_shaped(&self) -> bool {
+        !self.shapes.is_empty()
+    }
+
+    /// Object `i`'s outline: its shape, or the disc of its radius.
+    pub fn shape_of(&self, i: usize) -> Shape {
+        match self.shapes.outlines.get(i) {
+            Some(s) => s.clone(),
+            None => Shape::Disc(self.radius_of(i)),
+        }
+    }
+
+    /// The pose of position `id`: its centre and its angle.
+    pub(crate) fn pose(&self, id: PositionId) -> Pose {
+        let (kind, k) = kind_of(self.n(), id);
+        let angles = match kind {
+            PositionKind::Start => &self.shapes.start_angles,
+            PositionKind::Goal => &self.shapes.goal_angles,
+            PositionKind::Buffer => &self.shapes.buffer_angles,
+        };
+        Pose::new(self.position(id), angles.get(k).copied().unwrap_or(0.0))
+    }
+
+    /// Object `i`'s start pose.
+    pub fn start_pose(&self, i: usize) -> Pose {
+        self.pose(i)
+    }
+
+    /// Object `i`'s goal pose.
+    pub fn goal_pose(&self, i: usize) -> Pose {
+        self.pose(goal_id(self.n(), i))
+    }
+
     /// Whether `a` and `b` are one place on this table: the checker's test
     /// of an object standing where it should (see
     /// [`clearance::same_place`]).
@@ -171,8 +244,18 @@ impl Instance {
         clearance::same_place(a, b, self.radius)
     }
 
+    /// Whether poses `a` and `b` of object `i` are one: the same place,
+    /// and, for an object that is not a disc, angles that differ by a turn
+    /// that maps its shape onto itself (within the checker's tolerance).
+    pub(crate) fn same_pose(&self, i: usize, a: Pose, b: Pose) -> bool {
+        self.same_place(a.at, b.at) && same_angle(&self.shape_of(i), a.theta, b.theta)
+    }
+
     /// Whether object `i` starts at its goal: it need never move.
     pub fn stays(&self, i: usize) -> bool {
+        if self.is_shaped() {
+            return self.same_pose(i, self.start_pose(i), self.goal_pose(i));
+        }
         self.same_place(self.starts[i], self.goals[i])
     }
 
@@ -182,8 +265,13 @@ impl Instance {
     }
 
     /// The paper's density: `n pi r^2 / area of the workspace`; with
-    /// [`Instance::radii`], the discs' summed area over the workspace's.
+    /// [`Instance::radii`], the discs' summed area over the workspace's; with
+    /// shapes, their summed area over the workspace's.
     pub fn density(&self) -> f64 {
+        if self.is_shaped() {
+            let area: f64 = self.shapes.outlines.iter().map(Shape::area).sum();
+            return area / self.workspace.area();
+        }
         let area = if self.radii.is_empty() {
             self.n() as f64 * self.radius * self.radius
         } else {

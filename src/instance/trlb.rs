@@ -79,6 +79,7 @@ impl Instance {
             starts: points(&s.point_list),
             goals: points(&g.point_list),
             buffers: Vec::new(),
+            shapes: Default::default(),
         };
         inst.validate()?;
         Ok(inst)

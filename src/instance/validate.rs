@@ -2,7 +2,8 @@
 //! named with its culprit.
 
 use super::{Instance, InstanceError, PositionKind, Workspace};
-use crate::geometry::clearance::{self, WallHit};
+use crate::geometry::clearance::{self, WallHit, WallPieces};
+use crate::geometry::shape::{Body, Shape, pieces_gap};
 use crate::geometry::{Point, RingDefect, check_simple_ring};
 
 impl Instance {
@@ -32,6 +33,9 @@ impl Instance {
                 starts: self.starts.len(),
                 goals: self.goals.len(),
             });
+        }
+        if self.is_shaped() {
+            return self.validate_shapes();
         }
         if !self.radii.is_empty() && self.radii.len() != self.starts.len() {
             return Err(InstanceError::RadiiLength {
@@ -76,6 +80,116 @@ impl Instance {
                     equal: radii[a] == radii[b],
                 });
             }
+        }
+        Ok(())
+    }
+
+    /// The rules of objects of any shape: one valid outline per object, an
+    /// angle per pose, every start and goal inside the workspace and clear of
+    /// the obstacles and of the others, every buffer's point inside and clear
+    /// of the obstacles.
+    fn validate_shapes(&self) -> Result<(), InstanceError> {
+        let n = self.n();
+        let sh = &self.shapes;
+        if sh.outlines.len() != n {
+            return Err(InstanceError::ShapesLength {
+                what: "shapes".into(),
+                given: sh.outlines.len(),
+                objects: n,
+            });
+        }
+        for (what, angles, count) in [
+            ("angles of `starts`", &sh.start_angles, n),
+            ("angles of `goals`", &sh.goal_angles, n),
+            ("angles of `buffers`", &sh.buffer_angles, self.buffers.len()),
+        ] {
+            if !angles.is_empty() && angles.len() != count {
+                return Err(InstanceError::ShapesLength {
+                    what: what.into(),
+                    given: angles.len(),
+                    objects: count,
+                });
+            }
+            if let Some(i) = angles.iter().position(|a| !a.is_finite()) {
+                return Err(InstanceError::NonFinite {
+                    field: format!("{what} [{i}]"),
+                });
+            }
+        }
+        for (object, shape) in sh.outlines.iter().enumerate() {
+            check_shape(object, shape)?;
+        }
+        let walls = WallPieces::new(self.workspace.ring(), &self.obstacles);
+        let bodies: Vec<Body> = sh.outlines.iter().map(Shape::body).collect();
+        for (kind, list) in [
+            (PositionKind::Start, &self.starts),
+            (PositionKind::Goal, &self.goals),
+        ] {
+            let mut placed = Vec::with_capacity(n);
+            for (i, &p) in list.iter().enumerate() {
+                if !p.is_finite() {
+                    return Err(InstanceError::NonFinite {
+                        field: format!("{kind} {i}"),
+                    });
+                }
+                let pose = match kind {
+                    PositionKind::Start => self.start_pose(i),
+                    _ => self.goal_pose(i),
+                };
+                let pieces = bodies[i].placed(&pose);
+                let tol = clearance::body_tolerance(bodies[i].reach, 0.0);
+                match walls.hit(&pieces, tol) {
+                    None => {}
+                    Some(
+                        WallHit::NearObstacle { obstacle, .. } | WallHit::InObstacle { obstacle },
+                    ) => {
+                        return Err(InstanceError::InsideObstacle {
+                            kind,
+                            index: i,
+                            point: p,
+                            obstacle,
+                        });
+                    }
+                    Some(_) => {
+                        return Err(InstanceError::ShapeOutsideWorkspace {
+                            kind,
+                            index: i,
+                            pose,
+                        });
+                    }
+                }
+                placed.push(pieces);
+            }
+            let circles: Vec<(Point, f64)> = list
+                .iter()
+                .zip(&bodies)
+                .map(|(&c, b)| (c, b.reach))
+                .collect();
+            let mut pairs = clearance::overlapping_pairs(&circles, &circles);
+            pairs.retain(|&(a, b)| a < b);
+            pairs.sort_unstable();
+            for (a, b) in pairs {
+                let tol = clearance::body_tolerance(bodies[a].reach, bodies[b].reach);
+                let g = pieces_gap(&placed[a], &placed[b], f64::INFINITY);
+                if g < -tol {
+                    return Err(InstanceError::ShapesOverlap {
+                        kind,
+                        a,
+                        b,
+                        depth: -g,
+                    });
+                }
+            }
+        }
+        for (i, &p) in self.buffers.iter().enumerate() {
+            if !p.is_finite() {
+                return Err(InstanceError::NonFinite {
+                    field: format!("buffer {i}"),
+                });
+            }
+            // A buffer is a spot any object may try: its point must lie in
+            // the free part of the workspace.
+            self.check_disc_placement(PositionKind::Buffer, i, p, 0.0)?;
         }
         Ok(())
     }
@@ -138,4 +252,32 @@ fn simple(which: &str, ring: &[Point]) -> Result<(), InstanceError> {
             defect: format!("edges starting at vertices {i} and {j} intersect"),
         },
     })
+}
+
+/// Whether object `object`'s outline is a usable shape: finite positive
+/// sizes, a simple polygon.
+fn check_shape(object: usize, shape: &Shape) -> Result<(), InstanceError> {
+    let bad = |defect: String| Err(InstanceError::BadShape { object, defect });
+    let sizes: Vec<f64> = match shape {
+        Shape::Disc(r) => vec![*r],
+        Shape::Ellipse(ab) | Shape::Rectangle(ab) => ab.to_vec(),
+        Shape::Polygon(ring) => {
+            return match check_simple_ring(ring) {
+                Ok(()) => Ok(()),
+                Err(RingDefect::NonFinite(i)) => {
+                    bad(format!("has a vertex {i} that is not finite"))
+                }
+                Err(RingDefect::Degenerate) => {
+                    bad("has fewer than three distinct vertices or zero area".into())
+                }
+                Err(RingDefect::SelfIntersecting(i, j)) => bad(format!(
+                    "is not a simple polygon: edges starting at vertices {i} and {j} intersect"
+                )),
+            };
+        }
+    };
+    match sizes.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        Some(x) => bad(format!("has a size {x}: sizes must be finite and positive")),
+        None => Ok(()),
+    }
 }

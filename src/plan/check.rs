@@ -100,6 +100,35 @@ pub enum Fault {
         /// The sum of the two discs' radii.
         two_r: f64,
     },
+    /// A segment brings an object of some shape into another (interiors
+    /// overlapping by `depth`), sliding or turning.
+    Overlaps {
+        /// The object.
+        object: usize,
+        /// Index of the segment (a step between two poses).
+        segment: usize,
+        /// The object hit.
+        other: usize,
+        /// How deep they overlap (at the worst angle tried, for a turn).
+        depth: f64,
+    },
+    /// A step both slides and turns: the path must do one, then the other.
+    SlideAndTurn {
+        /// The object.
+        object: usize,
+        /// Index of the step.
+        segment: usize,
+    },
+    /// A step of an object of some shape leaves the workspace or enters an
+    /// obstacle (sliding or turning).
+    HitsWall {
+        /// The object.
+        object: usize,
+        /// Index of the step.
+        segment: usize,
+        /// The obstacle, or `None` for the workspace's boundary.
+        obstacle: Option<usize>,
+    },
     /// After the last action an object is not at its goal.
     Unfinished {
         /// The object.
@@ -176,6 +205,27 @@ impl fmt::Display for Fault {
                 f,
                 "object {object}, segment {segment}: collides with object {other}: centres {distance} apart, less than the sum of their radii, {two_r}"
             ),
+            Fault::Overlaps {
+                object,
+                segment,
+                other,
+                depth,
+            } => write!(
+                f,
+                "object {object}, step {segment}: overlaps object {other} (by {depth})"
+            ),
+            Fault::SlideAndTurn { object, segment } => write!(
+                f,
+                "object {object}, step {segment}: slides and turns at once (a step does one or the other)"
+            ),
+            Fault::HitsWall {
+                object,
+                segment,
+                obstacle,
+            } => match obstacle {
+                Some(k) => write!(f, "object {object}, step {segment}: enters obstacle {k}"),
+                None => write!(f, "object {object}, step {segment}: leaves the workspace"),
+            },
             Fault::Unfinished { object, at, goal } => write!(
                 f,
                 "unfinished: object {object} ends at ({}, {}), its goal is ({}, {})",
@@ -232,6 +282,9 @@ pub fn check_shape(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
         if let Some(point) = act.path.iter().position(|p| !p.is_finite()) {
             return bad(Fault::NonFinite { object, point });
         }
+        if let Some(point) = act.angles.iter().position(|a| !a.is_finite()) {
+            return bad(Fault::NonFinite { object, point });
+        }
     }
     Ok(())
 }
@@ -241,7 +294,9 @@ pub fn check_shape(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
 /// A `solved` plan must bring every object to its goal with moves along which
 /// the moving disc stays inside the workspace, outside every obstacle, and at
 /// least `2r` from every other disc (touching allowed; distances are compared
-/// with a relative tolerance of `1e-9` that only absorbs rounding). Any other status must
+/// with a relative tolerance of `1e-9` that only absorbs rounding). Objects of
+/// other shapes slide or turn, one at a time per step, their interiors never
+/// overlapping another's or a wall by more than that tolerance. Any other status must
 /// carry no actions.
 ///
 /// # Errors
@@ -261,6 +316,9 @@ pub fn check(inst: &Instance, plan: &Plan) -> Result<(), CheckError> {
         return Ok(());
     }
     check_shape(inst, plan)?;
+    if inst.is_shaped() {
+        return super::bodies::check_bodies(inst, plan);
+    }
     let same = |a: Point, b: Point| inst.same_place(a, b);
     let mut at: Vec<Point> = inst.starts.clone();
     let ring = inst.workspace.ring();

@@ -8,11 +8,13 @@
 //! it checks a second time with geometry of its own.
 
 use crate::geometry::Point;
+use crate::geometry::shape::Pose;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fmt;
 
+mod bodies;
 mod check;
 #[cfg(test)]
 mod tests;
@@ -56,14 +58,113 @@ impl fmt::Display for Status {
     }
 }
 
-/// One transfer: an object carried along the polyline of its centre.
+/// One transfer: an object carried along a path of poses (the polyline of its
+/// reference point, with its angle at each point).
+///
+/// Between two consecutive poses the object either slides (the point moves,
+/// the angle stays) or turns in place (the angle changes, through every value
+/// between the two, the point stays). In files each pose is `[x, y]` or `[x,
+/// y, theta]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "ActionJson", into = "ActionJson")]
 pub struct Action {
     /// The object moved.
     pub object: usize,
-    /// Its centre's polyline: first point where it stands, last where it is put.
+    /// Its reference point's polyline: first point where it stands, last
+    /// where it is put.
     pub path: Vec<Point>,
+    /// The angle at each point of `path` (radians; empty: all 0, as for
+    /// discs, whose angle never matters).
+    pub angles: Vec<f64>,
+}
+
+impl Action {
+    /// A move along `path` with the angle 0 throughout (a disc's).
+    pub fn sliding(object: usize, path: Vec<Point>) -> Self {
+        Action {
+            object,
+            path,
+            angles: Vec::new(),
+        }
+    }
+
+    /// The angle at point `k` of the path.
+    pub fn angle(&self, k: usize) -> f64 {
+        self.angles.get(k).copied().unwrap_or(0.0)
+    }
+
+    /// The pose at point `k` of the path.
+    pub fn pose(&self, k: usize) -> Pose {
+        Pose::new(self.path[k], self.angle(k))
+    }
+
+    /// The path walked backwards.
+    pub fn reversed(mut self) -> Self {
+        self.path.reverse();
+        self.angles.reverse();
+        self
+    }
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ActionJson {
+    object: usize,
+    path: Vec<Vec<f64>>,
+}
+
+impl TryFrom<ActionJson> for Action {
+    type Error = String;
+
+    fn try_from(a: ActionJson) -> Result<Self, String> {
+        let mut path = Vec::with_capacity(a.path.len());
+        let mut angles = Vec::with_capacity(a.path.len());
+        for (k, p) in a.path.iter().enumerate() {
+            match p.as_slice() {
+                [x, y] => {
+                    path.push(Point::new(*x, *y));
+                    angles.push(0.0);
+                }
+                [x, y, t] => {
+                    path.push(Point::new(*x, *y));
+                    angles.push(*t);
+                }
+                _ => {
+                    return Err(format!(
+                        "point {k} of a path of object {} has {} numbers: a pose is [x, y] or [x, y, theta]",
+                        a.object,
+                        p.len()
+                    ));
+                }
+            }
+        }
+        if angles.iter().all(|&t| t == 0.0) {
+            angles.clear();
+        }
+        Ok(Action {
+            object: a.object,
+            path,
+            angles,
+        })
+    }
+}
+
+impl From<Action> for ActionJson {
+    fn from(a: Action) -> Self {
+        let path = a
+            .path
+            .iter()
+            .enumerate()
+            .map(|(k, p)| match a.angles.get(k).copied().unwrap_or(0.0) {
+                0.0 => vec![p.x, p.y],
+                t => vec![p.x, p.y, t],
+            })
+            .collect();
+        ActionJson {
+            object: a.object,
+            path,
+        }
+    }
 }
 
 /// What a run reports: the figures every planner has, typed, and the planner's

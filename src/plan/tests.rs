@@ -17,10 +17,7 @@ fn plan(actions: Vec<(usize, Vec<[f64; 2]>)>) -> Plan {
         planner: "test".into(),
         actions: actions
             .into_iter()
-            .map(|(object, p)| Action {
-                object,
-                path: p.into_iter().map(Point::from).collect(),
-            })
+            .map(|(object, p)| Action::sliding(object, p.into_iter().map(Point::from).collect()))
             .collect(),
         stats: Stats::default(),
     }
@@ -139,4 +136,117 @@ fn shape_faults_are_found_before_geometry() {
         check_shape(&inst(), &p).unwrap_err().fault,
         Fault::EmptyPath { object: 0 }
     );
+}
+
+/// Two sticks 4 long and 1 wide in a room 12 x 6: stick 1 lies across the
+/// middle (x 5.5 to 6.5, y 1 to 5); stick 0 lies along the bottom left.
+fn sticks() -> Instance {
+    Instance::from_json(
+        r#"{"workspace": {"width": 12, "height": 6},
+            "shapes": [{"rectangle": [4, 1]}, {"rectangle": [4, 1]}],
+            "starts": [[3, 0.5], [6, 3, 1.5707963267948966]],
+            "goals": [[9, 0.5, 3.141592653589793], [6, 3, 1.5707963267948966]]}"#,
+    )
+    .unwrap()
+}
+
+fn posed(actions: Vec<(usize, Vec<[f64; 3]>)>) -> Plan {
+    let mut p = plan(vec![]);
+    p.actions = actions
+        .into_iter()
+        .map(|(object, poses)| Action {
+            object,
+            path: poses.iter().map(|q| Point::new(q[0], q[1])).collect(),
+            angles: poses.iter().map(|q| q[2]).collect(),
+        })
+        .collect();
+    p
+}
+
+#[test]
+fn objects_of_any_shape_slide_and_turn_one_at_a_time() {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let inst = sticks();
+    assert!(inst.is_shaped());
+    // Stick 1 turns flat out of the way? No: it stands; stick 0 cannot pass
+    // under it (stick 1 reaches down to y 1, stick 0 is 1 wide at y 0 to 1:
+    // they touch, which is allowed), so a straight slide along the floor is
+    // valid; the goal's angle is half a turn, the same outline.
+    let slide = posed(vec![(0, vec![[3.0, 0.5, 0.0], [9.0, 0.5, 0.0]])]);
+    assert_eq!(check(&inst, &slide), Ok(()));
+    // A hair higher it runs into stick 1.
+    let high = posed(vec![(
+        0,
+        vec![
+            [3.0, 0.5, 0.0],
+            [3.0, 0.51, 0.0],
+            [9.0, 0.51, 0.0],
+            [9.0, 0.5, 0.0],
+        ],
+    )]);
+    let e = check(&inst, &high).unwrap_err();
+    assert!(
+        matches!(
+            e.fault,
+            Fault::Overlaps {
+                object: 0,
+                other: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // Sliding and turning in one step is not a move.
+    let both = posed(vec![(0, vec![[3.0, 0.5, 0.0], [9.0, 0.5, 0.1]])]);
+    let e = check(&inst, &both).unwrap_err();
+    assert!(
+        matches!(e.fault, Fault::SlideAndTurn { object: 0, .. }),
+        "{e}"
+    );
+    // Turning in place where it lies: its ends sweep through the floor.
+    let turn = posed(vec![(0, vec![[3.0, 0.5, 0.0], [3.0, 0.5, 0.5]])]);
+    let e = check(&inst, &turn).unwrap_err();
+    assert!(matches!(e.fault, Fault::HitsWall { object: 0, .. }), "{e}");
+    // Up in the open it turns freely; a turn of a quarter past stick 1 hits it.
+    let open = posed(vec![(
+        0,
+        vec![
+            [3.0, 0.5, 0.0],
+            [3.0, 0.5, 0.0],
+            [3.0, 2.5, 0.0],
+            [3.0, 2.5, FRAC_PI_2],
+            [3.0, 2.5, PI],
+            [3.0, 0.5, PI],
+            [9.0, 0.5, PI],
+        ],
+    )]);
+    assert_eq!(check(&inst, &open), Ok(()));
+    // Stick 1 turning flat about its centre sweeps a disc 2.06 in radius:
+    // clear of stick 0 (whose nearest corner is 2.24 away), and with stick 1
+    // set 0.8 lower (its centre 1.56 from that corner) through stick 0.
+    let flat = posed(vec![(1, vec![[6.0, 3.0, FRAC_PI_2], [6.0, 3.0, 0.0]])]);
+    assert!(matches!(
+        check(&inst, &flat).unwrap_err().fault,
+        Fault::Unfinished { .. }
+    ));
+    let mut low = inst.clone();
+    low.starts[1] = Point::new(6.0, 2.2);
+    low.goals[1] = Point::new(6.0, 2.2);
+    low.validate().unwrap();
+    let flat = posed(vec![(1, vec![[6.0, 2.2, FRAC_PI_2], [6.0, 2.2, 0.0]])]);
+    let e = check(&low, &flat).unwrap_err();
+    assert!(
+        matches!(
+            e.fault,
+            Fault::Overlaps {
+                object: 1,
+                other: 0,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // Round trip of the poses.
+    assert_eq!(Plan::from_json(&open.to_json()).unwrap(), open);
+    assert!(open.to_json().contains("3.14159"));
 }

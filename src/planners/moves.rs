@@ -61,7 +61,7 @@ pub(crate) fn realize_moves_with(
         if path.len() > 2 && kept != Some(path.as_slice()) {
             cache.0.insert((from, to), path.clone());
         }
-        actions.push(Action { object: o, path });
+        actions.push(Action::sliding(o, path));
         at[o] = to;
     }
     Ok(actions)
@@ -125,10 +125,7 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
             let o = left[k];
             let (a, b) = (at[o], inst.goals[o]);
             if slide_is_clear(inst, &ring, &at, o, a, b) {
-                actions.push(Action {
-                    object: o,
-                    path: vec![a, b],
-                });
+                actions.push(Action::sliding(o, vec![a, b]));
                 at[o] = b;
                 left.swap_remove(k);
             } else {

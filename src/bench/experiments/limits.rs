@@ -37,6 +37,7 @@ fn ring_strip(n: usize) -> Instance {
         starts,
         goals,
         buffers: Vec::new(),
+        shapes: Default::default(),
     }
 }
 

@@ -322,6 +322,7 @@ mod tests {
             goals: starts.clone(),
             starts,
             buffers: Vec::new(),
+            shapes: Default::default(),
         }
     }
 

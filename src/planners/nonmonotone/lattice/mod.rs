@@ -249,7 +249,7 @@ fn entry_try(
         on[o] = Some(s);
         taken[s] = true;
         if path[0] != path[path.len() - 1] {
-            moves.push(Action { object: o, path });
+            moves.push(Action::sliding(o, path));
         }
     }
     Some((
@@ -476,10 +476,7 @@ impl Lattice {
                 let state = &arena[p..p + m];
                 self.reach(state, u, &mut bfs);
                 let way = bfs.path_to(v);
-                Action {
-                    object: d as usize,
-                    path: way.iter().map(|&s| self.slots[s]).collect(),
-                }
+                Action::sliding(d as usize, way.iter().map(|&s| self.slots[s]).collect())
             })
             .collect()
     }

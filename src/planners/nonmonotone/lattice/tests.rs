@@ -50,7 +50,7 @@ fn lattices_keep_their_slots_apart_and_inside_the_table() {
 #[test]
 fn merging_joins_an_objects_moves_in_a_row_and_drops_those_that_return() {
     let p = |x: f64| Point::new(x, 0.0);
-    let act = |object, path: Vec<Point>| Action { object, path };
+    let act = Action::sliding;
     let actions = vec![
         act(0, vec![p(0.0), p(1.0)]),
         act(1, vec![p(5.0), p(6.0), p(5.0)]),

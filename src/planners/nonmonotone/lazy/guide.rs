@@ -101,9 +101,8 @@ mod tests {
         // Object 1 waits in the pocket (the buffer, position 4) near where
         // the plan parks it, then goes home; object 0 goes straight home.
         let (_, g) = crate::planners::nonmonotone::lazy::scenes::pocket_corridor();
-        let act = |object, to: [f64; 2]| Action {
-            object,
-            path: vec![Point::new(0.0, 0.0), Point::from(to)],
+        let act = |object, to: [f64; 2]| {
+            Action::sliding(object, vec![Point::new(0.0, 0.0), Point::from(to)])
         };
         let plan = [act(1, [7.3, 3.7]), act(0, [12.9, 1.1]), act(1, [1.1, 1.1])];
         let mut parkers = Parkers::default();
