@@ -212,15 +212,21 @@ impl Instance {
         Ok(inst)
     }
 
-    /// Reads an instance file.
+    /// Reads an instance file: the instance format, or a public HeteTORO
+    /// file (see [`Instance::load_hetetoro`], its shapes from the `shapes`
+    /// folder beside it).
     ///
     /// # Errors
-    /// I/O failures and everything [`Instance::from_json`] rejects.
+    /// I/O failures and everything [`Instance::from_json`] (or
+    /// [`Instance::load_hetetoro`]) rejects.
     pub fn load(path: &Path) -> Result<Self, InstanceError> {
         let text = std::fs::read_to_string(path).map_err(|source| InstanceError::Io {
             path: path.display().to_string(),
             source,
         })?;
+        if super::hetetoro::looks_like_hetetoro(&text) {
+            return Self::load_hetetoro(path, None);
+        }
         Self::from_json(&text)
     }
 

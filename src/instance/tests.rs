@@ -1,6 +1,7 @@
 //! The loader against hand-made files: what it reads, writes and rejects.
 
 use super::*;
+use crate::geometry::shape::Shape;
 
 const OK: &str = r#"{"radius": 1, "workspace": {"width": 10, "height": 8},
     "starts": [[2, 2], [5, 2]], "goals": [[2, 6], [5, 6]]}"#;
@@ -123,4 +124,82 @@ fn many_objects_load_without_a_cap() {
     );
     let inst = Instance::from_json(&text).unwrap();
     assert_eq!(inst.num_positions(), 2 * n);
+}
+
+#[test]
+fn hetetoro_files_read_discs_octagons_rectangles_and_named_outlines() {
+    let dir = std::env::temp_dir().join(format!("rearrange-hetetoro-{}", std::process::id()));
+    let shapes = dir.join("shapes");
+    std::fs::create_dir_all(&shapes).unwrap();
+    // A self-touching outline (vertex 2 lies on edge 4-5): cleaned.
+    std::fs::write(
+        shapes.join("bar.json"),
+        r#"{"center": [0, 0], "radius": 1, "points": [[-0.4, -0.1], [0.4, -0.1], [0.4, 0.1], [-0.4, 0.1]]}"#,
+    )
+    .unwrap();
+    let file = dir.join("0_4_0.10.json");
+    std::fs::write(
+        &file,
+        r#"{"Workspace_Width": 100, "Workspace_Height": 100, "Workspace_Density": 0.1,
+            "number_of_objects": 4, "object_list": [
+            {"Object_Shape": "disc", "Object_Length": 10, "Object_Width": 10,
+             "initial_pose": [10, 10, 1.0], "goal_pose": [90, 90, 2.0]},
+            {"Object_Shape": "disc", "Object_Length": 20, "Object_Width": 10,
+             "initial_pose": [30, 10, 0.5], "goal_pose": [70, 90, 0]},
+            {"Object_Shape": "cuboid", "Object_Length": 20, "Object_Width": 4,
+             "initial_pose": [50, 50, 0], "goal_pose": [50, 20, 1.5707963267948966]},
+            {"Object_Shape": "bar", "Object_Length": 10, "Object_Width": 20,
+             "initial_pose": [20, 80, 0], "goal_pose": [80, 20, 3]}]}"#,
+    )
+    .unwrap();
+    let inst = Instance::load(&file).unwrap();
+    assert!(inst.is_shaped());
+    let c = (std::f64::consts::PI / 8.0).cos();
+    assert_eq!(inst.shapes.outlines[0], Shape::Disc(c * 5.0));
+    assert!(matches!(&inst.shapes.outlines[1], Shape::Polygon(p) if p.len() == 8));
+    assert_eq!(inst.shapes.outlines[2], Shape::Rectangle([20.0, 4.0]));
+    // Scaled by the larger of length and width: 16 x 4.
+    let Shape::Polygon(bar) = &inst.shapes.outlines[3] else {
+        panic!("a polygon");
+    };
+    assert!((crate::geometry::bbox(bar).1.x - 8.0).abs() < 1e-9, "{bar:?}");
+    assert_eq!(inst.goal_pose(3).theta, 3.0);
+    assert_eq!(Instance::from_json(&inst.to_json()).unwrap(), inst);
+    // Two objects on one spot: refused, naming the pair.
+    let overlapping = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("[30, 10, 0.5]", "[14, 10, 0.5]");
+    std::fs::write(&file, overlapping).unwrap();
+    let e = Instance::load(&file).unwrap_err().to_string();
+    assert!(e.contains("starts of objects 0 and 1 overlap"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn shapes_are_read_checked_and_written() {
+    let text = r#"{"workspace": {"width": 10, "height": 6},
+        "shapes": [{"rectangle": [2, 1]}, {"ellipse": [1, 0.5]}, {"polygon": [[0, 0], [1, 0], [0, 1]]}],
+        "starts": [[2, 2, 0.5], [5, 2], [8, 2]], "goals": [[2, 4], [5, 4, 1], [8, 4]]}"#;
+    let inst = Instance::from_json(text).unwrap();
+    assert_eq!(inst.n(), 3);
+    assert_eq!(inst.start_pose(0).theta, 0.5);
+    assert_eq!(Instance::from_json(&inst.to_json()).unwrap(), inst);
+    let area = 2.0 + std::f64::consts::PI * 0.5 + 0.5;
+    assert!((inst.density() - area / 60.0).abs() < 1e-12);
+    let err = |t: &str| Instance::from_json(t).unwrap_err().to_string();
+    assert!(err(&text.replace("[2, 1]", "[2, -1]")).contains("shape of object 0"));
+    assert!(err(&text.replace("[[0, 0], [1, 0], [0, 1]]", "[[0, 0], [1, 1], [1, 0], [0, 1]]"))
+        .contains("shape of object 2 is not a simple polygon"));
+    assert!(err(&text.replace("[5, 2]", "[2.5, 2]")).contains("starts of objects 0 and 1 overlap"));
+    assert!(err(&text.replace("[8, 2]", "[9.5, 2]")).contains("start 2"));
+    assert!(err(&text.replace("\"workspace\"", "\"radius\": 1, \"workspace\"")).contains("not both"));
+    assert!(err(&text.replace("[2, 4]", "[2, 4, 0, 1]")).contains("goal 0 has 4 numbers"));
+    // Discs given as shapes are discs.
+    let discs = Instance::from_json(
+        r#"{"workspace": {"width": 10, "height": 6}, "shapes": [{"disc": 1}, {"disc": 0.5}],
+            "starts": [[2, 2, 1], [5, 2]], "goals": [[2, 4], [5, 4]]}"#,
+    )
+    .unwrap();
+    assert!(!discs.is_shaped());
+    assert_eq!(discs.radii, vec![1.0, 0.5]);
 }

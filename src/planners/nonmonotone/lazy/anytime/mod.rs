@@ -268,6 +268,8 @@ impl<'c> Anytime<'c> {
         if let Some(b) = self.plane {
             return b;
         }
+        // The overhand bound first: cheap, and reported beside the other.
+        self.overhand();
         let limits = self.limits.after(self.nodes);
         match bounds::plane_bound(self.ctx, &limits) {
             Some(b) => *self.plane.insert(b),
