@@ -15,41 +15,63 @@ pub(super) struct RegionIndex {
     lo: IntPoint<i32>,
     cell: i64,
     columns: i64,
-    cells: Vec<Vec<RegionId>>,
+    /// Cell `c` lists `ids[starts[c]..starts[c + 1]]`.
+    starts: Vec<u32>,
+    ids: Vec<RegionId>,
 }
 
 impl RegionIndex {
-    /// Cells along the longer side of the regions' bounding box: a region
-    /// spanning the whole table is listed in at most this many squared.
-    const SIDE: i64 = 512;
+    /// At most this many cells along the longer side of the regions'
+    /// bounding box: a region spanning the whole table is listed in at most
+    /// this many squared.
+    const MAX_SIDE: i64 = 512;
 
+    /// About two cells a side per region's square root, so that a small
+    /// graph builds a small grid and a large one cells of few regions.
     pub(super) fn new(regions: &[Region]) -> Self {
+        let live = || {
+            regions
+                .iter()
+                .enumerate()
+                .filter(|(_, r)| !r.shape.is_empty())
+        };
         let mut lo = IntPoint::new(i32::MAX, i32::MAX);
         let mut hi = IntPoint::new(i32::MIN, i32::MIN);
-        for r in regions.iter().filter(|r| !r.shape.is_empty()) {
+        for (_, r) in live() {
             lo = IntPoint::new(lo.x.min(r.lo.x), lo.y.min(r.lo.y));
             hi = IntPoint::new(hi.x.max(r.hi.x), hi.y.max(r.hi.y));
         }
         let extent = (hi.x as i64 - lo.x as i64)
             .max(hi.y as i64 - lo.y as i64)
             .max(1);
-        let cell = (extent / Self::SIDE + 1).max(1);
+        let side = ((2.0 * (live().count() as f64).sqrt()).ceil() as i64).clamp(1, Self::MAX_SIDE);
+        let cell = (extent / side + 1).max(1);
         let columns = extent / cell + 1;
         let mut index = RegionIndex {
             lo,
             cell,
             columns,
-            cells: vec![Vec::new(); (columns * columns) as usize],
+            starts: vec![0; (columns * columns) as usize + 1],
+            ids: Vec::new(),
         };
-        for (i, r) in regions.iter().enumerate() {
-            if r.shape.is_empty() {
-                continue;
-            }
+        let span = |index: &RegionIndex, r: &Region| {
             let (a, b) = (index.key(r.lo), index.key(r.hi));
-            for cy in a.1..=b.1 {
-                for cx in a.0..=b.0 {
-                    index.cells[(cy * columns + cx) as usize].push(i as RegionId);
-                }
+            (a.1..=b.1).flat_map(move |cy| (a.0..=b.0).map(move |cx| (cy * columns + cx) as usize))
+        };
+        for (_, r) in live() {
+            for c in span(&index, r) {
+                index.starts[c + 1] += 1;
+            }
+        }
+        for c in 1..index.starts.len() {
+            index.starts[c] += index.starts[c - 1];
+        }
+        let mut fill = index.starts.clone();
+        index.ids = vec![0; *index.starts.last().unwrap_or(&0) as usize];
+        for (i, r) in live() {
+            for c in span(&index, r).collect::<Vec<_>>() {
+                index.ids[fill[c] as usize] = i as RegionId;
+                fill[c] += 1;
             }
         }
         index
@@ -64,8 +86,9 @@ impl RegionIndex {
     pub(super) fn candidates(&self, p: IntPoint<i32>) -> impl Iterator<Item = RegionId> + '_ {
         let inside = p.x >= self.lo.x && p.y >= self.lo.y;
         let (cx, cy) = self.key(p);
-        let list: &[RegionId] = if inside && !self.cells.is_empty() {
-            &self.cells[(cy * self.columns + cx) as usize]
+        let list: &[RegionId] = if inside && self.starts.len() > 1 {
+            let c = (cy * self.columns + cx) as usize;
+            &self.ids[self.starts[c] as usize..self.starts[c + 1] as usize]
         } else {
             &[]
         };
