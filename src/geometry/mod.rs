@@ -8,6 +8,7 @@ pub(crate) mod clearance;
 pub(crate) mod disc;
 pub(crate) mod overlay;
 pub mod shape;
+pub(crate) mod stand;
 
 use serde::{Deserialize, Serialize};
 

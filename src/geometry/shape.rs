@@ -96,6 +96,25 @@ impl Shape {
         }
     }
 
+    /// The angles an object at angle `from` turns to for the outline of
+    /// angle `to`: the nearer one of `to`'s class (up to the symmetry), then
+    /// the one reached turning the other way. A disc needs no turn.
+    pub(crate) fn turn_targets(&self, from: f64, to: f64) -> [f64; 2] {
+        match self.symmetry() {
+            None => [from, from],
+            Some(period) => {
+                let d = (to - from).rem_euclid(period);
+                let near = if d > 0.5 * period { d - period } else { d };
+                let far = if near >= 0.0 {
+                    near - period
+                } else {
+                    near + period
+                };
+                [from + near, from + far]
+            }
+        }
+    }
+
     /// The outline as a polygon (counter-clockwise) that contains the shape:
     /// a disc as the regular polygon of `sides` sides round it, an ellipse as
     /// the polygon of [`ELLIPSE_SIDES`] sides round it.
@@ -539,13 +558,18 @@ fn turn_hit_in(
     // How far a point of the object can stray from where it stands at `mid`
     // within the interval.
     let stray = 2.0 * reach * (0.25 * (b - a).abs()).sin();
+    // A gap of `clear_at` at `mid` keeps at least `-tol` all through the
+    // interval (a point strays at most `stray`); below `-tol` it is a hit.
+    // With a positive tolerance (the checker's), an interval whose stray is
+    // within it is not split further.
+    let clear_at = stray - tol;
     let mut open = Vec::new();
     for &k in pending.iter() {
-        let g = pieces_gap(&here, others[k], stray + 2.0 * tol);
+        let g = pieces_gap(&here, others[k], clear_at + tol.abs() + f64::MIN_POSITIVE);
         if g < -tol {
             return Some(k);
         }
-        if g < stray + tol && stray > tol && depth < MAX_DEPTH {
+        if g < clear_at && stray > tol && depth < MAX_DEPTH {
             open.push(k);
         }
     }

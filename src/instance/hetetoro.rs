@@ -68,7 +68,10 @@ impl Instance {
         let text = read(path)?;
         let raw: HeteToroJson = serde_json::from_str(&text)
             .map_err(|e| InstanceError::Json(format!("{}: {e}", path.display())))?;
-        if raw.number_of_objects.is_some_and(|k| k != raw.object_list.len()) {
+        if raw
+            .number_of_objects
+            .is_some_and(|k| k != raw.object_list.len())
+        {
             return Err(InstanceError::Json(format!(
                 "{}: number_of_objects is {} but object_list holds {} objects",
                 path.display(),
@@ -97,8 +100,14 @@ impl Instance {
                 height: raw.height,
             },
             Vec::new(),
-            raw.object_list.iter().map(|o| pose_point(o.initial_pose)).collect(),
-            raw.object_list.iter().map(|o| pose_point(o.goal_pose)).collect(),
+            raw.object_list
+                .iter()
+                .map(|o| pose_point(o.initial_pose))
+                .collect(),
+            raw.object_list
+                .iter()
+                .map(|o| pose_point(o.goal_pose))
+                .collect(),
             Vec::new(),
             shapes,
         )
@@ -143,7 +152,9 @@ fn outline(i: usize, o: &ObjectJson, folder: Option<&Path>) -> Result<Shape, Ins
             let unknown = || InstanceError::UnknownShape {
                 object: i,
                 name: name.to_string(),
-                folder: folder.map_or("(no shapes folder found)".into(), |f| f.display().to_string()),
+                folder: folder.map_or("(no shapes folder found)".into(), |f| {
+                    f.display().to_string()
+                }),
             };
             let file = folder.ok_or_else(unknown)?.join(format!("{name}.json"));
             if !file.is_file() {

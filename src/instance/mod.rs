@@ -227,6 +227,21 @@ impl Instance {
         Pose::new(self.position(id), angles.get(k).copied().unwrap_or(0.0))
     }
 
+    /// Object `i` standing at `pose`, for overlap tests: a disc, or a body
+    /// placed by the pose.
+    pub(crate) fn stand(&self, i: usize, pose: Pose) -> crate::geometry::stand::Stand {
+        use crate::geometry::stand::Stand;
+        if !self.is_shaped() {
+            return Stand::Disc(pose.at, self.radius_of(i));
+        }
+        let body = self.shape_of(i).body();
+        Stand::Body {
+            at: pose.at,
+            reach: body.reach,
+            pieces: body.placed(&pose),
+        }
+    }
+
     /// Object `i`'s start pose.
     pub fn start_pose(&self, i: usize) -> Pose {
         self.pose(i)

@@ -162,7 +162,10 @@ fn hetetoro_files_read_discs_octagons_rectangles_and_named_outlines() {
     let Shape::Polygon(bar) = &inst.shapes.outlines[3] else {
         panic!("a polygon");
     };
-    assert!((crate::geometry::bbox(bar).1.x - 8.0).abs() < 1e-9, "{bar:?}");
+    assert!(
+        (crate::geometry::bbox(bar).1.x - 8.0).abs() < 1e-9,
+        "{bar:?}"
+    );
     assert_eq!(inst.goal_pose(3).theta, 3.0);
     assert_eq!(Instance::from_json(&inst.to_json()).unwrap(), inst);
     // Two objects on one spot: refused, naming the pair.
@@ -188,11 +191,18 @@ fn shapes_are_read_checked_and_written() {
     assert!((inst.density() - area / 60.0).abs() < 1e-12);
     let err = |t: &str| Instance::from_json(t).unwrap_err().to_string();
     assert!(err(&text.replace("[2, 1]", "[2, -1]")).contains("shape of object 0"));
-    assert!(err(&text.replace("[[0, 0], [1, 0], [0, 1]]", "[[0, 0], [1, 1], [1, 0], [0, 1]]"))
-        .contains("shape of object 2 is not a simple polygon"));
+    assert!(
+        err(&text.replace(
+            "[[0, 0], [1, 0], [0, 1]]",
+            "[[0, 0], [1, 1], [1, 0], [0, 1]]"
+        ))
+        .contains("shape of object 2 is not a simple polygon")
+    );
     assert!(err(&text.replace("[5, 2]", "[2.5, 2]")).contains("starts of objects 0 and 1 overlap"));
     assert!(err(&text.replace("[8, 2]", "[9.5, 2]")).contains("start 2"));
-    assert!(err(&text.replace("\"workspace\"", "\"radius\": 1, \"workspace\"")).contains("not both"));
+    assert!(
+        err(&text.replace("\"workspace\"", "\"radius\": 1, \"workspace\"")).contains("not both")
+    );
     assert!(err(&text.replace("[2, 4]", "[2, 4, 0, 1]")).contains("goal 0 has 4 numbers"));
     // Discs given as shapes are discs.
     let discs = Instance::from_json(

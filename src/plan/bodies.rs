@@ -31,6 +31,13 @@ pub(super) fn check_bodies(inst: &Instance, plan: &Plan) -> Result<(), CheckErro
                 fault,
             })
         };
+        if inst.same_place(act.path[0], at[o].at) && !inst.same_pose(o, act.pose(0), at[o]) {
+            return fail(Fault::WrongStartAngle {
+                object: o,
+                path_angle: act.angle(0),
+                angle: at[o].theta,
+            });
+        }
         if !inst.same_pose(o, act.pose(0), at[o]) {
             return fail(Fault::WrongStart {
                 object: o,

@@ -46,6 +46,15 @@ pub enum Fault {
         /// Where the object stands.
         at: Point,
     },
+    /// The path's first angle is not the object's (up to its symmetry).
+    WrongStartAngle {
+        /// The object.
+        object: usize,
+        /// The angle the path starts at.
+        path_angle: f64,
+        /// The angle the object stands at.
+        angle: f64,
+    },
     /// A segment leaves the workspace.
     LeavesWorkspace {
         /// The object.
@@ -161,6 +170,14 @@ impl fmt::Display for Fault {
                 f,
                 "object {object}: path starts at ({}, {}) but the object is at ({}, {})",
                 p.x, p.y, at.x, at.y
+            ),
+            Fault::WrongStartAngle {
+                object,
+                path_angle,
+                angle,
+            } => write!(
+                f,
+                "object {object}: path starts at angle {path_angle} but the object stands at angle {angle}"
             ),
             Fault::LeavesWorkspace { object, segment } => {
                 write!(

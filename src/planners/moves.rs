@@ -6,7 +6,7 @@ use crate::geometry::Point;
 use crate::geometry::clearance;
 use crate::instance::{Instance, PositionId};
 use crate::plan::Action;
-use crate::regions::{RealizeError, RegionGraph, realize_trying};
+use crate::regions::{RealizeError, RegionGraph, Route, realize_bodies, realize_trying};
 use rustc_hash::FxHashMap;
 
 /// The positions held in arrangement `at` by every object but `o`: what `o`'s
@@ -37,7 +37,7 @@ pub(crate) fn realize_moves(
 /// Exact paths found for moves, by (from, to) position, for
 /// [`realize_moves_with`] to try again on plans over the same graph.
 #[derive(Clone, Default)]
-pub(crate) struct PathCache(FxHashMap<(PositionId, PositionId), Vec<Point>>);
+pub(crate) struct PathCache(FxHashMap<(PositionId, PositionId), Route>);
 
 /// [`realize_moves`] that first tries, for a move with no straight path, the
 /// path `cache` holds for its ends: it is kept when each of its segments passes
@@ -54,14 +54,41 @@ pub(crate) fn realize_moves_with(
     cache: &mut PathCache,
 ) -> Result<Vec<Action>, RealizeError> {
     let mut actions = Vec::with_capacity(moves.len());
+    let bodies = graph.space().shaped.is_some();
+    // Each body's angle as its moves leave it: a position keeps the angle of
+    // its class, which may differ from the body's by a turn of its symmetry.
+    let mut angle: Vec<f64> = match &graph.space().shaped {
+        Some(sh) => at.iter().map(|&p| sh.angle_of[p]).collect(),
+        None => Vec::new(),
+    };
     for &(o, to) in moves {
         let from = at[o];
-        let kept = cache.0.get(&(from, to)).map(Vec::as_slice);
-        let path = realize_trying(graph, from, to, &held_by_others(&at, o), kept)?;
-        if path.len() > 2 && kept != Some(path.as_slice()) {
-            cache.0.insert((from, to), path.clone());
+        let kept = cache.0.get(&(from, to));
+        let occupied = held_by_others(&at, o);
+        let route = if bodies {
+            let mut route = realize_bodies(graph, from, to, &occupied, kept)?;
+            let shift = angle[o] - route.angles[0];
+            let fixed = route.clone();
+            for a in &mut route.angles {
+                *a += shift;
+            }
+            angle[o] = *route.angles.last().expect("a route");
+            if fixed.points.len() > 2 && cache.0.get(&(from, to)) != Some(&fixed) {
+                cache.0.insert((from, to), fixed);
+            }
+            route
+        } else {
+            let kept = kept.map(|r| r.points.as_slice());
+            Route::sliding(realize_trying(graph, from, to, &occupied, kept)?)
+        };
+        if !bodies && route.points.len() > 2 && cache.0.get(&(from, to)) != Some(&route) {
+            cache.0.insert((from, to), route.clone());
         }
-        actions.push(Action::sliding(o, path));
+        actions.push(Action {
+            object: o,
+            path: route.points,
+            angles: route.angles,
+        });
         at[o] = to;
     }
     Ok(actions)
@@ -109,6 +136,9 @@ const STRAIGHT_TESTS: usize = 4_000_000;
 /// touching its neighbours all the way, is confirmed here. One action per
 /// object away from its goal: such a plan meets the lower bound.
 pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
+    if inst.is_shaped() {
+        return straight_bodies_plan(inst);
+    }
     let ring = inst.workspace.ring();
     let mut at = inst.starts.clone();
     let mut left = inst.moving();
@@ -130,6 +160,109 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
                 left.swap_remove(k);
             } else {
                 k += 1;
+            }
+        }
+        if left.len() == before {
+            return None;
+        }
+    }
+    Some(actions)
+}
+
+/// [`straight_plan`] for objects of any shape: each object slides straight
+/// to its goal, turning first where it stands or last at its goal when its
+/// goal's angle is of another class (the nearer way first), each step by the
+/// planners' exact tests.
+fn straight_bodies_plan(inst: &Instance) -> Option<Vec<Action>> {
+    use crate::geometry::clearance::WallPieces;
+    use crate::geometry::clearance::swept;
+    use crate::geometry::shape::{Body, Pose, pieces_gap, turn_hit};
+    let n = inst.n();
+    let walls = WallPieces::new(inst.workspace.ring(), &inst.obstacles);
+    let wall_pieces = walls.all();
+    let bodies: Vec<Body> = (0..n).map(|i| inst.shape_of(i).body()).collect();
+    let safety = crate::regions::BODY_SAFETY * inst.radius;
+    let mut at: Vec<Pose> = (0..n).map(|i| inst.start_pose(i)).collect();
+    let placed = |at: &[Pose], j: usize| bodies[j].placed(&at[j]);
+    let near = |at: &[Pose], o: usize, a: Point, b: Point| -> Vec<usize> {
+        let reach = bodies[o].reach;
+        (0..n)
+            .filter(|&j| j != o)
+            .filter(|&j| {
+                crate::geometry::point_segment_distance(at[j].at, a, b) < reach + bodies[j].reach
+            })
+            .collect()
+    };
+    let slide = |at: &[Pose], o: usize, a: Pose, b: Point| -> bool {
+        let sweep = swept(&bodies[o].placed(&a), b.minus(a.at));
+        walls.hit(&sweep, -safety).is_none()
+            && near(at, o, a.at, b)
+                .into_iter()
+                .all(|j| pieces_gap(&sweep, &placed(at, j), safety + 1e-300) >= safety)
+    };
+    let turn = |at: &[Pose], o: usize, q: Point, (from, to): (f64, f64)| -> bool {
+        let others: Vec<Vec<crate::geometry::shape::Piece>> = near(at, o, q, q)
+            .into_iter()
+            .map(|j| placed(at, j))
+            .collect();
+        let mut all: Vec<&[crate::geometry::shape::Piece]> = vec![&wall_pieces];
+        all.extend(others.iter().map(Vec::as_slice));
+        turn_hit(
+            &bodies[o].pieces,
+            bodies[o].reach,
+            q,
+            (from, to),
+            &all,
+            -safety,
+        )
+        .is_none()
+    };
+    let mut left = inst.moving();
+    let mut actions = Vec::with_capacity(left.len());
+    let mut tests = 0usize;
+    while !left.is_empty() {
+        let before = left.len();
+        let mut k = 0;
+        while k < left.len() {
+            tests += n;
+            if tests > STRAIGHT_TESTS {
+                return None;
+            }
+            let o = left[k];
+            let (a, goal) = (at[o], inst.goal_pose(o));
+            let shape = inst.shape_of(o);
+            let route = if crate::instance::same_angle(&shape, a.theta, goal.theta) {
+                slide(&at, o, a, goal.at).then(|| (vec![a.at, goal.at], vec![a.theta; 2]))
+            } else {
+                shape
+                    .turn_targets(a.theta, goal.theta)
+                    .into_iter()
+                    .find_map(|end| {
+                        let first = turn(&at, o, a.at, (a.theta, end))
+                            && slide(&at, o, Pose::new(a.at, end), goal.at);
+                        let last = !first
+                            && slide(&at, o, a, goal.at)
+                            && turn(&at, o, goal.at, (a.theta, end));
+                        if first {
+                            Some((vec![a.at, a.at, goal.at], vec![a.theta, end, end]))
+                        } else if last {
+                            Some((vec![a.at, goal.at, goal.at], vec![a.theta, a.theta, end]))
+                        } else {
+                            None
+                        }
+                    })
+            };
+            match route {
+                Some((path, angles)) => {
+                    at[o] = Pose::new(goal.at, *angles.last().expect("a route"));
+                    actions.push(Action {
+                        object: o,
+                        path,
+                        angles,
+                    });
+                    left.swap_remove(k);
+                }
+                None => k += 1,
             }
         }
         if left.len() == before {

@@ -157,29 +157,50 @@ pub(super) fn adjacent_pairs(
         /// Cell range of the edge's bounding box.
         cells: (i32, i32, i32, i32),
     }
-    let cell = (space.radius / space.grid.step() * 0.5).max(64.0);
-    let to_cell = |v: i32| (v as f64 / cell).floor() as i32;
     let mut edges: Vec<Edge> = Vec::new();
+    let (mut lo, mut hi) = (
+        IntPoint::new(i32::MAX, i32::MAX),
+        IntPoint::new(i32::MIN, i32::MIN),
+    );
     for &i in ids {
-        for ring in &regions[i as usize].shape {
+        let r = &regions[i as usize];
+        if r.shape.is_empty() {
+            continue;
+        }
+        lo = IntPoint::new(lo.x.min(r.lo.x), lo.y.min(r.lo.y));
+        hi = IntPoint::new(hi.x.max(r.hi.x), hi.y.max(r.hi.y));
+        for ring in &r.shape {
             for k in 0..ring.len() {
                 let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
                 if a != b {
-                    let cells = (
-                        to_cell(a.x.min(b.x)),
-                        to_cell(a.x.max(b.x)),
-                        to_cell(a.y.min(b.y)),
-                        to_cell(a.y.max(b.y)),
-                    );
                     edges.push(Edge {
                         region: i,
                         a,
                         b,
-                        cells,
+                        cells: (0, 0, 0, 0),
                     });
                 }
             }
         }
+    }
+    // Cells of half the mover's radius, or smaller where the edges are dense
+    // (a long body's reach spans many short edges): about four edges a cell
+    // on average, so that each cell's pairs stay few. Pairs do not depend on
+    // the cell size (each is counted in the lowest cell the two share).
+    let spread = (hi.x as f64 - lo.x as f64).max(1.0) * (hi.y as f64 - lo.y as f64).max(1.0);
+    let dense = (4.0 * spread / edges.len().max(1) as f64).sqrt();
+    let cell = (space.radius / space.grid.step() * 0.5)
+        .min(dense)
+        .max(64.0);
+    let to_cell = |v: i32| (v as f64 / cell).floor() as i32;
+    for e in &mut edges {
+        let (a, b) = (e.a, e.b);
+        e.cells = (
+            to_cell(a.x.min(b.x)),
+            to_cell(a.x.max(b.x)),
+            to_cell(a.y.min(b.y)),
+            to_cell(a.y.max(b.y)),
+        );
     }
     let mut buckets: FxHashMap<(i32, i32), Vec<u32>> = Default::default();
     for (e_idx, e) in edges.iter().enumerate() {

@@ -38,6 +38,9 @@ pub(crate) struct Region {
     pub(crate) area: f64,
     /// The layer of the region graph the region belongs to (its [`Space`]'s).
     pub(crate) layer: usize,
+    /// For a turn node of objects of any shape (a region with no shape):
+    /// where and how the object turns, from this region's layer to another.
+    pub(crate) turn: Option<super::turns::Turn>,
 }
 
 impl Region {
@@ -52,6 +55,7 @@ impl Region {
             hi,
             area,
             layer: space.layer,
+            turn: None,
         }
     }
 
@@ -90,7 +94,10 @@ pub(crate) fn split_region(r: &Region, p: usize, space: &Space) -> Split {
     if !r.bbox_meets(lo, hi) {
         return Split::Outside;
     }
-    if let Some(split) = plain_split(r, disc, lo, hi) {
+    // The plain test knows the regular polygons of discs only.
+    if space.shaped.is_none()
+        && let Some(split) = plain_split(r, disc, lo, hi)
+    {
         return split;
     }
     let (inside, outside) = overlay::split(&r.shape, disc);
@@ -205,10 +212,9 @@ pub(crate) fn decompose_by_splits(space: &Space, interrupt: &dyn Interrupt) -> O
         if interrupt.should_stop() {
             return None;
         }
-        let c = space.centres[p];
         // A position at exactly the same place as an earlier one (one object's goal on
         // another's start) covers exactly the same regions: label them, split nothing.
-        let key = (c.x.to_bits(), c.y.to_bits(), space.disc_radii[p].to_bits());
+        let key = space.polygon_key(p);
         if let Some(&q) = seen_centres.get(&key) {
             for r in &mut regions {
                 if r.interference.contains(q) {
@@ -248,8 +254,7 @@ pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<
     ov.add_shape_source(&space.free);
     let mut seen: rustc_hash::FxHashSet<(u64, u64, u64)> = Default::default();
     for (p, disc) in space.discs.iter().enumerate() {
-        let c = space.centres[p];
-        if seen.insert((c.x.to_bits(), c.y.to_bits(), space.disc_radii[p].to_bits())) {
+        if seen.insert(space.polygon_key(p)) {
             ov.add_string_contour(disc);
         }
     }
@@ -325,11 +330,12 @@ pub(crate) fn decompose(space: &Space, interrupt: &dyn Interrupt) -> Option<Vec<
         if careful && boundary_distance3(ring, s) <= LABEL_CLEARANCE {
             return Side::Unsure;
         }
-        if inside_convex3(ring, s) {
-            Side::In
+        let inside = if space.polygon_convex(p) {
+            inside_convex3(ring, s)
         } else {
-            Side::Out
-        }
+            inside_ring3(ring, s)
+        };
+        if inside { Side::In } else { Side::Out }
     };
     let mut regions = Vec::with_capacity(faces.len());
     for (k, face) in faces.into_iter().enumerate() {
@@ -524,6 +530,35 @@ fn inside_convex3(ring: &[IntPoint<i32>], s: (i64, i64)) -> bool {
         }
     }
     true
+}
+
+/// Whether the point `s / 3` lies strictly inside the simple ring (either
+/// orientation; a point on an edge is not inside): the crossings of a ray
+/// to the right, in exact integers.
+fn inside_ring3(ring: &[IntPoint<i32>], s: (i64, i64)) -> bool {
+    let n = ring.len();
+    let mut inside = false;
+    for i in 0..n {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        let (ax, ay) = (3 * a.x as i128, 3 * a.y as i128);
+        let (bx, by) = (3 * b.x as i128, 3 * b.y as i128);
+        let (px, py) = (s.0 as i128, s.1 as i128);
+        let o = (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+        let on_edge =
+            o == 0 && px >= ax.min(bx) && px <= ax.max(bx) && py >= ay.min(by) && py <= ay.max(by);
+        if on_edge {
+            return false;
+        }
+        if (ay > py) != (by > py) {
+            // The edge crosses the ray's line: right of the point when the
+            // turn from a to b round the point has the edge's direction.
+            let right = if by > ay { o > 0 } else { o < 0 };
+            if right {
+                inside = !inside;
+            }
+        }
+    }
+    inside
 }
 
 #[cfg(test)]

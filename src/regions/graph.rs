@@ -68,6 +68,15 @@ impl RegionGraph {
         bound: super::Bound,
         interrupt: &dyn Interrupt,
     ) -> Option<Self> {
+        if inst.is_shaped() {
+            // Objects of any shape have an inner decomposition only.
+            if bound == super::Bound::Outer {
+                return None;
+            }
+            let mut g = Self::build_layers(super::shaped::body_layers(inst, settings), interrupt)?;
+            g.add_turns();
+            return Some(g);
+        }
         let centres = inst.positions();
         let radii = super::position_radii(inst, centres.len());
         Self::build_layers(
@@ -143,9 +152,20 @@ impl RegionGraph {
     }
 
     /// The index of [`RegionGraph::layer_of`].
-    fn layer_index(&self, p: PositionId) -> usize {
+    pub(crate) fn layer_index(&self, p: PositionId) -> usize {
+        if self.layers[0].shaped.is_some() {
+            return self.own_layer(p).unwrap_or(0);
+        }
         let r = self.layers[0].radii[p];
         self.layers.iter().position(|l| l.radius == r).unwrap_or(0)
+    }
+
+    /// The layer whose class position `p`'s body has (bodies only; `None`
+    /// for discs, or a body of a class no layer has).
+    pub(crate) fn own_layer(&self, p: PositionId) -> Option<usize> {
+        self.layers
+            .iter()
+            .position(|l| l.shaped.as_ref().is_some_and(|sh| sh.is_own(p)))
     }
 
     /// The region of position `p`'s anchor in its own layer, if any.
@@ -226,11 +246,41 @@ impl RegionGraph {
         centre: Point,
         radius: f64,
     ) -> (PositionId, Vec<RegionId>) {
-        let added: Vec<PositionId> = self
-            .layers
-            .iter_mut()
-            .map(|l| l.push_position(centre, radius))
-            .collect();
+        self.add_with(|l| l.push_position(centre, radius))
+    }
+
+    /// [`RegionGraph::add_position_touching`] for a body of family `family`
+    /// at `pose`, in a graph of bodies: also the turn nodes its body meets
+    /// are among the regions returned, and turns are added at it.
+    pub(crate) fn add_body_touching(
+        &mut self,
+        family: usize,
+        pose: crate::geometry::shape::Pose,
+    ) -> (PositionId, Vec<RegionId>) {
+        self.add_with(|l| l.push_body(family, pose))
+    }
+
+    /// Adds a position holding `kind` at `at` (see
+    /// [`RegionGraph::add_position_touching`]).
+    pub(crate) fn add_kind_touching(
+        &mut self,
+        at: Point,
+        kind: super::Kind,
+    ) -> (PositionId, Vec<RegionId>) {
+        match kind {
+            super::Kind::Disc(r) => self.add_position_touching(at, r),
+            super::Kind::Body { family, angle } => {
+                self.add_body_touching(family, crate::geometry::shape::Pose::new(at, angle))
+            }
+        }
+    }
+
+    /// Adds the position that `push` adds to each layer.
+    fn add_with(
+        &mut self,
+        mut push: impl FnMut(&mut Space) -> PositionId,
+    ) -> (PositionId, Vec<RegionId>) {
+        let added: Vec<PositionId> = self.layers.iter_mut().map(&mut push).collect();
         let p = added[0];
         debug_assert!(added.iter().all(|&q| q == p));
         let mut changed: Vec<RegionId> = Vec::new();
@@ -321,6 +371,10 @@ impl RegionGraph {
         }
         let at = self.locate_position(p);
         self.position_region.push(at);
+        if self.layers[0].shaped.is_some() {
+            let split: Vec<RegionId> = split.iter().copied().collect();
+            covered.extend(self.update_turns(p, &split, &changed));
+        }
         covered.extend(split.iter().copied());
         covered.extend(
             changed
@@ -334,7 +388,12 @@ impl RegionGraph {
     }
 
     /// The region of `layer` among `ids` containing a point, if any.
-    fn locate_among(&self, p: Point, layer: usize, ids: &[RegionId]) -> Option<RegionId> {
+    pub(super) fn locate_among(
+        &self,
+        p: Point,
+        layer: usize,
+        ids: &[RegionId],
+    ) -> Option<RegionId> {
         let ip = self.space().grid.to_int(p);
         ids.iter()
             .copied()
@@ -373,7 +432,7 @@ impl RegionGraph {
         occupied: &[PositionId],
     ) -> Option<Vec<Point>> {
         let occupied: PosSet = occupied.iter().copied().collect();
-        super::path::realize(self, from, to, &occupied).ok()
+        self.route_points(from, to, &occupied).ok()
     }
 
     /// Number of regions.

@@ -375,7 +375,12 @@ fn verified(
 
 /// The shortest path from `a` to `b` inside `piece` (a polygon with holes):
 /// triangulate, find a triangle corridor with A*, pull the string through it.
-fn shortest_path(space: &Space, piece: &IntShape, a: Point, b: Point) -> Option<Vec<Point>> {
+pub(super) fn shortest_path(
+    space: &Space,
+    piece: &IntShape,
+    a: Point,
+    b: Point,
+) -> Option<Vec<Point>> {
     let tri = piece.triangulate();
     let pts: Vec<IntPoint<i32>> = tri.points().clone();
     let idx: Vec<usize> = tri.triangle_indices::<usize>();

@@ -2,6 +2,7 @@
 //! space of a disc centre, the polygon `D(p)` of every position, and each
 //! position's anchor (the point where walks and paths of that position start).
 
+use super::bodies::ShapedLayer;
 use crate::geometry::clearance::{End, Walls, discs_overlap};
 use crate::geometry::disc::{circumscribed_polygon, inscribed_polygon, overshoot, undershoot};
 use crate::geometry::overlay::{self, Grid, IntRing, IntShape};
@@ -95,10 +96,10 @@ pub(crate) const MIN_SIDES: usize = 8;
 
 /// Grid steps of rounding between a disc polygon as built and as it lies on
 /// the grid, allowed for when a point must stay clear of a polygon.
-const ROUNDING_STEPS: f64 = 4.0;
+pub(super) const ROUNDING_STEPS: f64 = 4.0;
 
 /// Sides of the disc polygons under `settings`.
-fn sides(settings: RegionSettings) -> usize {
+pub(super) fn sides(settings: RegionSettings) -> usize {
     settings.segments.max(MIN_SIDES)
 }
 
@@ -106,7 +107,7 @@ fn sides(settings: RegionSettings) -> usize {
 /// leave the polygons of tangent neighbours (whose overshoot is far smaller),
 /// small enough that the short straight move to the anchor stays clear of every
 /// disc that does not already touch the position.
-const ANCHOR_REACH: f64 = 0.35;
+pub(super) const ANCHOR_REACH: f64 = 0.35;
 
 /// The conservative geometry of an instance, shared by the decomposition and the path realiser.
 #[derive(Clone, Debug)]
@@ -148,11 +149,14 @@ pub(crate) struct Space {
     /// largest radius would get).
     pub(crate) disc_radius: f64,
     /// What the polygon radius adds to (inner) or takes from (outer) `r + r_p`.
-    pad: f64,
+    pub(super) pad: f64,
     /// The largest radius of a disc at rest (the instance's).
-    largest: f64,
+    pub(super) largest: f64,
     /// This space's index among the layers of its region graph.
     pub(crate) layer: usize,
+    /// For objects of any shape: what moves in this layer and what stands
+    /// on each position (`None`: discs, as every field above says).
+    pub(crate) shaped: Option<Box<ShapedLayer>>,
 }
 
 impl Space {
@@ -226,6 +230,7 @@ impl Space {
             pad,
             largest,
             layer: 0,
+            shaped: None,
         };
         // Anchors keep clear of the positions within `anchor_reach`: a grid
         // finds them, for tables of tens of thousands of positions.
@@ -248,13 +253,36 @@ impl Space {
 
     /// The radii between which position `p`'s polygon lies (around its centre).
     pub(crate) fn polygon_radii(&self, p: PositionId) -> (f64, f64) {
-        self.polygon_span(self.disc_radii[p])
+        match &self.shaped {
+            Some(sh) => sh.spans[p],
+            None => self.polygon_span(self.disc_radii[p]),
+        }
+    }
+
+    /// A key that two positions share when their polygons are the same (one
+    /// place, one disc, or one body at one angle): the decomposition adds
+    /// each polygon once.
+    pub(crate) fn polygon_key(&self, p: PositionId) -> (u64, u64, u64) {
+        let c = self.centres[p];
+        let third = match &self.shaped {
+            Some(sh) => (sh.family_of[p] as u64) << 52 ^ sh.angle_of[p].to_bits(),
+            None => self.disc_radii[p].to_bits(),
+        };
+        (c.x.to_bits(), c.y.to_bits(), third)
+    }
+
+    /// Whether position `p`'s polygon is convex (a disc's always is).
+    pub(crate) fn polygon_convex(&self, p: PositionId) -> bool {
+        self.shaped.as_ref().is_none_or(|sh| sh.convex[p])
     }
 
     /// Whether position `p` holds a disc of the radius that moves in this
     /// space (its walks and paths begin and end in this layer).
     pub(crate) fn is_own(&self, p: PositionId) -> bool {
-        self.radii[p] == self.radius
+        match &self.shaped {
+            Some(sh) => sh.is_own(p),
+            None => self.radii[p] == self.radius,
+        }
     }
 
     /// The other discs, as [`Space::segment_clear`] takes them: each
@@ -268,6 +296,7 @@ impl Space {
     pub(crate) fn stays(&self, i: usize) -> bool {
         let goal = crate::instance::goal_id(self.n, i);
         crate::geometry::clearance::same_place(self.centres[i], self.centres[goal], self.largest)
+            && self.shaped.as_ref().is_none_or(|sh| sh.same_class(i, goal))
     }
 
     /// Number of positions.
@@ -281,6 +310,7 @@ impl Space {
     /// occupied is placed clear of those it does not touch).
     pub(crate) fn push_position(&mut self, centre: Point, radius: f64) -> PositionId {
         debug_assert!(radius <= self.largest);
+        debug_assert!(self.shaped.is_none(), "a position of a body: push_body");
         let k = self.sides();
         self.centres.push(centre);
         self.radii.push(radius);
@@ -297,6 +327,9 @@ impl Space {
     /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a
     /// safety band of a few grid steps, tested exactly against the polygon's edges.
     pub(crate) fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {
+        if self.shaped.is_some() {
+            return self.outside_body_polygon(p, q);
+        }
         let k = self.sides();
         let d = p.minus(self.centres[q]);
         let band = self.disc_radii[q] + 4.0 * self.grid.step();
@@ -315,12 +348,20 @@ impl Space {
     /// included: a point farther than this from a path is the centre of a disc
     /// whose polygon leaves the path free.
     pub(crate) fn blocking_reach(&self) -> f64 {
+        if self.shaped.is_some() {
+            return self.disc_radius + ROUNDING_STEPS * self.grid.step();
+        }
         self.polygon_span(self.disc_radius).1 + ROUNDING_STEPS * self.grid.step()
     }
 
     /// [`Space::blocking_reach`] of a disc of radius `radius` (at most the
     /// largest).
     pub(crate) fn blocking_reach_of(&self, radius: f64) -> f64 {
+        if self.shaped.is_some() {
+            // Bodies of every family: the farthest any position's polygon
+            // reaches.
+            return self.blocking_reach();
+        }
         self.polygon_span((self.radius + radius) + self.pad).1 + ROUNDING_STEPS * self.grid.step()
     }
 
@@ -363,7 +404,7 @@ impl Space {
 
     /// How far from a position the positions lie that its anchor must keep
     /// clear of.
-    fn anchor_reach(&self) -> f64 {
+    pub(super) fn anchor_reach(&self) -> f64 {
         2.0 * self.disc_radius + self.radius
     }
 
@@ -378,6 +419,9 @@ impl Space {
     /// The candidates are positions that may lie near `p` (every position
     /// within [`Space::anchor_reach`] of it among them).
     fn anchor(&self, p: PositionId, candidates: impl Iterator<Item = PositionId>) -> Point {
+        if self.shaped.is_some() {
+            return self.body_anchor(p, candidates);
+        }
         let c = self.centres[p];
         if self.bound == Bound::Outer || !self.is_own(p) {
             // Polygons inside the discs leave every centre outside the polygons

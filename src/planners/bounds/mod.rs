@@ -39,8 +39,7 @@
 mod fvs;
 
 use crate::bitset::PosSet;
-use crate::geometry::Point;
-use crate::geometry::clearance::overlapping_pairs;
+use crate::geometry::stand::{Stand, overlapping_stands};
 use crate::instance::{Instance, PositionId, goal_id};
 use crate::planners::monotone::dfs_dp;
 use crate::planners::{Context, Limits};
@@ -91,10 +90,9 @@ pub fn lower_bound(inst: &Instance) -> LowerBound {
 pub(crate) fn lower_bound_within(inst: &Instance, limits: &Limits) -> LowerBound {
     let moving = inst.moving();
     let g = dependency_graph(
-        |i| inst.starts[i],
-        |i| inst.goals[i],
+        |i| inst.stand(i, inst.start_pose(i)),
+        |i| inst.stand(i, inst.goal_pose(i)),
         &moving,
-        |i| inst.radius_of(i),
     );
     let (fvs, exact) = min_fvs_of_graph(&g, limits);
     LowerBound {
@@ -188,10 +186,9 @@ fn plane_bound_on(
     let n = inst.n();
     let moving = inst.moving();
     let mut g = dependency_graph(
-        |i| inst.starts[i],
-        |i| inst.goals[i],
+        |i| inst.stand(i, inst.start_pose(i)),
+        |i| inst.stand(i, inst.goal_pose(i)),
         &moving,
-        |i| inst.radius_of(i),
     );
     let mut node_of = vec![None; n];
     for (k, &i) in moving.iter().enumerate() {
@@ -286,16 +283,15 @@ fn min_fvs_of_graph(g: &DiGraph<usize, ()>, limits: &Limits) -> (usize, bool) {
 /// before `objects[b]` arrives). `here` and `target` give each object's centre
 /// in the two arrangements, `radius` each object's radius.
 pub(crate) fn dependency_graph(
-    here: impl Fn(usize) -> Point,
-    target: impl Fn(usize) -> Point,
+    here: impl Fn(usize) -> Stand,
+    target: impl Fn(usize) -> Stand,
     objects: &[usize],
-    radius: impl Fn(usize) -> f64,
 ) -> DiGraph<usize, ()> {
     let mut g: DiGraph<usize, ()> = DiGraph::new();
     let nodes: Vec<_> = objects.iter().map(|&i| g.add_node(i)).collect();
-    let standing: Vec<(Point, f64)> = objects.iter().map(|&j| (here(j), radius(j))).collect();
-    let arriving: Vec<(Point, f64)> = objects.iter().map(|&i| (target(i), radius(i))).collect();
-    for (a, b) in overlapping_pairs(&standing, &arriving) {
+    let standing: Vec<Stand> = objects.iter().map(|&j| here(j)).collect();
+    let arriving: Vec<Stand> = objects.iter().map(|&i| target(i)).collect();
+    for (a, b) in overlapping_stands(&standing, &arriving) {
         if a != b {
             g.add_edge(nodes[a], nodes[b], ());
         }

@@ -37,6 +37,11 @@ pub(crate) fn find(
     settings: &RegionSettings,
     limits: &Limits,
 ) -> Option<Option<Infeasible>> {
+    // The proofs rest on the outer decomposition and the discs' contact
+    // geometry, which objects of other shapes do not have yet.
+    if inst.is_shaped() {
+        return Some(None);
+    }
     let held = locked(inst, limits)?;
     if let Some(proof) = locked_away(inst, &held) {
         return Some(Some(proof));

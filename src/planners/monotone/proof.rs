@@ -49,6 +49,9 @@ pub(crate) enum Decision {
         /// The floor, relative to `2r`.
         tolerance: f64,
     },
+    /// No monotone plan on the inner decomposition of objects of any shape,
+    /// which have no outer one to prove it on.
+    NoOuter,
     /// Stopped without a conclusion.
     Stopped(Status),
 }
@@ -87,6 +90,15 @@ impl Decision {
                      decomposition, one on the outer (a passage of that width may or may not be open)"
                 )),
             },
+            Decision::NoOuter => match straight_plan(ctx.instance) {
+                Some(actions) => Outcome::realized(Ok(actions)).stat("straight_moves", true),
+                None => Outcome::unsolved(Status::Exhausted).reason(
+                    "no monotone plan on the conservative decomposition; a proof that none \
+                     exists needs the outer decomposition, which objects of other shapes than \
+                     discs do not have yet"
+                        .to_string(),
+                ),
+            },
             Decision::Stopped(s) => Outcome::unsolved(s),
         }
     }
@@ -115,6 +127,9 @@ pub(crate) fn decide(
         Verdict::Stopped(s) => return Decision::Stopped(s),
         Verdict::NotMonotone(facts) => facts,
     };
+    if ctx.instance.is_shaped() {
+        return Decision::NoOuter;
+    }
     // A coarse outer decomposition first: cheap to build, and enough for the
     // proofs of almost every instance (a passage must be within a few percent
     // of a disc's width for it to disagree).

@@ -10,9 +10,11 @@
 use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::geometry::clearance::discs_overlap;
+use crate::geometry::shape::Pose;
+use crate::geometry::stand::Stand;
 use crate::instance::{Instance, PositionId, first_buffer_id, goal_id, goal_ids};
 use crate::planners::dictionary::PathDictionary;
-use crate::regions::{Interrupt, RegionGraph, Space};
+use crate::regions::{Interrupt, Kind, RegionGraph, Space};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -25,7 +27,7 @@ const SAMPLING_STREAM: u64 = 0xB0FF_E125;
 /// the spots of the first `runs` runs on the graph of the instance's positions,
 /// each with the radius of the disc parked there, within the limits.
 pub(crate) type RunsSpots<'a> =
-    &'a dyn Fn(&RegionGraph, u32, &crate::planners::Limits) -> Vec<(Point, f64)>;
+    &'a dyn Fn(&RegionGraph, u32, &crate::planners::Limits) -> Vec<(Point, Kind)>;
 
 /// Which candidate buffers a planner works with (on top of the instance's own).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -98,7 +100,11 @@ pub(crate) fn free_space_spots_in(graph: &RegionGraph, layer: usize, max: usize)
     let (n, r) = (space.n, space.radius);
     let ways: Vec<Vec<Point>> = (0..n)
         .filter(|&i| !space.stays(i))
-        .filter_map(|i| crate::regions::realize(graph, i, goal_id(n, i), &Default::default()).ok())
+        .filter_map(|i| {
+            graph
+                .route_points(i, goal_id(n, i), &Default::default())
+                .ok()
+        })
         .collect();
     // A spot whose polygon reaches a way blocks it.
     let keep = space.blocking_reach();
@@ -113,7 +119,8 @@ pub(crate) fn free_space_spots_in(graph: &RegionGraph, layer: usize, max: usize)
                 .iter()
                 .filter(|w| crate::geometry::point_polyline_distance(x, w) <= keep)
                 .count();
-            let hits = |p: PositionId| discs_overlap(space.centres[p], space.radii[p], x, r);
+            let standing = space.mover_stand(x);
+            let hits = |p: PositionId| space.stand(p).overlaps(&standing);
             let goals = goal_ids(n).filter(|&g| hits(g)).count();
             let starts = (0..n).filter(|&s| hits(s)).count();
             scored.push(((crossed, goals, starts), x));
@@ -160,9 +167,8 @@ pub(crate) fn free_space_spots_in(graph: &RegionGraph, layer: usize, max: usize)
 pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u64) -> Vec<Point> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ SAMPLING_STREAM);
     let (lo, hi) = crate::geometry::bbox(&inst.workspace.ring());
-    let centres = inst.positions();
-    let radii = crate::regions::position_radii(inst, centres.len());
-    let mut taken: Vec<(Point, f64)> = centres.into_iter().zip(radii).collect();
+    // `space` is a layer of the graph of the instance's positions.
+    let mut taken: Vec<Stand> = (0..inst.num_positions()).map(|p| space.stand(p)).collect();
     let mut out = Vec::with_capacity(settings.count);
     let r = space.radius;
     for _ in 0..settings.count {
@@ -173,14 +179,12 @@ pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u6
             tries += 1;
             let p = Point::new(rng.random_range(lo.x..=hi.x), rng.random_range(lo.y..=hi.y));
             // A spot on an existing position would add nothing.
-            if !space.in_free_space(p) || taken.iter().any(|&(q, _)| q.dist(p) < 1e-6 * r) {
+            if !space.in_free_space(p) || taken.iter().any(|q| q.centre().dist(p) < 1e-6 * r) {
                 continue;
             }
             drawn += 1;
-            let overlaps = taken
-                .iter()
-                .filter(|&&(q, rq)| discs_overlap(p, r, q, rq))
-                .count();
+            let standing = space.mover_stand(p);
+            let overlaps = taken.iter().filter(|q| standing.overlaps(q)).count();
             if best.is_none_or(|(b, _)| overlaps < b) {
                 best = Some((overlaps, p));
             }
@@ -189,7 +193,7 @@ pub fn sample(inst: &Instance, space: &Space, settings: BufferSettings, seed: u6
             }
         }
         let Some((_, p)) = best else { break };
-        taken.push((p, r));
+        taken.push(space.mover_stand(p));
         out.push(p);
     }
     out
@@ -238,10 +242,13 @@ impl BufferedGraph {
         inst: &Instance,
         base: &RegionGraph,
         buffers: BufferSettings,
-        extra: &[(Point, f64)],
+        extra: &[(Point, Kind)],
         seed: u64,
         interrupt: &dyn Interrupt,
     ) -> Option<Self> {
+        if base.space().shaped.is_some() {
+            return Self::build_bodies(inst, base, buffers, extra, seed, interrupt);
+        }
         let region = base.space().settings;
         let mut centres = inst.positions();
         let mut radii = crate::regions::position_radii(inst, centres.len());
@@ -265,7 +272,10 @@ impl BufferedGraph {
             add(sample(inst, layer, buffers, stream));
             add(free_space_spots_in(base, k, buffers.free_space));
         }
-        for &(c, r) in extra {
+        for &(c, kind) in extra {
+            let Kind::Disc(r) = kind else {
+                unreachable!("a body among discs")
+            };
             centres.push(c);
             radii.push(r);
         }
@@ -292,6 +302,71 @@ impl BufferedGraph {
                     })
                     .collect()
             })
+            .collect();
+        Some(BufferedGraph {
+            graph,
+            buffers,
+            clean,
+            overlapping,
+        })
+    }
+
+    /// [`BufferedGraph::build`] for objects of any shape: the spots of each
+    /// class are for a body of that class (its family, its angle), sampled
+    /// and taken from the free space of its layer, the settings' counts
+    /// shared among the layers (one each at least), so that a table of many
+    /// classes gets as many candidates in all as one of discs.
+    fn build_bodies(
+        inst: &Instance,
+        base: &RegionGraph,
+        buffers: BufferSettings,
+        extra: &[(Point, Kind)],
+        seed: u64,
+        interrupt: &dyn Interrupt,
+    ) -> Option<Self> {
+        let space = base.space();
+        let sh = space.shaped.as_ref().expect("a graph of bodies");
+        let mut positions = crate::regions::body_positions(inst, &sh.families);
+        let layers = base.layers.len();
+        let share = |count: usize| {
+            if count == 0 {
+                0
+            } else {
+                count.div_ceil(layers).max(1)
+            }
+        };
+        let per_layer = BufferSettings {
+            count: share(buffers.count),
+            free_space: share(buffers.free_space),
+            ..buffers
+        };
+        for (k, layer) in base.layers.iter().enumerate() {
+            let Kind::Body { family, angle } = layer.mover_kind() else {
+                unreachable!("a layer of discs among bodies")
+            };
+            let stream = seed ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let spots = sample(inst, layer, per_layer, stream)
+                .into_iter()
+                .chain(free_space_spots_in(base, k, per_layer.free_space));
+            positions.extend(spots.map(|x| (family, Pose::new(x, angle))));
+        }
+        for &(c, kind) in extra {
+            if let Kind::Body { family, angle } = kind {
+                positions.push((family, Pose::new(c, angle)));
+            }
+        }
+        let graph = crate::regions::graph_of_bodies(inst, space.settings, &positions, interrupt)?;
+        let all = positions.len();
+        let g = graph.space();
+        let sg = first_buffer_id(inst.n());
+        let clean = (0..all)
+            .map(|p| !(0..sg).any(|q| g.centres[q] != g.centres[p] && g.overlap(p, q)))
+            .collect();
+        let buffers = (sg..all)
+            .filter(|&b| graph.position_region[b].is_some())
+            .collect();
+        let overlapping = (0..all)
+            .map(|p| (0..all).filter(|&q| q == p || g.overlap(q, p)).collect())
             .collect();
         Some(BufferedGraph {
             graph,
@@ -390,7 +465,7 @@ impl BufferedGraph {
         // of position `q` is that of the object there.
         let space = self.graph.space();
         let near = &self.overlapping[p];
-        space.radii[p] == space.radii[o]
+        space.same_kind(p, o)
             && !at
                 .iter()
                 .enumerate()

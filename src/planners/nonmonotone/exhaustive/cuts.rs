@@ -2,7 +2,6 @@
 //! object off its goal, and disjoint cycles of waiting.
 
 use crate::bitset::PosSet;
-use crate::geometry::clearance::discs_overlap;
 use crate::planners::nonmonotone::Problem;
 
 /// The positions of `prob`'s graph whose disc overlaps each object's goal
@@ -13,15 +12,7 @@ pub(super) fn goal_blockers(prob: &Problem) -> Vec<PosSet> {
         .iter()
         .map(|&g| {
             (0..space.centres.len())
-                .filter(|&q| {
-                    q != g
-                        && discs_overlap(
-                            space.centres[g],
-                            space.radii[g],
-                            space.centres[q],
-                            space.radii[q],
-                        )
-                })
+                .filter(|&q| q != g && space.overlap(g, q))
                 .collect()
         })
         .collect()

@@ -75,9 +75,12 @@ const EMPTY: Small = Small::MAX;
 
 /// The lattice plan of `inst`, if one is found within `limits` and `nodes`
 /// puzzle states in all (`None` as well for instances with discs of
-/// different sizes), and the states expanded.
+/// different sizes or objects of other shapes), and the states expanded.
 pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<Action>>, u64) {
-    if !inst.radii.iter().all(|&r| r == inst.radius) || inst.n() >= EMPTY as usize {
+    if inst.is_shaped()
+        || !inst.radii.iter().all(|&r| r == inst.radius)
+        || inst.n() >= EMPTY as usize
+    {
         return (None, 0);
     }
     let mut grid = Grid::new(inst);

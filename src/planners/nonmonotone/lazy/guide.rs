@@ -67,7 +67,7 @@ impl Parkers {
             let Some(&end) = a.path.last() else { continue };
             let r = space.radii[a.object];
             let nearest = (0..space.centres.len())
-                .filter(|&q| space.radii[q] == r && graph.position_region[q].is_some())
+                .filter(|&q| space.same_kind(q, a.object) && graph.position_region[q].is_some())
                 .map(|q| (q, space.centres[q].minus(end).norm()))
                 .filter(|&(_, d)| d <= r)
                 .min_by(|a, b| a.1.total_cmp(&b.1));

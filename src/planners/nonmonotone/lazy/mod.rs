@@ -138,14 +138,14 @@ const SPOT_RUN_NODES: u64 = 20_000;
 
 /// Where the first `runs` runs of `lazy` (greedy, then with the lookahead)
 /// park objects on the graph `base` of an instance's positions: the centres
-/// of the spots their shortened plans use, with the radius of the disc
-/// parked there, for the candidates of the exhaustive search (the source of
+/// of the spots their shortened plans use, with what is parked there (the
+/// disc's radius, or the body and its angle), for the candidates of the exhaustive search (the source of
 /// [`BufferSettings::lazy_runs`]).
 pub(crate) fn parking_spots(
     base: &crate::regions::RegionGraph,
     runs: u32,
     limits: &Limits,
-) -> Vec<(crate::geometry::Point, f64)> {
+) -> Vec<(crate::geometry::Point, crate::regions::Kind)> {
     let cfg = Lazy::default();
     let start = super::start_arrangement(base.space());
     let goals: Vec<_> = crate::instance::goal_ids(base.space().n).collect();
@@ -172,7 +172,8 @@ pub(crate) fn parking_spots(
         let moves = run.decisions();
         let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves);
         for (_, p) in moves {
-            let c = world.graph.space().disc_at(p);
+            let space = world.graph.space();
+            let c = (space.centres[p], space.kind_of(p));
             if p >= base.space().num_positions() && !spots.contains(&c) {
                 spots.push(c);
             }

@@ -11,7 +11,7 @@
 //! may be parked on the path where the mover can still go around it.
 
 use super::run::Run;
-use crate::geometry::clearance::discs_overlap;
+use crate::geometry::stand::Stand;
 use crate::geometry::{Point, point_polyline_distance};
 use crate::instance::PositionId;
 use crate::planners::held_by_others;
@@ -77,11 +77,12 @@ impl Run<'_> {
         all < GOAL_LEAVES && for_o < GOAL_LEAVES_FOR_ONE
     }
 
-    /// Adds a position at `spot` to the graph; the ways through the regions
-    /// its disc covers are found again.
-    fn add_spot(&mut self, b: usize, spot: Point) -> PositionId {
-        let r = self.w.graph.space().radii[b];
-        let (p, covered) = self.w.graph.add_position_touching(spot, r);
+    /// Adds a position at `spot` to the graph, holding `b` as it stands in
+    /// the spot's layer; the ways through the regions its disc (or body)
+    /// covers are found again.
+    fn add_spot(&mut self, spot: Spot) -> PositionId {
+        let kind = self.w.graph.layers[spot.layer].mover_kind();
+        let (p, covered) = self.w.graph.add_kind_touching(spot.at, kind);
         self.ways.cover(covered);
         p
     }
@@ -108,7 +109,10 @@ impl Run<'_> {
         let Some(spot) = self.ranked_spots(b, o, path, keep, 1).pop() else {
             return false;
         };
-        let p = self.add_spot(b, spot);
+        if self.limits.expired() {
+            return false;
+        }
+        let p = self.add_spot(spot);
         if !self.can_move(b, p) {
             return false;
         }
@@ -124,7 +128,11 @@ impl Run<'_> {
             return false;
         }
         for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
-            let p = self.add_spot(b, spot);
+            // Each spot cuts every layer: past the deadline, none more.
+            if self.limits.expired() {
+                return false;
+            }
+            let p = self.add_spot(spot);
             if !self.can_move(b, p) {
                 continue;
             }
@@ -149,18 +157,18 @@ impl Run<'_> {
         path: &[Point],
         keep: f64,
         count: usize,
-    ) -> Vec<Point> {
+    ) -> Vec<Spot> {
         let others = held_by_others(&self.at, b);
         let regions = self.w.graph.reachable_regions(self.at[b], &others);
         let layer = self.w.graph.layer_of(self.at[b]);
         let r = layer.radius;
         let here = layer.centres[self.at[b]];
-        let occupied: Vec<(Point, f64)> = others.iter().map(|q| layer.disc_at(q)).collect();
+        let occupied: Vec<Stand> = others.iter().map(|q| layer.stand(q)).collect();
         let pending = self.pending();
-        let remaining: Vec<(Point, f64)> = pending
+        let remaining: Vec<Stand> = pending
             .iter()
             .filter(|&&j| j != b && j != o)
-            .map(|&j| layer.disc_at(self.goals[j]))
+            .map(|&j| layer.stand(self.goals[j]))
             .collect();
         // Which other objects' ways pass through each region.
         let mut through: FxHashMap<RegionId, Vec<u32>> = FxHashMap::default();
@@ -178,23 +186,24 @@ impl Run<'_> {
         // back to its own.
         let (home, cleared) = (
             layer.centres[self.goals[b]],
-            (o != b).then(|| layer.disc_at(self.goals[o])),
+            (o != b).then(|| layer.stand(self.goals[o])),
         );
-        let mut scored: Vec<(f64, Point)> = Vec::new();
+        let mut scored: Vec<(f64, Spot)> = Vec::new();
         for reg in regions {
             let Some(x) = self.w.spots.point(&self.w.graph, reg) else {
                 continue;
             };
+            // The spot's layer: `b`'s own, or another class of its outline
+            // that a turn on the way reaches.
+            let spot_layer = self.w.graph.regions[reg as usize].layer;
+            let standing = self.w.graph.layers[spot_layer].mover_stand(x);
             if point_polyline_distance(x, path) <= keep
-                || occupied.iter().any(|&(c, rc)| discs_overlap(c, rc, x, r))
-                || !self.w.graph.layer_of(self.at[b]).in_free_space(x)
+                || occupied.iter().any(|c| c.overlaps(&standing))
+                || !self.w.graph.layers[spot_layer].in_free_space(x)
             {
                 continue;
             }
-            let goals_hit = remaining
-                .iter()
-                .filter(|&&(g, rg)| discs_overlap(g, rg, x, r))
-                .count();
+            let goals_hit = remaining.iter().filter(|g| g.overlaps(&standing)).count();
             // Ways through the spot's region or the regions around it (a disc
             // reaches about two regions away in a cluttered decomposition).
             let adj = &self.w.graph.adjacency;
@@ -211,20 +220,36 @@ impl Run<'_> {
                 .collect();
             near.sort_unstable();
             near.dedup();
-            let back_blocked = cleared.is_some_and(|(g, rg)| {
-                g != home && point_polyline_distance(g, &[x, home]) < r + rg
+            let back_blocked = cleared.as_ref().is_some_and(|g| {
+                g.centre() != home
+                    && point_polyline_distance(g.centre(), &[x, home])
+                        < standing.reach() + g.reach()
             });
             let score = GOAL_PENALTY * goals_hit as f64
                 + RETURN_PENALTY * f64::from(u8::from(back_blocked))
                 + WAY_PENALTY * near.len() as f64
                 + TRAVEL_PENALTY * here.dist(x) / r
                 + self.jitter();
-            scored.push((score, x));
+            scored.push((
+                score,
+                Spot {
+                    at: x,
+                    layer: spot_layer,
+                },
+            ));
         }
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
         scored.truncate(count);
         scored.into_iter().map(|(_, x)| x).collect()
     }
+}
+
+/// A parking spot: a point of a region of the graph and the region's layer
+/// (for a body, the class of its outline it parks in).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Spot {
+    pub(super) at: Point,
+    pub(super) layer: usize,
 }
 
 #[cfg(test)]
@@ -265,6 +290,7 @@ mod tests {
         let spots: Vec<_> = run
             .ranked_spots(1, 0, &[], 0.0, 50)
             .into_iter()
+            .map(|s| s.at)
             .filter(|&x| !behind(x))
             .collect();
         assert!(!spots.is_empty());
@@ -289,7 +315,11 @@ mod tests {
         let mut run = Run::new(&mut w, &cfg, vec![0, goals[1], 2], goals, greedy(), &limits);
         run.refresh_ways();
         let path = [inst.starts[0], inst.goals[0]];
-        let spots = run.ranked_spots(1, 0, &path, 2.0, 100);
+        let spots: Vec<_> = run
+            .ranked_spots(1, 0, &path, 2.0, 100)
+            .into_iter()
+            .map(|s| s.at)
+            .collect();
         let (home, cleared) = (inst.goals[1], inst.goals[0]);
         let behind = |x| point_polyline_distance(cleared, &[x, home]) < 2.0;
         // Some spots lie behind object 0's goal, and every one that does comes

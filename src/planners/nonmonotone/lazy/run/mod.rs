@@ -139,7 +139,7 @@ pub(super) struct Run<'w> {
     rng: ChaCha8Rng,
     noise: f64,
     lookahead: usize,
-    limits: &'w Limits,
+    pub limits: &'w Limits,
     /// Work done: arrangements made (moves applied, those taken back
     /// included) and states of the monotone-finish attempts.
     pub nodes: u64,

@@ -6,15 +6,13 @@ use super::{
     UNREACHABLE_COST,
 };
 use crate::bitset::ObjSet;
-use crate::geometry::Point;
-use crate::geometry::clearance::overlapping_pairs;
-use crate::instance::PositionId;
+use crate::geometry::stand::{Stand, overlapping_stands};
 use crate::plan::Status;
 use crate::planners::bounds::dependency_graph;
 use crate::planners::held_by_others;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
 use crate::planners::nonmonotone::lazy::ways::find_way;
-use crate::regions::realize_in;
+use crate::regions::{realize_bodies, realize_in};
 
 impl Run<'_> {
     /// Whether no monotone completion can exist from here, by the overhand
@@ -26,23 +24,21 @@ impl Run<'_> {
     fn surely_not_monotone(&self) -> bool {
         let pending = self.pending();
         let space = self.w.graph.space();
-        let centre = |p: PositionId| space.centres[p];
-        let at_rest: Vec<(Point, f64)> = (0..self.n())
+        let at_rest: Vec<Stand> = (0..self.n())
             .filter(|&j| self.at[j] == self.goals[j])
-            .map(|j| (centre(self.at[j]), space.radii[j]))
+            .map(|j| space.stand(self.at[j]))
             .collect();
-        let arriving: Vec<(Point, f64)> = pending
+        let arriving: Vec<Stand> = pending
             .iter()
-            .map(|&i| (centre(self.goals[i]), space.radii[i]))
+            .map(|&i| space.stand(self.goals[i]))
             .collect();
-        let blocked_by_one_at_rest = !overlapping_pairs(&at_rest, &arriving).is_empty();
+        let blocked_by_one_at_rest = !overlapping_stands(&at_rest, &arriving).is_empty();
         blocked_by_one_at_rest
             || petgraph::algo::toposort(
                 &dependency_graph(
-                    |i| centre(self.at[i]),
-                    |i| centre(self.goals[i]),
+                    |i| space.stand(self.at[i]),
+                    |i| space.stand(self.goals[i]),
                     &pending,
-                    |i| space.radii[i],
                 ),
                 None,
             )
@@ -176,14 +172,22 @@ impl Run<'_> {
             // it). The straight segment when it keeps clear of them, which
             // needs no overlay of the whole free space.
             let space = self.w.graph.layer_of(self.at[o]);
-            let others: Vec<_> = occupied.iter().map(|q| space.disc_at(q)).collect();
-            let (from, to) = (space.centres[self.at[o]], space.centres[goal]);
-            let path = if space.segment_clear(from, to, others.iter().copied()) {
-                vec![from, to]
-            } else {
-                match realize_in(space, self.at[o], goal, &occupied, &others) {
-                    Ok(path) => path,
+            let path = if space.shaped.is_some() {
+                // A body's route, turns and all: its points are where it goes.
+                match realize_bodies(&self.w.graph, self.at[o], goal, &occupied, None) {
+                    Ok(route) => route.points,
                     Err(_) => return false,
+                }
+            } else {
+                let others: Vec<_> = occupied.iter().map(|q| space.disc_at(q)).collect();
+                let (from, to) = (space.centres[self.at[o]], space.centres[goal]);
+                if space.segment_clear(from, to, others.iter().copied()) {
+                    vec![from, to]
+                } else {
+                    match realize_in(space, self.at[o], goal, &occupied, &others) {
+                        Ok(path) => path,
+                        Err(_) => return false,
+                    }
                 }
             };
             let mut left = blockers.clone();

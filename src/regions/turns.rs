@@ -1,0 +1,226 @@
+//! Turn nodes: where an object of any shape turns in place, joining the
+//! layers of two classes of its family in the region graph.
+//!
+//! A turn node is a region with no shape. It stands for turning about one
+//! point `at` from one class's angle to another's (by `delta`, the shorter
+//! way when the walls allow it, else the longer), and its interference set
+//! holds the positions whose bodies the turning object would meet (exact
+//! vertex-edge tests, stricter than the checker's by the planners' safety).
+//! It is adjacent to the region holding `at` in each of the two layers, so a
+//! walk from a start of one class to a goal of another passes through one.
+//!
+//! Turns are tried at the anchors of the family's positions (turning where
+//! it stands, at its goal or on a parking spot) and at a few open spots of
+//! each layer (regions that no position covers, largest first).
+
+use super::decompose::Region;
+use super::graph::{RegionGraph, RegionId};
+use crate::bitset::PosSet;
+use crate::geometry::Point;
+use crate::instance::PositionId;
+
+/// Open spots (points of regions no position covers) tried per layer.
+const OPEN_SPOTS: usize = 6;
+
+/// A turn in place.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Turn {
+    /// The pivot: the object's reference point while it turns.
+    pub(crate) at: Point,
+    /// The layers it joins: from the first's class to the second's.
+    pub(crate) layers: [usize; 2],
+    /// The signed angle turned, going from the first layer to the second.
+    pub(crate) delta: f64,
+}
+
+impl Turn {
+    /// The angle turned when going from layer `from` (one of the two).
+    pub(crate) fn delta_from(&self, from: usize) -> f64 {
+        if from == self.layers[0] {
+            self.delta
+        } else {
+            -self.delta
+        }
+    }
+
+    /// The layer reached when going from layer `from`.
+    pub(crate) fn other(&self, from: usize) -> usize {
+        if from == self.layers[0] {
+            self.layers[1]
+        } else {
+            self.layers[0]
+        }
+    }
+}
+
+impl RegionGraph {
+    /// The layers of each family with more than one class: (family, layers).
+    fn family_layers(&self) -> Vec<(usize, Vec<usize>)> {
+        let mut out: Vec<(usize, Vec<usize>)> = Vec::new();
+        for (k, space) in self.layers.iter().enumerate() {
+            let Some(sh) = &space.shaped else { continue };
+            match out.iter_mut().find(|(f, _)| *f == sh.family) {
+                Some((_, v)) => v.push(k),
+                None => out.push((sh.family, vec![k])),
+            }
+        }
+        out.retain(|(_, v)| v.len() > 1);
+        out
+    }
+
+    /// Adds the turn nodes of a graph of bodies (see the module doc).
+    pub(super) fn add_turns(&mut self) {
+        for (_, layers) in self.family_layers() {
+            let mut spots: Vec<Point> = Vec::new();
+            for &k in &layers {
+                let space = &self.layers[k];
+                spots.extend(
+                    (0..space.num_positions())
+                        .filter(|&p| space.is_own(p))
+                        .map(|p| space.anchors[p]),
+                );
+            }
+            for &k in &layers {
+                spots.extend(self.open_spots(k));
+            }
+            // One turn per place (a start on its own goal, say).
+            let mut seen = rustc_hash::FxHashSet::default();
+            spots.retain(|q| seen.insert((q.x.to_bits(), q.y.to_bits())));
+            for (a, &la) in layers.iter().enumerate() {
+                for &lb in &layers[a + 1..] {
+                    for &q in &spots {
+                        self.add_turn(q, la, lb);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Up to [`OPEN_SPOTS`] points of layer `k`'s largest regions that no
+    /// position covers.
+    fn open_spots(&self, k: usize) -> Vec<Point> {
+        let mut open: Vec<(f64, RegionId)> = self
+            .regions
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| {
+                r.layer == k && r.turn.is_none() && r.interference.is_empty() && r.area > 0.0
+            })
+            .map(|(i, r)| (r.area, i as RegionId))
+            .collect();
+        open.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        open.into_iter()
+            .take(OPEN_SPOTS)
+            .filter_map(|(_, r)| self.interior_point(r))
+            .collect()
+    }
+
+    /// Adds the node of a turn about `q` from layer `la`'s class to `lb`'s,
+    /// when `q` lies in both layers' free space and the walls let the object
+    /// turn one way or the other; returns it.
+    pub(crate) fn add_turn(&mut self, q: Point, la: usize, lb: usize) -> Option<RegionId> {
+        let ra = self.locate_in(la, q)?;
+        let rb = self.locate_in(lb, q)?;
+        let space = &self.layers[la];
+        let sh = space.shaped.as_ref()?;
+        let to = self.layers[lb].shaped.as_ref()?.angle;
+        let f = sh.family;
+        let [short, long] = sh.families.shapes[f]
+            .turn_targets(sh.angle, to)
+            .map(|t| t - sh.angle);
+        let reach = sh.reach + space.disc_radius;
+        let near = |p: PositionId| space.centres[p].dist(q) <= reach;
+        let candidates: Vec<PositionId> = (0..space.num_positions()).filter(|&p| near(p)).collect();
+        let (delta, meets) = [short, long].into_iter().find_map(|d| {
+            sh.turn_meets(q, (sh.angle, sh.angle + d), candidates.iter().copied())
+                .map(|m| (d, m))
+        })?;
+        let ip = space.grid.to_int(q);
+        let id = self.regions.len() as RegionId;
+        self.regions.push(Region {
+            shape: Vec::new(),
+            interference: meets.into_iter().collect::<PosSet>(),
+            lo: ip,
+            hi: ip,
+            area: 0.0,
+            layer: la,
+            turn: Some(Turn {
+                at: q,
+                layers: [la, lb],
+                delta,
+            }),
+        });
+        self.adjacency.push(vec![ra, rb]);
+        self.adjacency[id as usize].sort_unstable();
+        for r in [ra, rb] {
+            let v = &mut self.adjacency[r as usize];
+            v.push(id);
+            v.sort_unstable();
+        }
+        Some(id)
+    }
+
+    /// After position `p` was added to a graph of bodies: the turns its body
+    /// would meet list it, the turns whose regions were cut (`split`) are
+    /// joined to the pieces (`changed`), and turns are added at `p`'s
+    /// anchor. Returns the turn nodes that now list `p`.
+    pub(super) fn update_turns(
+        &mut self,
+        p: PositionId,
+        split: &[RegionId],
+        changed: &[RegionId],
+    ) -> Vec<RegionId> {
+        let mut covered = Vec::new();
+        let turns: Vec<RegionId> = (0..self.regions.len() as RegionId)
+            .filter(|&t| self.regions[t as usize].turn.is_some())
+            .collect();
+        for &t in &turns {
+            let turn = self.regions[t as usize].turn.clone().expect("a turn node");
+            let [la, lb] = turn.layers;
+            let space = &self.layers[la];
+            let sh = space.shaped.as_ref().expect("a layer of bodies");
+            if space.centres[p].dist(turn.at) <= sh.reach + space.disc_radius
+                && sh
+                    .turn_meets(turn.at, (sh.angle, sh.angle + turn.delta), [p])
+                    .is_none_or(|m| !m.is_empty())
+            {
+                self.regions[t as usize].interference.insert(p);
+                covered.push(t);
+            }
+            // Joined to a region that was cut: to the piece holding the pivot.
+            let ends = self.adjacency[t as usize].clone();
+            if ends.iter().any(|r| split.contains(r)) {
+                for r in ends {
+                    self.adjacency[r as usize].retain(|&x| x != t);
+                }
+                let mut joined = Vec::new();
+                for l in [la, lb] {
+                    let holder = self
+                        .locate_among(turn.at, l, changed)
+                        .or_else(|| self.locate_in(l, turn.at));
+                    joined.extend(holder);
+                }
+                for &r in &joined {
+                    let v = &mut self.adjacency[r as usize];
+                    v.push(t);
+                    v.sort_unstable();
+                }
+                joined.sort_unstable();
+                self.adjacency[t as usize] = joined;
+            }
+        }
+        // Turns at the new position, for a body of a family with classes
+        // in more than one layer.
+        if let Some(k) = self.own_layer(p) {
+            let family = self.layers[k].shaped.as_ref().map(|sh| sh.family);
+            let others: Vec<usize> = (0..self.layers.len())
+                .filter(|&l| l != k && self.layers[l].shaped.as_ref().map(|sh| sh.family) == family)
+                .collect();
+            let q = self.layers[k].anchors[p];
+            for l in others {
+                self.add_turn(q, k, l);
+            }
+        }
+        covered
+    }
+}
