@@ -165,7 +165,54 @@ fn halo_label(x: f64, y: f64, size: f64, text: &str, colour: &str) -> Text {
 }
 
 fn disc_font(inst: &Instance, f: &Frame) -> f64 {
-    (f.len(inst.smallest_radius()) * 0.9).clamp(6.0, 24.0)
+    let smallest = if inst.is_shaped() {
+        (0..inst.n())
+            .map(|i| object_size(inst, i))
+            .fold(f64::INFINITY, f64::min)
+    } else {
+        inst.smallest_radius()
+    };
+    (f.len(smallest) * 0.9).clamp(6.0, 24.0)
+}
+
+/// Object `i`'s outline placed at `pose`, for a table of shapes (`None`
+/// for a disc, drawn as a circle).
+pub(crate) fn placed_outline(
+    inst: &Instance,
+    i: usize,
+    pose: crate::geometry::shape::Pose,
+) -> Option<Vec<Point>> {
+    let shape = inst.shape_of(i);
+    if !inst.is_shaped() || shape.is_disc() {
+        return None;
+    }
+    Some(
+        shape
+            .outline(48)
+            .into_iter()
+            .map(|v| crate::geometry::shape::rotate(v, pose.theta).plus(pose.at))
+            .collect(),
+    )
+}
+
+/// Object `i`'s radius as drawn: its disc's (on a table of shapes, the
+/// disc shape's radius).
+pub(crate) fn drawn_radius(inst: &Instance, i: usize) -> f64 {
+    if inst.is_shaped() {
+        inst.shape_of(i).reach()
+    } else {
+        inst.radius_of(i)
+    }
+}
+
+/// The size of object `i` for its label and rings: its radius, or for a
+/// shape the radius of the disc of its area.
+fn object_size(inst: &Instance, i: usize) -> f64 {
+    if inst.is_shaped() {
+        (inst.shape_of(i).area() / std::f64::consts::PI).sqrt()
+    } else {
+        inst.radius_of(i)
+    }
 }
 
 fn buffers_layer(inst: &Instance, f: &Frame) -> Group {
@@ -185,7 +232,18 @@ fn goals_layer(inst: &Instance, f: &Frame) -> Group {
     let mut g = Group::new().set("class", "goals");
     for (i, goal) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*goal);
-        let r = f.len(inst.radius_of(i));
+        if let Some(ring) = placed_outline(inst, i, inst.goal_pose(i)) {
+            g = g.add(
+                Polygon::new()
+                    .set("points", f.points(&ring))
+                    .set("fill", "none")
+                    .set("stroke", object_colour(i))
+                    .set("stroke-width", 2.0)
+                    .set("stroke-dasharray", "5,4"),
+            );
+            continue;
+        }
+        let r = f.len(drawn_radius(inst, i));
         g = g.add(dashed_ring((x, y), r, &object_colour(i), 2.0, "5,4"));
     }
     g
@@ -196,16 +254,26 @@ fn starts_layer(inst: &Instance, f: &Frame) -> Group {
     let font = disc_font(inst, f);
     for (i, s) in inst.starts.iter().enumerate() {
         let (x, y) = f.map(*s);
-        let r = f.len(inst.radius_of(i));
-        g = g.add(
-            Circle::new()
-                .set("cx", x)
-                .set("cy", y)
-                .set("r", r)
-                .set("fill", object_colour(i))
-                .set("fill-opacity", 0.85)
-                .set("stroke", "#222"),
-        );
+        if let Some(ring) = placed_outline(inst, i, inst.start_pose(i)) {
+            g = g.add(
+                Polygon::new()
+                    .set("points", f.points(&ring))
+                    .set("fill", object_colour(i))
+                    .set("fill-opacity", 0.85)
+                    .set("stroke", "#222"),
+            );
+        } else {
+            let r = f.len(drawn_radius(inst, i));
+            g = g.add(
+                Circle::new()
+                    .set("cx", x)
+                    .set("cy", y)
+                    .set("r", r)
+                    .set("fill", object_colour(i))
+                    .set("fill-opacity", 0.85)
+                    .set("stroke", "#222"),
+            );
+        }
         g = g.add(label(x, y, font, &i.to_string(), "white"));
     }
     g
@@ -217,7 +285,7 @@ fn goal_labels_layer(inst: &Instance, f: &Frame) -> Group {
     let font = (disc_font(inst, f) * 0.8).max(SMALL);
     for (i, goal) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*goal);
-        let r = f.len(inst.radius_of(i));
+        let r = f.len(object_size(inst, i));
         // In the upper half of the goal circle, where a start disc that
         // covers the goal's centre leaves the label apart from its own number.
         g = g.add(halo_label(
@@ -367,7 +435,7 @@ fn culprits_layer(inst: &Instance, plan: &Plan, f: &Frame) -> Group {
         if i >= inst.n() {
             continue;
         }
-        let r = f.len(inst.radius_of(i));
+        let r = f.len(object_size(inst, i));
         // The start ringed solid, the goal dashed.
         for (at, width, dashes) in [(inst.starts[i], 3.0, "none"), (inst.goals[i], 2.0, "4,3")] {
             g = g.add(dashed_ring(f.map(at), r + 3.0, INVALID, width, dashes));

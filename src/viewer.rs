@@ -1,6 +1,7 @@
 //! A self-contained HTML plan viewer: the instance as SVG, the objects as discs
-//! that move one at a time along the plan's exact polylines, with play, pause,
-//! step and speed controls. No network access, no external files.
+//! or outlines that move one at a time along the plan's exact polylines (and
+//! turn where the plan turns them), with play, pause, step and speed
+//! controls. No network access, no external files.
 
 use crate::instance::Instance;
 use crate::plan::Plan;
@@ -16,13 +17,27 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
         [round2(x), round2(y)]
     };
     let culprits = plan.stats.culprits.clone().unwrap_or_default();
+    // Pixels point down: a plane angle turns the other way on the screen.
+    let outline = |i: usize| -> Option<Vec<[f64; 2]>> {
+        let shape = inst.shape_of(i);
+        (inst.is_shaped() && !shape.is_disc()).then(|| {
+            shape
+                .outline(48)
+                .iter()
+                .map(|v| [round2(f.len(v.x)), round2(-f.len(v.y))])
+                .collect()
+        })
+    };
     let objects: Vec<_> = (0..inst.n())
         .map(|i| {
             json!({
                 "start": map(inst.starts[i]),
+                "angle": inst.start_pose(i).theta,
                 "goal": map(inst.goals[i]),
                 "colour": object_colour(i),
-                "radius": round2(f.len(inst.radius_of(i))),
+                "radius": round2(f.len(crate::render::drawn_radius(inst, i))),
+                "reach": round2(f.len(inst.shape_of(i).reach())),
+                "outline": outline(i),
                 "culprit": culprits.contains(&i),
             })
         })
@@ -38,6 +53,7 @@ pub fn viewer_html(inst: &Instance, plan: &Plan) -> String {
             json!({
                 "object": a.object,
                 "path": a.path.iter().map(|&p| map(p)).collect::<Vec<_>>(),
+                "angles": (0..a.path.len()).map(|k| a.angle(k)).collect::<Vec<_>>(),
                 "to_goal": to_goal,
             })
         })
@@ -86,7 +102,15 @@ fn background_svg(inst: &Instance, f: &Frame) -> String {
     for (i, g) in inst.goals.iter().enumerate() {
         let (x, y) = f.map(*g);
         let c = object_colour(i);
-        let r = f.len(inst.radius_of(i));
+        if let Some(ring) = crate::render::placed_outline(inst, i, inst.goal_pose(i)) {
+            s.push_str(&format!(
+                r##"<polygon points="{}" fill="none" stroke="{c}" stroke-width="2" stroke-dasharray="5,4"/><text x="{x:.2}" y="{:.2}" font-size="{font:.1}" font-family="sans-serif" text-anchor="middle" fill="{c}">{i}'</text>"##,
+                f.points(&ring),
+                y + font * 0.35
+            ));
+            continue;
+        }
+        let r = f.len(crate::render::drawn_radius(inst, i));
         s.push_str(&format!(
             r##"<circle cx="{x:.2}" cy="{y:.2}" r="{r:.2}" fill="none" stroke="{c}" stroke-width="2" stroke-dasharray="5,4"/><text x="{x:.2}" y="{:.2}" font-size="{font:.1}" font-family="sans-serif" text-anchor="middle" fill="{c}">{i}'</text>"##,
             y + font * 0.35
@@ -139,17 +163,28 @@ const speed = document.getElementById("speed");
 const r = DATA.radius;
 const font = Math.min(24, Math.max(6, r * 0.9));
 // Positions after each prefix of moves: positions[k][i] is object i after k moves.
-const positions = [DATA.objects.map(o => o.start)];
+// A pose is [x, y, angle] (pixels, radians counter-clockwise in the plane).
+const poses = m => m.path.map((p, k) => [p[0], p[1], m.angles[k]]);
+const positions = [DATA.objects.map(o => [o.start[0], o.start[1], o.angle])];
 for (const m of DATA.moves) {
   const next = positions[positions.length - 1].slice();
-  next[m.object] = m.path[m.path.length - 1];
+  const ps = poses(m);
+  next[m.object] = ps[ps.length - 1];
   positions.push(next);
 }
+const shapes = [];
 const nodes = DATA.objects.map((o, i) => {
   const g = document.createElementNS(NS, "g");
   g.setAttribute("data-object", i);
-  const c = document.createElementNS(NS, "circle");
-  c.setAttribute("r", o.radius);
+  let c;
+  if (o.outline) {
+    c = document.createElementNS(NS, "polygon");
+    c.setAttribute("points", o.outline.map(p => p.join(",")).join(" "));
+  } else {
+    c = document.createElementNS(NS, "circle");
+    c.setAttribute("r", o.radius);
+  }
+  shapes.push(c);
   c.setAttribute("fill", o.colour);
   c.setAttribute("fill-opacity", "0.85");
   c.setAttribute("stroke", o.culprit ? "#d00000" : "#222");
@@ -166,11 +201,17 @@ const nodes = DATA.objects.map((o, i) => {
   discs.appendChild(g);
   return g;
 });
-function place(i, p) { nodes[i].setAttribute("transform", `translate(${p[0]},${p[1]})`); }
-function lengths(path) {
+function place(i, p) {
+  nodes[i].setAttribute("transform", `translate(${p[0]},${p[1]})`);
+  // The outline turns (the plane's counter-clockwise is clockwise on screen); the label stays upright.
+  if (DATA.objects[i].outline) shapes[i].setAttribute("transform", `rotate(${-p[2] * 180 / Math.PI})`);
+}
+// Arc length along a move, a turn counting as the distance its farthest point travels.
+function lengths(path, reach) {
   const acc = [0];
   for (let k = 1; k < path.length; k++) {
-    acc.push(acc[k - 1] + Math.hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]));
+    const slide = Math.hypot(path[k][0] - path[k - 1][0], path[k][1] - path[k - 1][1]);
+    acc.push(acc[k - 1] + slide + Math.abs(path[k][2] - path[k - 1][2]) * reach);
   }
   return acc;
 }
@@ -179,7 +220,8 @@ function along(path, acc, s) {
     if (s <= acc[k] || k === path.length - 1) {
       const seg = acc[k] - acc[k - 1];
       const t = seg > 0 ? Math.min(1, Math.max(0, (s - acc[k - 1]) / seg)) : 1;
-      return [path[k - 1][0] + t * (path[k][0] - path[k - 1][0]), path[k - 1][1] + t * (path[k][1] - path[k - 1][1])];
+      const a = path[k - 1], b = path[k];
+      return [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])];
     }
   }
   return path[path.length - 1];
@@ -218,7 +260,8 @@ function show() {
   positions[step].forEach((p, i) => place(i, p));
   if (step < DATA.moves.length && progress > 0) {
     const m = DATA.moves[step];
-    place(m.object, along(m.path, lengths(m.path), progress));
+    const ps = poses(m);
+    place(m.object, along(ps, lengths(ps, DATA.objects[m.object].reach), progress));
   }
   drawTrails(Math.min(step, DATA.moves.length - 1), step < DATA.moves.length ? step : -1);
   describe();
@@ -234,7 +277,7 @@ function tick(now) {
   if (!playing) return;
   if (last !== null) {
     const m = DATA.moves[step];
-    const acc = lengths(m.path);
+    const acc = lengths(poses(m), DATA.objects[m.object].reach);
     progress += (now - last) / 1000 * 6 * r * Number(speed.value);
     if (progress >= acc[acc.length - 1]) {
       step += 1;
@@ -300,5 +343,50 @@ mod tests {
         assert_eq!(v["moves"].as_array().unwrap().len(), 1);
         assert_eq!(v["moves"][0]["path"].as_array().unwrap().len(), 3);
         assert_eq!(v["moves"][0]["to_goal"], true);
+    }
+
+    #[test]
+    fn outlines_are_drawn_and_turns_carried() {
+        // A 2 x 1 box that turns a quarter at its start, and a disc of radius
+        // 0.5: the box drawn as its outline, the disc to its own radius.
+        let inst = Instance::from_json(
+            r#"{"workspace": {"width": 10, "height": 4},
+                "shapes": [{"rectangle": [2, 1]}, {"disc": 0.5}],
+                "starts": [[2, 2, 0], [8, 2]], "goals": [[2, 2, 1.5707963267948966], [8, 3]]}"#,
+        )
+        .unwrap();
+        let turn = Action {
+            object: 0,
+            path: vec![Point::new(2.0, 2.0), Point::new(2.0, 2.0)],
+            angles: vec![0.0, std::f64::consts::FRAC_PI_2],
+        };
+        let plan = Plan {
+            status: Status::Solved,
+            planner: "lazy".into(),
+            actions: vec![
+                turn,
+                Action::sliding(1, vec![Point::new(8.0, 2.0), Point::new(8.0, 3.0)]),
+            ],
+            stats: Default::default(),
+        };
+        crate::plan::check(&inst, &plan).unwrap();
+        let html = viewer_html(&inst, &plan);
+        let data = html.split("const DATA = ").nth(1).unwrap();
+        let v: serde_json::Value = serde_json::from_str(data.split(";\n").next().unwrap()).unwrap();
+        let f = Frame::new(&inst);
+        assert_eq!(v["objects"][0]["outline"].as_array().unwrap().len(), 4);
+        assert!(v["objects"][1]["outline"].is_null());
+        let r = v["objects"][1]["radius"].as_f64().unwrap();
+        assert!((r - round2(f.len(0.5))).abs() < 1e-9, "{r}");
+        assert_eq!(v["moves"][0]["angles"][1], std::f64::consts::FRAC_PI_2);
+        // The picture draws the box's start and goal as outlines, the disc's
+        // as circles.
+        let svg = crate::render::render(&inst, &Default::default());
+        for class in ["starts", "goals"] {
+            let layer = svg.split(&format!("class=\"{class}\"")).nth(1).unwrap();
+            let layer = layer.split("</g>").next().unwrap();
+            assert_eq!(layer.matches("<polygon").count(), 1, "{layer}");
+            assert_eq!(layer.matches("<circle").count(), 1, "{layer}");
+        }
     }
 }
