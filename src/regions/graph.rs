@@ -334,9 +334,11 @@ impl RegionGraph {
         for &a in &ids {
             if fresh.contains(&a) {
                 self.adjacency[a as usize].clear();
-            } else {
+            } else if self.regions[a as usize].turn.is_none() {
                 self.adjacency[a as usize].retain(|b| !fresh.contains(b));
             }
+            // A turn node keeps its ends: `update_turns` joins it again to
+            // the pieces that hold its pivot.
         }
         for (k, layer) in self.layers.iter().enumerate() {
             let live: Vec<RegionId> = ids

@@ -25,6 +25,6 @@ pub(crate) use decompose::Interrupt;
 pub(crate) use graph::RegionId;
 pub(crate) use parts::Parts;
 pub(crate) use path::{RealizeError, realize, realize_in, realize_trying};
-pub(crate) use route::{Route, realize_bodies};
+pub(crate) use route::{Route, realize_bodies, route_sweep};
 pub(crate) use shaped::{Kind, body_positions, graph_of_bodies};
 pub(crate) use space::{Bound, Space, layers, position_radii};

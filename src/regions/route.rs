@@ -17,6 +17,7 @@ use super::space::Space;
 use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::geometry::overlay::{self, IntShape};
+use crate::geometry::stand::Stand;
 use crate::instance::PositionId;
 
 /// A route: the reference point's polyline and the angle at each point
@@ -170,6 +171,42 @@ pub(crate) fn route_clear(
         }
     }
     true
+}
+
+/// What a body sweeps along `route` (starting in layer `layer`), as objects
+/// at rest to test others against: each slide exactly (the body's pieces
+/// swept along it), each turn as the disc of the body's reach about its
+/// pivot (more than the turn sweeps).
+pub(crate) fn route_sweep(graph: &RegionGraph, layer: usize, route: &Route) -> Vec<Stand> {
+    let family = graph.layers[layer]
+        .shaped
+        .as_ref()
+        .expect("a graph of bodies")
+        .family;
+    let mut at = layer;
+    let mut sweep = Vec::new();
+    for w in 0..route.points.len().saturating_sub(1) {
+        let (a, b) = (route.points[w], route.points[w + 1]);
+        let (ta, tb) = (route.angles[w], route.angles[w + 1]);
+        let sh = graph.layers[at].shaped.as_ref().expect("a graph of bodies");
+        if ta == tb {
+            if a != b {
+                let d = b.minus(a);
+                sweep.push(Stand::Body {
+                    at: a.plus(d.scale(0.5)),
+                    reach: sh.reach + 0.5 * a.dist(b),
+                    pieces: sh.mover_at(a).iter().map(|p| p.swept(d)).collect(),
+                });
+            }
+            continue;
+        }
+        sweep.push(Stand::Disc(a, sh.reach));
+        match graph.class_layer(family, tb) {
+            Some(l) => at = l,
+            None => break,
+        }
+    }
+    sweep
 }
 
 /// The route along a walk: its pieces between turn nodes, each a path in its

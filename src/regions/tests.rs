@@ -629,3 +629,51 @@ fn proof_levels_refine_until_the_band_is_below_the_tolerance() {
     assert_eq!(coarse.proof_levels(), vec![64]);
     assert_eq!(s.coarse_proof_segments(), 16);
 }
+
+/// Each turn node's ends: the regions of its two layers that hold its pivot.
+fn turn_ends_hold_pivots(g: &RegionGraph) -> usize {
+    let mut linked = 0;
+    for (t, region) in g.regions.iter().enumerate() {
+        let Some(turn) = &region.turn else { continue };
+        let ends = &g.adjacency[t];
+        for &e in ends {
+            let end = &g.regions[e as usize];
+            assert!(
+                turn.layers.contains(&end.layer),
+                "turn {t} joined to layer {}",
+                end.layer
+            );
+            assert_eq!(
+                g.locate_in(end.layer, turn.at),
+                Some(e),
+                "turn {t}: end {e} misses the pivot"
+            );
+        }
+        linked += usize::from(ends.len() == 2);
+    }
+    linked
+}
+
+#[test]
+fn turn_nodes_stay_joined_as_spots_cut_their_regions() {
+    // Spots added next to the pivots cut the regions that hold them: every
+    // turn node is joined again to the pieces that hold its pivot, none is
+    // lost (a turn node losing an end made walks through it vanish).
+    let inst = fixture("shapes_swap.json");
+    let mut g = RegionGraph::build(&inst, RegionSettings::default());
+    let before = turn_ends_hold_pivots(&g);
+    assert!(before > 0, "the fixture has turns");
+    let pivots: Vec<(Point, usize)> = g
+        .regions
+        .iter()
+        .filter_map(|r| r.turn.as_ref().map(|t| (t.at, t.layers[0])))
+        .collect();
+    for (k, (at, layer)) in pivots.into_iter().enumerate().take(8) {
+        let kind = g.layers[layer].mover_kind();
+        let spot = Point::new(at.x + 0.3 + 0.05 * k as f64, at.y + 0.9);
+        if g.locate_in(layer, spot).is_some() {
+            g.add_kind_touching(spot, kind);
+        }
+        assert!(turn_ends_hold_pivots(&g) >= before, "after spot {k}");
+    }
+}

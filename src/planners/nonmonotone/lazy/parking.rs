@@ -91,7 +91,10 @@ impl Run<'_> {
     /// when that is clear of the path, else to the best spot reachable now;
     /// `false` (nothing changed) when neither works, or when `b` may not leave
     /// its goal again.
-    pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point]) -> bool {
+    ///
+    /// `sweep` is what a body `o` sweeps along `path` (empty for discs, whose
+    /// clearance is a distance from the path): a spot must not overlap it.
+    pub(super) fn park(&mut self, b: usize, o: usize, path: &[Point], sweep: &[Stand]) -> bool {
         if !self.may_leave(b, o) {
             return false;
         }
@@ -99,14 +102,17 @@ impl Run<'_> {
         let space = self.w.graph.layer_of(self.at[o]);
         let keep = space.blocking_reach_of(space.radii[b]);
         let gb = self.goals[b];
-        if gb != self.at[b]
-            && point_polyline_distance(space.centres[gb], path) > keep
-            && self.can_move(b, gb)
-        {
+        let clear = if sweep.is_empty() {
+            point_polyline_distance(space.centres[gb], path) > keep
+        } else {
+            let home = self.w.graph.layer_of(gb).stand(gb);
+            !sweep.iter().any(|s| s.overlaps(&home))
+        };
+        if gb != self.at[b] && clear && self.can_move(b, gb) {
             self.apply_clearing(b, gb, o);
             return true;
         }
-        let Some(spot) = self.ranked_spots(b, o, path, keep, 1).pop() else {
+        let Some(spot) = self.ranked_spots(b, o, path, keep, sweep, 1).pop() else {
             return false;
         };
         if self.limits.expired() {
@@ -127,7 +133,7 @@ impl Run<'_> {
         if !self.may_leave(b, o) {
             return false;
         }
-        for spot in self.ranked_spots(b, o, &[], 0.0, RELAXED_TRIES) {
+        for spot in self.ranked_spots(b, o, &[], 0.0, &[], RELAXED_TRIES) {
             // Each spot cuts every layer: past the deadline, none more.
             if self.limits.expired() {
                 return false;
@@ -149,13 +155,15 @@ impl Run<'_> {
     }
 
     /// The `count` best free-space spots for `b`, reachable now and farther than
-    /// `keep` from `path`, best first (`o` is the object being cleared for).
+    /// `keep` from `path` (for a body: clear of `sweep`, when not empty), best
+    /// first (`o` is the object being cleared for).
     pub(super) fn ranked_spots(
         &mut self,
         b: usize,
         o: usize,
         path: &[Point],
         keep: f64,
+        sweep: &[Stand],
         count: usize,
     ) -> Vec<Spot> {
         let others = held_by_others(&self.at, b);
@@ -197,7 +205,12 @@ impl Run<'_> {
             // that a turn on the way reaches.
             let spot_layer = self.w.graph.regions[reg as usize].layer;
             let standing = self.w.graph.layers[spot_layer].mover_stand(x);
-            if point_polyline_distance(x, path) <= keep
+            let on_path = if sweep.is_empty() {
+                point_polyline_distance(x, path) <= keep
+            } else {
+                sweep.iter().any(|s| s.overlaps(&standing))
+            };
+            if on_path
                 || occupied.iter().any(|c| c.overlaps(&standing))
                 || !self.w.graph.layers[spot_layer].in_free_space(x)
             {
@@ -288,7 +301,7 @@ mod tests {
         // put back for another reason (see the test below): left out here.
         let behind = |x| point_polyline_distance(inst.goals[0], &[x, inst.goals[1]]) < 2.0;
         let spots: Vec<_> = run
-            .ranked_spots(1, 0, &[], 0.0, 50)
+            .ranked_spots(1, 0, &[], 0.0, &[], 50)
             .into_iter()
             .map(|s| s.at)
             .filter(|&x| !behind(x))
@@ -316,7 +329,7 @@ mod tests {
         run.refresh_ways();
         let path = [inst.starts[0], inst.goals[0]];
         let spots: Vec<_> = run
-            .ranked_spots(1, 0, &path, 2.0, 100)
+            .ranked_spots(1, 0, &path, 2.0, &[], 100)
             .into_iter()
             .map(|s| s.at)
             .collect();
@@ -363,19 +376,19 @@ mod tests {
             let before = run.moves.len();
             if k == super::GOAL_LEAVES {
                 // One leave too many in all: refused, nothing changed.
-                assert!(!run.park(1, o, &path));
+                assert!(!run.park(1, o, &path, &[]));
                 assert!(!run.park_off_way(1, o));
                 assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
                 break;
             }
             if k == super::GOAL_LEAVES_FOR_ONE {
                 // One leave too many for object 0: refused.
-                assert!(!run.park(1, 0, &path));
+                assert!(!run.park(1, 0, &path, &[]));
                 assert!(!run.park_off_way(1, 0));
                 assert_eq!((run.moves.len(), run.at[1]), (before, goals[1]));
             }
             last = run.moves.len();
-            assert!(run.park(1, o, &path), "leave {k}, for {o}");
+            assert!(run.park(1, o, &path, &[]), "leave {k}, for {o}");
             assert_ne!(run.at[1], goals[1]);
             run.apply(1, goals[1]);
         }
@@ -383,6 +396,6 @@ mod tests {
         // Taking the last leave back allows it again.
         run.undo_to(last);
         assert_eq!(run.at[1], goals[1]);
-        assert!(run.park(1, clearing[super::GOAL_LEAVES - 1], &path));
+        assert!(run.park(1, clearing[super::GOAL_LEAVES - 1], &path, &[]));
     }
 }

@@ -57,6 +57,8 @@ const MIN_RUN_NODES: u64 = 2_000;
 /// Runs made before the exhaustive search starts: the greedy one and the one
 /// with the lookahead.
 const FIRST_RUNS: u32 = 2;
+/// Runs made before the exhaustive search starts on a table of shapes.
+const SHAPED_FIRST_RUNS: u32 = 8;
 /// Objects away from their goals from which ruin and recreate starts right
 /// after the greedy run instead of after [`FIRST_RUNS`] runs. On the public
 /// 200-object tables the run with the lookahead took 16 s for a plan no shorter
@@ -427,8 +429,16 @@ impl<'c> Anytime<'c> {
 
     /// Whether the first capped exhaustive search is due now.
     fn exhaustive_due(&self, round: &Round) -> bool {
+        // On a table of shapes the search's graph holds every candidate in
+        // every class of outline and orientation, seconds to build: runs,
+        // which often succeed where the first two did not, come first.
+        let first = if self.ctx.instance.is_shaped() {
+            SHAPED_FIRST_RUNS
+        } else {
+            FIRST_RUNS
+        };
         !round.exhaustive_tried
-            && self.runs >= FIRST_RUNS
+            && self.runs >= first
             && self.cfg.exhaustive_nodes > 0
             && round.moving <= self.cfg.exhaustive_objects
     }

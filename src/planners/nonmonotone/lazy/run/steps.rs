@@ -12,7 +12,7 @@ use crate::planners::bounds::dependency_graph;
 use crate::planners::held_by_others;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
 use crate::planners::nonmonotone::lazy::ways::find_way;
-use crate::regions::{realize_bodies, realize_in};
+use crate::regions::{realize_bodies, realize_in, route_sweep};
 
 impl Run<'_> {
     /// Whether no monotone completion can exist from here, by the overhand
@@ -172,10 +172,16 @@ impl Run<'_> {
             // it). The straight segment when it keeps clear of them, which
             // needs no overlay of the whole free space.
             let space = self.w.graph.layer_of(self.at[o]);
+            let mut sweep = Vec::new();
             let path = if space.shaped.is_some() {
-                // A body's route, turns and all: its points are where it goes.
+                // A body's route, turns and all: what it sweeps is what the
+                // parked objects must keep out of.
                 match realize_bodies(&self.w.graph, self.at[o], goal, &occupied, None) {
-                    Ok(route) => route.points,
+                    Ok(route) => {
+                        let layer = self.w.graph.layer_index(self.at[o]);
+                        sweep = route_sweep(&self.w.graph, layer, &route);
+                        route.points
+                    }
                     Err(_) => return false,
                 }
             } else {
@@ -193,7 +199,7 @@ impl Run<'_> {
             let mut left = blockers.clone();
             loop {
                 let before = left.len();
-                left.retain(|&b| !self.park(b, o, &path));
+                left.retain(|&b| !self.park(b, o, &path, &sweep));
                 if left.is_empty() || left.len() == before {
                     break;
                 }
