@@ -136,6 +136,33 @@ pub enum Class {
     /// Fig. 4: DFS_DP did not decide within the limit.
     #[serde(rename = "undecided")]
     Undecided,
+    /// `bench hetetoro`: discs of one size.
+    #[serde(rename = "identical_discs")]
+    IdenticalDiscs,
+    /// `bench hetetoro`: discs of two sizes.
+    #[serde(rename = "two_sized_discs")]
+    TwoSizedDiscs,
+    /// `bench hetetoro`: ellipses.
+    #[serde(rename = "various_ellipses")]
+    Ellipses,
+    /// `bench hetetoro`: rectangles of various sides.
+    #[serde(rename = "various_sticks")]
+    Sticks,
+    /// `bench hetetoro`: thin rectangles.
+    #[serde(rename = "thin_sticks")]
+    ThinSticks,
+    /// `bench hetetoro`: rectangles and ellipses mixed.
+    #[serde(rename = "random_general")]
+    General,
+    /// `bench hetetoro`: polyominoes.
+    #[serde(rename = "Tetris0")]
+    Tetris,
+    /// `bench hetetoro`: outlines of household objects (first set).
+    #[serde(rename = "YCB0")]
+    Ycb0,
+    /// `bench hetetoro`: outlines of household objects (second set).
+    #[serde(rename = "YCB1")]
+    Ycb1,
 }
 
 impl Class {
@@ -154,6 +181,15 @@ impl Class {
             Class::Mix2Uniform => "1:2 as one size",
             Class::TwoBuffer => "2-buffer",
             Class::Other => "other",
+            Class::IdenticalDiscs => "identical_discs",
+            Class::TwoSizedDiscs => "two_sized_discs",
+            Class::Ellipses => "various_ellipses",
+            Class::Sticks => "various_sticks",
+            Class::ThinSticks => "thin_sticks",
+            Class::General => "random_general",
+            Class::Tetris => "Tetris0",
+            Class::Ycb0 => "YCB0",
+            Class::Ycb1 => "YCB1",
         }
     }
 }

@@ -22,13 +22,57 @@ use std::sync::Arc;
 /// checker accepts whatever the rounding of either computation.
 pub(crate) const BODY_SAFETY: f64 = 1e-7;
 
+/// Most convex pieces of a body in the region graph. The configuration-space
+/// obstacle of a body at rest for a mover is the union of one sum per pair of
+/// their pieces, and a household outline falls into tens of pieces: hundreds
+/// of sums per pair of objects, minutes of unions for a table of eleven.
+pub(crate) const MAX_PIECES: usize = 6;
+
+/// `body` with at most `max` pieces: while it has more, the two pieces whose
+/// convex hull adds the least area to theirs become that hull. Every hull
+/// contains its pieces, so the body contains the exact one: plans made with
+/// it keep farther from the others than they must (the checker tests the
+/// exact pieces).
+pub(crate) fn coarsened(body: Body, max: usize) -> Body {
+    let area = |core: &[Point]| 0.5 * crate::geometry::ring_signed_area2(core).abs();
+    let mut pieces = body.pieces;
+    while pieces.len() > max.max(1) {
+        let mut best: Option<(f64, usize, usize, Vec<Point>)> = None;
+        for i in 0..pieces.len() {
+            for j in i + 1..pieces.len() {
+                let pts: Vec<Point> = pieces[i]
+                    .core
+                    .iter()
+                    .chain(&pieces[j].core)
+                    .copied()
+                    .collect();
+                let hull = convex_hull(&pts);
+                let added = area(&hull) - area(&pieces[i].core) - area(&pieces[j].core);
+                if best.as_ref().is_none_or(|b| added < b.0) {
+                    best = Some((added, i, j, hull));
+                }
+            }
+        }
+        let Some((_, i, j, hull)) = best else { break };
+        let r = pieces[i].r.max(pieces[j].r);
+        pieces.swap_remove(j);
+        pieces[i] = Piece { core: hull, r };
+    }
+    Body {
+        pieces,
+        reach: body.reach,
+    }
+}
+
 /// The distinct outlines of an instance's objects, each a *family*: objects
 /// of one family share positions' layers.
 #[derive(Clone, Debug)]
 pub(crate) struct Families {
     /// Each family's outline.
     pub(crate) shapes: Vec<Shape>,
-    /// Each family's body (exact pieces).
+    /// Each family's body: its exact pieces, or for an outline of more than
+    /// [`MAX_PIECES`] convex pieces, hulls of groups of them (see
+    /// [`coarsened`]).
     pub(crate) bodies: Vec<Body>,
     /// Each family's pieces as polygons that contain them (a disc as the
     /// polygon of `sides` sides round it), in its own frame.
@@ -53,7 +97,10 @@ impl Families {
             };
             of_object.push(f);
         }
-        let bodies: Vec<Body> = shapes.iter().map(Shape::body).collect();
+        let bodies: Vec<Body> = shapes
+            .iter()
+            .map(|s| coarsened(s.body(), MAX_PIECES))
+            .collect();
         let polygons = bodies
             .iter()
             .map(|b| {

@@ -98,10 +98,15 @@ pub(crate) fn graph_of_bodies(
     interrupt: &dyn super::Interrupt,
 ) -> Option<super::RegionGraph> {
     let families = Arc::new(Families::new(inst, sides(settings)));
-    let layers = classes(&families, positions, inst.n())
-        .into_iter()
-        .map(|class| Space::body_layer(inst, &families, class, positions, settings))
-        .collect();
+    let mut layers = Vec::new();
+    for class in classes(&families, positions, inst.n()) {
+        if interrupt.should_stop() {
+            return None;
+        }
+        layers.push(Space::body_layer(
+            inst, &families, class, positions, settings,
+        ));
+    }
     let mut g = super::RegionGraph::build_layers(layers, interrupt)?;
     g.add_turns();
     Some(g)

@@ -677,3 +677,51 @@ fn turn_nodes_stay_joined_as_spots_cut_their_regions() {
         assert!(turn_ends_hold_pivots(&g) >= before, "after spot {k}");
     }
 }
+
+#[test]
+fn an_outline_of_many_pieces_is_coarsened_into_hulls_that_contain_it() {
+    use crate::geometry::shape::Shape;
+    // A comb: a spine with eight teeth, many convex pieces.
+    let mut ring = vec![
+        Point::new(0.0, 0.0),
+        Point::new(16.0, 0.0),
+        Point::new(16.0, 1.0),
+    ];
+    for k in (0..8).rev() {
+        let x = 2.0 * k as f64;
+        ring.extend([
+            Point::new(x + 2.0, 1.0),
+            Point::new(x + 1.5, 1.0),
+            Point::new(x + 1.5, 4.0),
+            Point::new(x + 0.5, 4.0),
+            Point::new(x + 0.5, 1.0),
+        ]);
+    }
+    ring.push(Point::new(0.0, 1.0));
+    let exact = Shape::Polygon(ring).body();
+    assert!(
+        exact.pieces.len() > super::bodies::MAX_PIECES,
+        "{}",
+        exact.pieces.len()
+    );
+    let coarse = super::bodies::coarsened(exact.clone(), super::bodies::MAX_PIECES);
+    assert!(coarse.pieces.len() <= super::bodies::MAX_PIECES);
+    assert_eq!(coarse.reach, exact.reach);
+    // Every exact piece lies in one coarse piece (all its vertices in it).
+    let inside = |p: Point, core: &[Point]| {
+        (0..core.len()).all(|k| {
+            let (a, b) = (core[k], core[(k + 1) % core.len()]);
+            (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x) >= -1e-9
+        })
+    };
+    for piece in &exact.pieces {
+        assert!(
+            coarse
+                .pieces
+                .iter()
+                .any(|c| piece.core.iter().all(|&v| inside(v, &c.core))),
+            "{:?} left out",
+            piece.core
+        );
+    }
+}

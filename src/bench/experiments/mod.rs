@@ -4,6 +4,7 @@
 mod fig4;
 mod fig5;
 mod fig6;
+mod hetetoro;
 mod limits;
 mod merge;
 mod sizes;
@@ -13,6 +14,7 @@ mod trlb;
 pub use fig4::fig4;
 pub use fig5::fig5;
 pub use fig6::fig6;
+pub use hetetoro::hetetoro;
 pub use limits::limits;
 pub use merge::{merge_rows, read_rows};
 pub use sizes::sizes;

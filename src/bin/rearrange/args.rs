@@ -224,6 +224,18 @@ pub enum BenchCommand {
         #[arg(long, default_value = experiments::DEFAULT_DATASET)]
         dataset: PathBuf,
     },
+    /// Beyond the paper: the public HeteTORO tables of rectangles, ellipses,
+    /// polyominoes and household outlines (Gao et al. 2023), planned in the
+    /// plane (objects slide, and turn in place where there is room): lazy per
+    /// family, density and n.
+    Hetetoro {
+        #[command(flatten)]
+        args: BenchArgs,
+        /// The folder holding the families (various_sticks, YCB0, ...) and
+        /// their shapes folder.
+        #[arg(long)]
+        dataset: PathBuf,
+    },
     /// Beyond the paper: how long solves take past their time limit, on every
     /// kind of table (thousands of discs, two sizes, proofs, and the TRLB
     /// tables of density 0.3 and 0.5 when the dataset is given); run it with

@@ -384,6 +384,10 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
             experiments::check_dataset(&dataset).map_err(bad)?;
             (opts, Box::new(move |o| experiments::trlb(o, &dataset)))
         }
+        BenchCommand::Hetetoro { args, dataset } => {
+            let opts = bench_options("hetetoro", args)?;
+            (opts, Box::new(move |o| experiments::hetetoro(o, &dataset)))
+        }
         BenchCommand::Limits { args, dataset } => (
             bench_options("limits", args)?,
             Box::new(move |o: &BenchOptions| experiments::limits(o, dataset.as_deref())),
