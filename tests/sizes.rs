@@ -263,9 +263,9 @@ fn discs_of_two_sizes_packed_in_a_box_are_proved_locked() {
 }
 
 /// The fields `docs/instance.schema.json` declares are the fields the loader
-/// reads: every field of the fixtures (and of a two-size instance) is
-/// declared, the required ones are present, and a field the schema does not
-/// declare is rejected by the loader.
+/// reads: every field of the fixtures (a table of shapes among them, and a
+/// two-size instance) is declared, the required ones are present, and a
+/// field the schema does not declare is rejected by the loader.
 #[test]
 fn the_instance_schema_declares_what_the_loader_reads() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -299,8 +299,20 @@ fn the_instance_schema_declares_what_the_loader_reads() {
             "{keys:?} vs {declared:?}"
         );
         assert!(required.iter().all(|k| keys.contains(k)), "{keys:?}");
-        assert!(keys.contains(&"radius") || keys.contains(&"radii"));
+        // The schema's `anyOf`: a radius, radii or shapes.
+        assert!(
+            ["radius", "radii", "shapes"]
+                .iter()
+                .any(|k| keys.contains(k))
+        );
     }
+    let any_of: Vec<&str> = schema["anyOf"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v["required"][0].as_str().unwrap())
+        .collect();
+    assert_eq!(any_of, ["radius", "radii", "shapes"]);
     let two_sizes = gate(false).to_json();
     for field in declared
         .iter()

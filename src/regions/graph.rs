@@ -454,7 +454,7 @@ impl RegionGraph {
         if shape.is_empty() {
             return None;
         }
-        let (x3, y3) = super::decompose::interior_point3(shape)?;
+        let (x3, y3) = super::interior::interior_point3(shape)?;
         let step = self.space().grid.step();
         let origin = self.space().grid.to_point(IntPoint::new(0, 0));
         Some(Point::new(
@@ -474,7 +474,7 @@ impl RegionGraph {
         let step = self.space().grid.step();
         let origin = self.space().grid.to_point(IntPoint::new(0, 0));
         let mut out: Vec<Point> = Vec::new();
-        for (x3, y3) in super::decompose::triangle_centroids3(shape) {
+        for (x3, y3) in super::interior::triangle_centroids3(shape) {
             if out.len() >= max {
                 break;
             }

@@ -5,6 +5,7 @@ mod adjacency;
 mod bodies;
 mod decompose;
 mod graph;
+mod interior;
 mod parts;
 mod path;
 mod route;

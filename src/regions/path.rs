@@ -264,17 +264,26 @@ fn shortest_round(
 /// The shortest path inside the union of the walk's `regions` and the regions
 /// next to them that overlap no `occupied` position, if it passes the exact
 /// check.
-fn path_along(
+/// The layer's free space less the polygons of the positions `occupied`.
+pub(super) fn free_left(space: &Space, occupied: &PosSet) -> Vec<IntShape> {
+    let clip: Vec<IntShape> = occupied
+        .iter()
+        .map(|q| vec![space.discs[q].clone()])
+        .collect();
+    if clip.is_empty() {
+        space.free.clone()
+    } else {
+        overlay::difference(&space.free, &clip)
+    }
+}
+
+/// The union of `regions` (a walk's) and of their neighbours that
+/// `allowed` keeps: the room a path along the walk may use.
+pub(super) fn around_walk(
     graph: &RegionGraph,
     regions: &[super::graph::RegionId],
-    occupied: &PosSet,
-    from: PositionId,
-    to: PositionId,
-    others: &[(Point, f64)],
-) -> Option<Vec<Point>> {
-    let space = graph.layer_of(from);
-    let allowed =
-        |r: super::graph::RegionId| !graph.regions[r as usize].interference.intersects(occupied);
+    allowed: impl Fn(super::graph::RegionId) -> bool,
+) -> Vec<IntShape> {
     let mut ids: Vec<super::graph::RegionId> = regions.to_vec();
     for &r in regions {
         ids.extend(
@@ -291,7 +300,21 @@ fn path_along(
         .flat_map(|&r| graph.regions[r as usize].shape.iter().cloned())
         .map(|ring| vec![ring])
         .collect();
-    let union = overlay::union(&shapes);
+    overlay::union(&shapes)
+}
+
+fn path_along(
+    graph: &RegionGraph,
+    regions: &[super::graph::RegionId],
+    occupied: &PosSet,
+    from: PositionId,
+    to: PositionId,
+    others: &[(Point, f64)],
+) -> Option<Vec<Point>> {
+    let space = graph.layer_of(from);
+    let union = around_walk(graph, regions, |r| {
+        !graph.regions[r as usize].interference.intersects(occupied)
+    });
     let piece = union
         .iter()
         .find(|s| overlay::shape_contains(s, space.grid.to_int(space.anchors[from])))?;
@@ -317,15 +340,7 @@ pub(crate) fn realize_in(
         return Ok(vec![src, dst]);
     }
     let (a_src, a_dst) = (space.anchors[from], space.anchors[to]);
-    let clip: Vec<IntShape> = occupied
-        .iter()
-        .map(|q| vec![space.discs[q].clone()])
-        .collect();
-    let free = if clip.is_empty() {
-        space.free.clone()
-    } else {
-        overlay::difference(&space.free, &clip)
-    };
+    let free = free_left(space, occupied);
     let (is, it) = (space.grid.to_int(a_src), space.grid.to_int(a_dst));
     let piece = free
         .iter()

@@ -12,7 +12,7 @@
 //! whole conservative free space left by the occupied positions.
 
 use super::graph::{RegionGraph, RegionId};
-use super::path::{RealizeError, shortest_path};
+use super::path::{RealizeError, around_walk, free_left, shortest_path};
 use super::space::Space;
 use crate::bitset::PosSet;
 use crate::geometry::Point;
@@ -137,11 +137,7 @@ pub(crate) fn route_clear(
     route: &Route,
     occupied: &PosSet,
 ) -> bool {
-    let family = graph.layers[layer]
-        .shaped
-        .as_ref()
-        .expect("a graph of bodies")
-        .family;
+    let family = family_of(graph, layer);
     let mut at = layer;
     for w in 0..route.points.len().saturating_sub(1) {
         let (a, b) = (route.points[w], route.points[w + 1]);
@@ -178,11 +174,7 @@ pub(crate) fn route_clear(
 /// swept along it), each turn as the disc of the body's reach about its
 /// pivot (more than the turn sweeps).
 pub(crate) fn route_sweep(graph: &RegionGraph, layer: usize, route: &Route) -> Vec<Stand> {
-    let family = graph.layers[layer]
-        .shaped
-        .as_ref()
-        .expect("a graph of bodies")
-        .family;
+    let family = family_of(graph, layer);
     let mut at = layer;
     let mut sweep = Vec::new();
     for w in 0..route.points.len().saturating_sub(1) {
@@ -207,6 +199,15 @@ pub(crate) fn route_sweep(graph: &RegionGraph, layer: usize, route: &Route) -> V
         }
     }
     sweep
+}
+
+/// The family whose class layer `layer` is.
+fn family_of(graph: &RegionGraph, layer: usize) -> usize {
+    graph.layers[layer]
+        .shaped
+        .as_ref()
+        .expect("a graph of bodies")
+        .family
 }
 
 /// The route along a walk: its pieces between turn nodes, each a path in its
@@ -274,39 +275,14 @@ fn piece_path(
     if a == b || clear(&straight) {
         return Some(straight);
     }
-    let allowed = |r: RegionId| {
+    let room = around_walk(graph, piece, |r: RegionId| {
         let region = &graph.regions[r as usize];
         region.turn.is_none() && region.layer == layer && !region.interference.intersects(occupied)
-    };
-    let mut ids: Vec<RegionId> = piece.to_vec();
-    for &r in piece {
-        ids.extend(
-            graph.adjacency[r as usize]
-                .iter()
-                .copied()
-                .filter(|&nb| allowed(nb)),
-        );
-    }
-    ids.sort_unstable();
-    ids.dedup();
-    let shapes: Vec<IntShape> = ids
-        .iter()
-        .flat_map(|&r| graph.regions[r as usize].shape.iter().cloned())
-        .map(|ring| vec![ring])
-        .collect();
-    if let Some(path) = path_in(space, &overlay::union(&shapes), a, b).filter(|p| clear(p)) {
+    });
+    if let Some(path) = path_in(space, &room, a, b).filter(|p| clear(p)) {
         return Some(path);
     }
-    let clip: Vec<IntShape> = occupied
-        .iter()
-        .map(|q| vec![space.discs[q].clone()])
-        .collect();
-    let free = if clip.is_empty() {
-        space.free.clone()
-    } else {
-        overlay::difference(&space.free, &clip)
-    };
-    path_in(space, &free, a, b).filter(|p| clear(p))
+    path_in(space, &free_left(space, occupied), a, b).filter(|p| clear(p))
 }
 
 /// The shortest path from `a` to `b` inside the piece of `shapes` that holds
