@@ -305,6 +305,7 @@ fn benchmark_rows_do_not_depend_on_the_thread_count() {
                 class: Class::None,
                 seed,
                 planner: p.into(),
+                density: None,
             })
         })
         .collect();

@@ -215,6 +215,10 @@ pub struct Task {
     pub seed: u64,
     /// Planner registry name.
     pub planner: String,
+    /// The density of the cell the run counts in, when it is not the
+    /// instance's own (a benchmark's nominal density: its tables' measured
+    /// densities scatter around it).
+    pub density: Option<f64>,
 }
 
 /// One result row: the raw data of every figure.
@@ -348,7 +352,7 @@ pub(crate) fn run_one(t: &Task, budget: Budget) -> Row {
         seed: t.seed,
         instance: t.instance_id.clone(),
         objects: t.instance.n(),
-        density: (t.instance.density() * 1e6).round() / 1e6,
+        density: (t.density.unwrap_or_else(|| t.instance.density()) * 1e6).round() / 1e6,
         class: t.class,
         status: plan.status,
         actions: plan.actions.len(),

@@ -64,6 +64,7 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
                         class: Class::None,
                         seed,
                         planner: "dfs-dp".into(),
+                        density: None,
                     });
                 }
                 Err(_) => {

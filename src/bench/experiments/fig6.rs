@@ -99,6 +99,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
                         class: Class::None,
                         seed,
                         planner: "optimal".into(),
+                        density: None,
                     })
                 })
                 .collect::<Result<_, BenchError>>()?;
@@ -131,6 +132,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
                         class,
                         seed: *seed,
                         planner: p.clone(),
+                        density: None,
                     });
                 }
             }

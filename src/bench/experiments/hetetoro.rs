@@ -110,6 +110,7 @@ pub fn hetetoro(opts: &BenchOptions, dataset: &Path) -> Result<Report, BenchErro
                             class,
                             seed: id as u64,
                             planner: p.clone(),
+                            density: Some(d),
                         });
                     }
                 }

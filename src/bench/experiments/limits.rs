@@ -116,6 +116,7 @@ pub fn limits(opts: &BenchOptions, dataset: Option<&Path>) -> Result<Report, Ben
                 class: Class::None,
                 seed: 0,
                 planner: p.into(),
+                density: None,
             });
         }
     }

@@ -175,6 +175,7 @@ fn generated_tasks(
                         class: Class::None,
                         seed,
                         planner: p.clone(),
+                        density: None,
                     });
                 }
             }

@@ -77,6 +77,7 @@ pub fn sizes(opts: &BenchOptions) -> Result<Report, BenchError> {
                                 class,
                                 seed,
                                 planner: p.clone(),
+                                density: None,
                             });
                         }
                     }

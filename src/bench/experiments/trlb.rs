@@ -81,6 +81,7 @@ pub fn trlb(opts: &BenchOptions, dataset: &Path) -> Result<Report, BenchError> {
                         class: Class::None,
                         seed: k as u64,
                         planner: p.clone(),
+                        density: None,
                     });
                 }
             }
