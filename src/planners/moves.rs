@@ -140,7 +140,21 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
         return straight_bodies_plan(inst);
     }
     let ring = inst.workspace.ring();
-    let mut at = inst.starts.clone();
+    straight_moves(inst, inst.starts.clone(), |at, o| {
+        let (a, b) = (at[o], inst.goals[o]);
+        slide_is_clear(inst, &ring, at, o, a, b).then(|| (Action::sliding(o, vec![a, b]), b))
+    })
+}
+
+/// The loop of the straight plans: while some object away from its goal
+/// has a move home (`home`: the action and where it leaves the object, the
+/// others standing at `at`), it moves; `None` when objects remain that none
+/// takes home, or past [`STRAIGHT_TESTS`] tests.
+fn straight_moves<S: Copy>(
+    inst: &Instance,
+    mut at: Vec<S>,
+    mut home: impl FnMut(&[S], usize) -> Option<(Action, S)>,
+) -> Option<Vec<Action>> {
     let mut left = inst.moving();
     let mut actions = Vec::with_capacity(left.len());
     let mut tests = 0usize;
@@ -153,13 +167,13 @@ pub(crate) fn straight_plan(inst: &Instance) -> Option<Vec<Action>> {
                 return None;
             }
             let o = left[k];
-            let (a, b) = (at[o], inst.goals[o]);
-            if slide_is_clear(inst, &ring, &at, o, a, b) {
-                actions.push(Action::sliding(o, vec![a, b]));
-                at[o] = b;
-                left.swap_remove(k);
-            } else {
-                k += 1;
+            match home(&at, o) {
+                Some((action, end)) => {
+                    actions.push(action);
+                    at[o] = end;
+                    left.swap_remove(k);
+                }
+                None => k += 1,
             }
         }
         if left.len() == before {
@@ -182,7 +196,6 @@ fn straight_bodies_plan(inst: &Instance) -> Option<Vec<Action>> {
     let wall_pieces = walls.all();
     let bodies: Vec<Body> = (0..n).map(|i| inst.shape_of(i).body()).collect();
     let safety = crate::regions::BODY_SAFETY * inst.radius;
-    let mut at: Vec<Pose> = (0..n).map(|i| inst.start_pose(i)).collect();
     let placed = |at: &[Pose], j: usize| bodies[j].placed(&at[j]);
     let near = |at: &[Pose], o: usize, a: Point, b: Point| -> Vec<usize> {
         let reach = bodies[o].reach;
@@ -217,59 +230,38 @@ fn straight_bodies_plan(inst: &Instance) -> Option<Vec<Action>> {
         )
         .is_none()
     };
-    let mut left = inst.moving();
-    let mut actions = Vec::with_capacity(left.len());
-    let mut tests = 0usize;
-    while !left.is_empty() {
-        let before = left.len();
-        let mut k = 0;
-        while k < left.len() {
-            tests += n;
-            if tests > STRAIGHT_TESTS {
-                return None;
-            }
-            let o = left[k];
-            let (a, goal) = (at[o], inst.goal_pose(o));
-            let shape = inst.shape_of(o);
-            let route = if crate::instance::same_angle(&shape, a.theta, goal.theta) {
-                slide(&at, o, a, goal.at).then(|| (vec![a.at, goal.at], vec![a.theta; 2]))
-            } else {
-                shape
-                    .turn_targets(a.theta, goal.theta)
-                    .into_iter()
-                    .find_map(|end| {
-                        let first = turn(&at, o, a.at, (a.theta, end))
-                            && slide(&at, o, Pose::new(a.at, end), goal.at);
-                        let last = !first
-                            && slide(&at, o, a, goal.at)
-                            && turn(&at, o, goal.at, (a.theta, end));
-                        if first {
-                            Some((vec![a.at, a.at, goal.at], vec![a.theta, end, end]))
-                        } else if last {
-                            Some((vec![a.at, goal.at, goal.at], vec![a.theta, a.theta, end]))
-                        } else {
-                            None
-                        }
-                    })
-            };
-            match route {
-                Some((path, angles)) => {
-                    at[o] = Pose::new(goal.at, *angles.last().expect("a route"));
-                    actions.push(Action {
-                        object: o,
-                        path,
-                        angles,
-                    });
-                    left.swap_remove(k);
-                }
-                None => k += 1,
-            }
-        }
-        if left.len() == before {
-            return None;
-        }
-    }
-    Some(actions)
+    let at: Vec<Pose> = (0..n).map(|i| inst.start_pose(i)).collect();
+    straight_moves(inst, at, |at, o| {
+        let (a, goal) = (at[o], inst.goal_pose(o));
+        let shape = inst.shape_of(o);
+        let (path, angles) = if crate::instance::same_angle(&shape, a.theta, goal.theta) {
+            slide(at, o, a, goal.at).then(|| (vec![a.at, goal.at], vec![a.theta; 2]))?
+        } else {
+            shape
+                .turn_targets(a.theta, goal.theta)
+                .into_iter()
+                .find_map(|end| {
+                    if turn(at, o, a.at, (a.theta, end))
+                        && slide(at, o, Pose::new(a.at, end), goal.at)
+                    {
+                        Some((vec![a.at, a.at, goal.at], vec![a.theta, end, end]))
+                    } else if slide(at, o, a, goal.at) && turn(at, o, goal.at, (a.theta, end)) {
+                        Some((vec![a.at, goal.at, goal.at], vec![a.theta, a.theta, end]))
+                    } else {
+                        None
+                    }
+                })?
+        };
+        let end = Pose::new(goal.at, *angles.last().expect("a route"));
+        Some((
+            Action {
+                object: o,
+                path,
+                angles,
+            },
+            end,
+        ))
+    })
 }
 
 #[cfg(test)]
