@@ -73,8 +73,9 @@ class Instance:
         radii: Optional[Any] = None,
         obstacles: Optional[Any] = None,
         buffers: Optional[Any] = None,
+        shapes: Optional[Sequence[Mapping[str, Any]]] = None,
     ) -> "Instance":
-        """An instance from its fields, as in the JSON format (radius, or radii per object)."""
+        """An instance from its fields, as in the JSON format (radius, radii per object, or shapes)."""
 
     @staticmethod
     def from_json(text: str) -> "Instance":
@@ -112,6 +113,15 @@ class Instance:
     def density(self) -> float:
         """The paper's density, n pi r^2 / area."""
     @property
+    def shapes(self) -> Optional[List[Dict[str, Any]]]:
+        """Each object's outline as in the JSON format, or None for discs."""
+    @property
+    def start_angles(self) -> "npt.NDArray[np.float64]":
+        """The angle of each start (radians), (n,)."""
+    @property
+    def goal_angles(self) -> "npt.NDArray[np.float64]":
+        """The angle of each goal (radians), (n,)."""
+    @property
     def starts(self) -> Points:
         """Start centres, (n, 2)."""
     @property
@@ -140,6 +150,9 @@ class Action:
     @property
     def path(self) -> Points:
         """The centre's polyline, (k, 2): where it stands first, where it is put last."""
+    @property
+    def angles(self) -> "npt.NDArray[np.float64]":
+        """The object's angle at each point of path (radians), (k,)."""
 
 @final
 class Plan:

@@ -105,9 +105,11 @@ impl Instance {
     /// An instance from its fields, as in the JSON format: `workspace` a dict
     /// (`width` and `height`, or `polygon`), points as lists or numpy arrays,
     /// and `radius` or `radii` (one radius per object, for discs of
-    /// different sizes).
+    /// different sizes), or `shapes` (one outline per object: `{"disc": r}`,
+    /// `{"ellipse": [a, b]}`, `{"rectangle": [w, h]}` or `{"polygon": [...]}`),
+    /// whose starts and goals may be poses `[x, y, theta]`.
     #[new]
-    #[pyo3(signature = (workspace, starts, goals, radius = None, radii = None, obstacles = None, buffers = None))]
+    #[pyo3(signature = (workspace, starts, goals, radius = None, radii = None, obstacles = None, buffers = None, shapes = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -118,6 +120,7 @@ impl Instance {
         radii: Option<&Bound<'_, PyAny>>,
         obstacles: Option<&Bound<'_, PyAny>>,
         buffers: Option<&Bound<'_, PyAny>>,
+        shapes: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let d = PyDict::new(py);
         d.set_item("workspace", workspace)?;
@@ -130,6 +133,7 @@ impl Instance {
             ("radii", radii),
             ("obstacles", obstacles),
             ("buffers", buffers),
+            ("shapes", shapes),
         ] {
             if let Some(v) = value {
                 d.set_item(key, v)?;
@@ -228,6 +232,38 @@ impl Instance {
         self.inner.density()
     }
 
+    /// Each object's outline as in the JSON format (a list of dicts), or
+    /// `None` for discs (`radius` and `radii` describe them).
+    #[getter]
+    fn shapes(&self, py: Python<'_>) -> PyResult<Option<Py<PyAny>>> {
+        let inst = &self.inner;
+        if !inst.is_shaped() {
+            return Ok(None);
+        }
+        let outlines: Vec<_> = (0..inst.n()).map(|i| inst.shape_of(i)).collect();
+        let text = serde_json::to_string(&outlines).expect("shapes are JSON");
+        Ok(Some(
+            py.import("json")?.call_method1("loads", (text,))?.unbind(),
+        ))
+    }
+
+    /// The angle of each start (radians; zeros for discs), shape (n,).
+    #[getter]
+    fn start_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let inst = &self.inner;
+        PyArray1::from_vec(
+            py,
+            (0..inst.n()).map(|i| inst.start_pose(i).theta).collect(),
+        )
+    }
+
+    /// The angle of each goal (radians; zeros for discs), shape (n,).
+    #[getter]
+    fn goal_angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let inst = &self.inner;
+        PyArray1::from_vec(py, (0..inst.n()).map(|i| inst.goal_pose(i).theta).collect())
+    }
+
     /// Start centres, an `(n, 2)` array.
     #[getter]
     fn starts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -290,6 +326,7 @@ struct Action {
     #[pyo3(get)]
     object: usize,
     path: Vec<Point>,
+    angles: Vec<f64>,
 }
 
 #[pymethods]
@@ -299,6 +336,13 @@ impl Action {
     #[getter]
     fn path<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         points(py, &self.path)
+    }
+
+    /// The object's angle at each point of `path` (radians; zeros for a
+    /// disc), a `(k,)` array: between two points it either slides or turns.
+    #[getter]
+    fn angles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.angles.clone())
     }
 
     fn __repr__(&self) -> String {
@@ -352,6 +396,7 @@ impl Plan {
             .map(|a| Action {
                 object: a.object,
                 path: a.path.clone(),
+                angles: (0..a.path.len()).map(|k| a.angle(k)).collect(),
             })
             .collect()
     }

@@ -52,6 +52,30 @@ def test_instances_expose_numpy_arrays_and_round_trip():
     assert rearrange.solve(monotone, planner="dfs-dp").status == "solved"
 
 
+def test_objects_of_any_shape_slide_and_turn():
+    # An arrow-like polygon in a corridor must face the other way: it turns
+    # only in the room past x = 6.
+    inst = rearrange.Instance(
+        {"width": 12, "height": 6},
+        [[2, 3, 0], [9, 1]],
+        [[2, 3, np.pi], [9, 5]],
+        obstacles=[[[0, 0], [6, 0], [6, 2.3], [0, 2.3]], [[0, 3.7], [6, 3.7], [6, 6], [0, 6]]],
+        shapes=[{"polygon": [[-1.5, -0.5], [1.5, -0.5], [1.5, 0.5], [-0.5, 0.5]]}, {"disc": 0.6}],
+    )
+    assert inst.shapes[1] == {"disc": 0.6}
+    assert np.allclose(inst.goal_angles, [np.pi, 0.0])
+    assert np.allclose(inst.start_angles, [0.0, 0.0])
+    plan = rearrange.solve(inst, planner="lazy")
+    assert plan.status == "solved" and len(plan.actions) == 2
+    turn = next(a for a in plan.actions if a.object == 0)
+    assert turn.angles.shape == (len(turn.path),)
+    assert abs(turn.angles[-1] - np.pi) < 1e-9
+    steps = np.flatnonzero(np.diff(turn.angles) != 0)
+    assert len(steps) > 0 and all(turn.path[k][0] > 7.5 for k in steps)
+    rearrange.check(inst, plan)
+    assert fixture("ring5.json").shapes is None
+
+
 def test_a_bad_instance_names_its_culprit():
     text = json.dumps(
         {
