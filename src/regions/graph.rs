@@ -374,7 +374,6 @@ impl RegionGraph {
         let at = self.locate_position(p);
         self.position_region.push(at);
         if self.layers[0].shaped.is_some() {
-            let split: Vec<RegionId> = split.iter().copied().collect();
             covered.extend(self.update_turns(p, &split, &changed));
         }
         covered.extend(split.iter().copied());

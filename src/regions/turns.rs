@@ -18,6 +18,7 @@ use super::graph::{RegionGraph, RegionId};
 use crate::bitset::PosSet;
 use crate::geometry::Point;
 use crate::instance::PositionId;
+use rustc_hash::FxHashSet;
 
 /// Open spots (points of regions no position covers) tried per layer.
 const OPEN_SPOTS: usize = 6;
@@ -167,7 +168,7 @@ impl RegionGraph {
     pub(super) fn update_turns(
         &mut self,
         p: PositionId,
-        split: &[RegionId],
+        split: &FxHashSet<RegionId>,
         changed: &[RegionId],
     ) -> Vec<RegionId> {
         let mut covered = Vec::new();
