@@ -37,6 +37,7 @@ fn paths(c: &mut Criterion) {
                 seed: 1,
                 workspace_width: None,
                 sizes: Vec::new(),
+                shapes: Vec::new(),
             })
             .expect("generate");
             let graph = RegionGraph::build(&inst, RegionSettings::default());

@@ -17,6 +17,7 @@ fn instance(n: usize, density: f64) -> Instance {
         seed: 1,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .expect("generate")
 }

@@ -16,6 +16,7 @@ fn solve(c: &mut Criterion) {
         seed: 1,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     };
     let (inst, _) = generate_kind(&spec, Kind::Monotone).expect("monotone");
     let planner = planners::by_name("dfs-dp").expect("dfs-dp");

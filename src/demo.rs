@@ -65,6 +65,7 @@ pub fn demo(dir: &Path, seed: u64) -> Result<DemoReport, DemoError> {
         seed,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     };
     let (instance, used) = generate_kind(&spec, Kind::NonMonotone)?;
     let planner = planners::by_name(planners::default_name()).expect("default planner");

@@ -6,8 +6,9 @@
 //! over the workspace's).
 
 use crate::geometry::Point;
-use crate::geometry::clearance::discs_overlap;
-use crate::instance::{Instance, Workspace};
+use crate::geometry::clearance::{self, discs_overlap};
+use crate::geometry::shape::{Body, Pose, Shape, pieces_gap};
+use crate::instance::{Instance, Shapes, Workspace};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -29,6 +30,14 @@ pub struct GenerateSpec {
     /// sizes in this order, each size as many objects as its share gives
     /// (largest remainders).
     pub sizes: Vec<(f64, f64)>,
+    /// Objects of any shape: `(outline, share of the objects)` for each
+    /// shape, empty for discs (and then `sizes` applies; the two do not
+    /// mix). The outlines are taken as given without a workspace width, and
+    /// scaled together to meet the density with one; the density counts
+    /// their true areas. Objects `0, 1, ...` take the shapes in this order
+    /// as for `sizes`; each start and goal angle is drawn uniformly (a
+    /// disc's is 0).
+    pub shapes: Vec<(Shape, f64)>,
 }
 
 /// Why no instance was generated.
@@ -79,7 +88,10 @@ const SAMPLES_PER_DISC: usize = 2000;
 /// # Examples
 /// ```
 /// use rearrange::generate::{generate, GenerateSpec};
-/// let spec = GenerateSpec { objects: 10, density: 0.2, seed: 7, workspace_width: None, sizes: Vec::new() };
+/// let spec = GenerateSpec {
+///     objects: 10, density: 0.2, seed: 7, workspace_width: None,
+///     sizes: Vec::new(), shapes: Vec::new(),
+/// };
 /// let inst = generate(&spec).unwrap();
 /// assert_eq!(inst.n(), 10);
 /// assert!((inst.density() - 0.2).abs() < 1e-12);
@@ -95,6 +107,9 @@ pub fn generate(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
             "density must be in (0, 0.9), got {}",
             spec.density
         )));
+    }
+    if !spec.shapes.is_empty() {
+        return generate_shaped(spec);
     }
     let pi = std::f64::consts::PI;
     let relative = relative_radii(spec)?;
@@ -256,19 +271,36 @@ fn relative_radii(spec: &GenerateSpec) -> Result<Option<Vec<f64>>, GenerateError
     if spec.sizes.is_empty() {
         return Ok(None);
     }
-    for &(r, share) in &spec.sizes {
-        if !(r.is_finite() && r > 0.0) {
-            return Err(GenerateError::BadSpec(format!(
-                "every size must be a positive radius, got {r}"
-            )));
-        }
-        if !(share.is_finite() && share >= 0.0) {
-            return Err(GenerateError::BadSpec(format!(
-                "every share of the mix must be a number at least 0, got {share}"
-            )));
-        }
+    if let Some(r) = spec
+        .sizes
+        .iter()
+        .map(|s| s.0)
+        .find(|r| !(r.is_finite() && *r > 0.0))
+    {
+        return Err(GenerateError::BadSpec(format!(
+            "every size must be a positive radius, got {r}"
+        )));
     }
-    let total: f64 = spec.sizes.iter().map(|s| s.1).sum();
+    let shares: Vec<f64> = spec.sizes.iter().map(|s| s.1).collect();
+    let counts = share_counts(&shares, spec.objects)?;
+    Ok(Some(
+        spec.sizes
+            .iter()
+            .zip(counts)
+            .flat_map(|(&(r, _), c)| std::iter::repeat_n(r, c))
+            .collect(),
+    ))
+}
+
+/// How many of `n` objects each share of a mix gives (largest remainders:
+/// the counts sum to `n`); shares are checked finite and not negative.
+fn share_counts(shares: &[f64], n: usize) -> Result<Vec<usize>, GenerateError> {
+    if let Some(share) = shares.iter().find(|s| !(s.is_finite() && **s >= 0.0)) {
+        return Err(GenerateError::BadSpec(format!(
+            "every share of the mix must be a number at least 0, got {share}"
+        )));
+    }
+    let total: f64 = shares.iter().sum();
     if total <= 0.0 {
         return Err(GenerateError::BadSpec("the mix's shares sum to 0".into()));
     }
@@ -277,10 +309,7 @@ fn relative_radii(spec: &GenerateSpec) -> Result<Option<Vec<f64>>, GenerateError
             "the mix's shares sum to {total}, which floating point cannot divide"
         )));
     }
-    // Largest remainders: each size its share of the objects, rounded so
-    // that the counts sum to the number of objects.
-    let n = spec.objects;
-    let exact: Vec<f64> = spec.sizes.iter().map(|s| s.1 / total * n as f64).collect();
+    let exact: Vec<f64> = shares.iter().map(|s| s / total * n as f64).collect();
     let mut counts: Vec<usize> = exact.iter().map(|e| e.floor() as usize).collect();
     let mut order: Vec<usize> = (0..exact.len()).collect();
     let rest = |k: usize| exact[k] - exact[k].floor();
@@ -293,13 +322,175 @@ fn relative_radii(spec: &GenerateSpec) -> Result<Option<Vec<f64>>, GenerateError
         counts[k] += 1;
         left -= 1;
     }
-    Ok(Some(
-        spec.sizes
+    Ok(counts)
+}
+
+/// [`generate`] for objects of any shape (`spec.shapes` not empty).
+fn generate_shaped(spec: &GenerateSpec) -> Result<Instance, GenerateError> {
+    let n = spec.objects;
+    if !spec.sizes.is_empty() {
+        return Err(GenerateError::BadSpec(
+            "give either sizes of discs or shapes, not both".into(),
+        ));
+    }
+    for (k, (shape, _)) in spec.shapes.iter().enumerate() {
+        if let Err(e) = crate::instance::validate::check_shape(k, shape) {
+            let defect = e
+                .to_string()
+                .replacen(&format!("the shape of object {k}"), "", 1);
+            return Err(GenerateError::BadSpec(format!(
+                "shape {k} of the mix{defect}"
+            )));
+        }
+    }
+    let shares: Vec<f64> = spec.shapes.iter().map(|s| s.1).collect();
+    let counts = share_counts(&shares, n)?;
+    let given: Vec<&Shape> = spec
+        .shapes
+        .iter()
+        .zip(counts)
+        .flat_map(|((shape, _), c)| std::iter::repeat_n(shape, c))
+        .collect();
+    let area: f64 = given.iter().map(|s| s.area()).sum();
+    let (width, scale) = match spec.workspace_width {
+        Some(w) if w.is_finite() && w > 0.0 => {
+            if n == 0 {
+                (w, 1.0)
+            } else {
+                (w, (spec.density * w * w / area).sqrt())
+            }
+        }
+        Some(w) => {
+            return Err(GenerateError::BadSpec(format!(
+                "workspace width must be positive, got {w}"
+            )));
+        }
+        None if n == 0 => ((std::f64::consts::PI / spec.density).sqrt(), 1.0),
+        None => ((area / spec.density).sqrt(), 1.0),
+    };
+    let outlines: Vec<Shape> = given.iter().map(|s| s.scaled(scale)).collect();
+    if !(width.is_finite() && scale.is_finite() && scale > 0.0)
+        || outlines
             .iter()
-            .zip(counts)
-            .flat_map(|(&(r, _), c)| std::iter::repeat_n(r, c))
-            .collect(),
-    ))
+            .any(|s| !(s.reach().is_finite() && s.area() > 0.0))
+    {
+        return Err(GenerateError::BadSpec(format!(
+            "{n} objects at density {:?} give a square of side {width:?} and shapes scaled by \
+             {scale:?}, which floating point cannot hold",
+            spec.density
+        )));
+    }
+    let bodies: Vec<Body> = outlines.iter().map(Shape::body).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let too_dense = |object, arrangement| GenerateError::TooDense {
+        density: spec.density,
+        objects: n,
+        object,
+        arrangement,
+        attempts: RESTARTS,
+    };
+    let starts = place_bodies(&mut rng, &outlines, &bodies, width)
+        .map_err(|object| too_dense(object, "start"))?;
+    let goals = place_bodies(&mut rng, &outlines, &bodies, width)
+        .map_err(|object| too_dense(object, "goal"))?;
+    let shapes = Shapes {
+        outlines,
+        start_angles: starts.iter().map(|p| p.theta).collect(),
+        goal_angles: goals.iter().map(|p| p.theta).collect(),
+        buffer_angles: Vec::new(),
+    };
+    Instance::with_shapes(
+        Workspace::Rect {
+            width,
+            height: width,
+        },
+        Vec::new(),
+        starts.iter().map(|p| p.at).collect(),
+        goals.iter().map(|p| p.at).collect(),
+        Vec::new(),
+        shapes,
+    )
+    .map_err(|e| GenerateError::BadSpec(format!("the generated instance is refused: {e}")))
+}
+
+/// Random sequential placement of the objects `bodies` (of outlines
+/// `outlines`) in the square of side `w`, the farthest-reaching first, each
+/// at an angle drawn uniformly (0 for a disc) and apart from the others and
+/// inside the square by more than the contact tolerance; `Err(i)` when
+/// object `i` found no room in any restart.
+fn place_bodies(
+    rng: &mut ChaCha8Rng,
+    outlines: &[Shape],
+    bodies: &[Body],
+    w: f64,
+) -> Result<Vec<Pose>, usize> {
+    let n = bodies.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| bodies[b].reach.total_cmp(&bodies[a].reach));
+    let mut worst = 0;
+    for _ in 0..RESTARTS {
+        let mut poses = vec![Pose::default(); n];
+        let mut placed: Vec<Vec<crate::geometry::shape::Piece>> = vec![Vec::new(); n];
+        let mut done: Vec<usize> = Vec::with_capacity(n);
+        let mut ok = true;
+        for &i in &order {
+            let body = &bodies[i];
+            let wall_tol = clearance::body_tolerance(body.reach, 0.0);
+            let mut found = false;
+            for _ in 0..SAMPLES_PER_DISC {
+                let theta = if outlines[i].symmetry().is_some() {
+                    rng.random_range(0.0..std::f64::consts::TAU)
+                } else {
+                    0.0
+                };
+                // The box of the object turned to `theta` about its
+                // reference point, kept inside the square with a margin.
+                let at_origin = body.placed(&Pose::new(Point::new(0.0, 0.0), theta));
+                let (mut lo, mut hi) = (
+                    Point::new(f64::MAX, f64::MAX),
+                    Point::new(f64::MIN, f64::MIN),
+                );
+                for piece in &at_origin {
+                    for v in &piece.core {
+                        lo = Point::new(lo.x.min(v.x - piece.r), lo.y.min(v.y - piece.r));
+                        hi = Point::new(hi.x.max(v.x + piece.r), hi.y.max(v.y + piece.r));
+                    }
+                }
+                let (x0, x1) = (wall_tol - lo.x, w - wall_tol - hi.x);
+                let (y0, y1) = (wall_tol - lo.y, w - wall_tol - hi.y);
+                if !(x0 <= x1 && y0 <= y1) {
+                    continue;
+                }
+                let at = Point::new(rng.random_range(x0..=x1), rng.random_range(y0..=y1));
+                let pose = Pose::new(at, theta);
+                let pieces = body.placed(&pose);
+                let clear = done.iter().all(|&j| {
+                    let other = &bodies[j];
+                    if at.dist(poses[j].at) > body.reach + other.reach {
+                        return true;
+                    }
+                    let tol = clearance::body_tolerance(body.reach, other.reach);
+                    pieces_gap(&pieces, &placed[j], 2.0 * tol) > tol
+                });
+                if clear {
+                    poses[i] = pose;
+                    placed[i] = pieces;
+                    done.push(i);
+                    found = true;
+                    break;
+                }
+            }
+            if !found {
+                worst = worst.max(i);
+                ok = false;
+                break;
+            }
+        }
+        if ok {
+            return Ok(poses);
+        }
+    }
+    Err(worst)
 }
 
 /// Random sequential placement of non-overlapping discs of radii `radii` in
@@ -358,6 +549,7 @@ mod tests {
             seed: 3,
             workspace_width: Some(1000.0),
             sizes: Vec::new(),
+            shapes: Vec::new(),
         };
         let a = generate(&spec).unwrap();
         assert_eq!(a, generate(&spec).unwrap());
@@ -375,6 +567,7 @@ mod tests {
             seed: 3,
             workspace_width: None,
             sizes,
+            shapes: Vec::new(),
         };
         let inst = generate(&spec(5, vec![(1.0, 0.5), (1.5, 0.5)])).unwrap();
         assert_eq!(inst.radii, vec![1.0, 1.0, 1.0, 1.5, 1.5]);
@@ -401,6 +594,99 @@ mod tests {
     }
 
     #[test]
+    fn shapes_follow_their_shares_at_random_angles_and_the_density_counts_true_areas() {
+        let mix = vec![
+            (Shape::Rectangle([2.0, 1.0]), 2.0),
+            (Shape::Disc(1.0), 1.0),
+            (Shape::Ellipse([1.5, 0.8]), 1.0),
+        ];
+        let spec = GenerateSpec {
+            objects: 12,
+            density: 0.3,
+            seed: 5,
+            workspace_width: None,
+            sizes: Vec::new(),
+            shapes: mix.clone(),
+        };
+        let inst = generate(&spec).unwrap();
+        assert_eq!(inst, generate(&spec).unwrap());
+        inst.validate().unwrap();
+        assert!((inst.density() - 0.3).abs() < 1e-12);
+        let sh = &inst.shapes;
+        let count = |s: &Shape| sh.outlines.iter().filter(|o| *o == s).count();
+        assert_eq!(
+            [count(&mix[0].0), count(&mix[1].0), count(&mix[2].0)],
+            [6, 3, 3]
+        );
+        // Objects take the shapes in order; a disc's angle is 0, the others'
+        // are drawn (and differ between start and goal).
+        assert_eq!(sh.outlines[0], mix[0].0);
+        assert_eq!(sh.outlines[11], mix[2].0);
+        for i in 0..12 {
+            if sh.outlines[i].is_disc() {
+                assert_eq!((sh.start_angles[i], sh.goal_angles[i]), (0.0, 0.0));
+            } else {
+                assert_ne!(sh.start_angles[i], sh.goal_angles[i]);
+            }
+        }
+        // With a width the outlines are scaled together to the density.
+        let wide = generate(&GenerateSpec {
+            workspace_width: Some(100.0),
+            ..spec.clone()
+        })
+        .unwrap();
+        wide.validate().unwrap();
+        assert!((wide.density() - 0.3).abs() < 1e-12);
+        let (Shape::Rectangle([w, h]), Shape::Disc(r)) =
+            (&wide.shapes.outlines[0], &wide.shapes.outlines[6])
+        else {
+            panic!("the mix's order is kept")
+        };
+        assert!((w / h - 2.0).abs() < 1e-12 && (w / r - 2.0).abs() < 1e-12);
+        // Discs only, given as shapes: discs of those radii.
+        let discs = generate(&GenerateSpec {
+            shapes: vec![(Shape::Disc(1.0), 1.0), (Shape::Disc(1.5), 1.0)],
+            ..spec.clone()
+        })
+        .unwrap();
+        assert!(!discs.is_shaped());
+        assert_eq!(discs.radii.iter().filter(|&&r| r == 1.5).count(), 6);
+        for (bad, says) in [
+            (
+                GenerateSpec {
+                    sizes: vec![(1.0, 1.0)],
+                    ..spec.clone()
+                },
+                "either sizes of discs or shapes",
+            ),
+            (
+                GenerateSpec {
+                    shapes: vec![(Shape::Rectangle([1.0, -1.0]), 1.0)],
+                    ..spec.clone()
+                },
+                "shape 0 of the mix has a size -1",
+            ),
+            (
+                GenerateSpec {
+                    shapes: vec![(Shape::Disc(1.0), 0.0)],
+                    ..spec.clone()
+                },
+                "the mix's shares sum to 0",
+            ),
+            (
+                GenerateSpec {
+                    density: 0.8,
+                    ..spec.clone()
+                },
+                "density 0.8 cannot be reached",
+            ),
+        ] {
+            let e = generate(&bad).unwrap_err().to_string();
+            assert!(e.contains(says), "{e}");
+        }
+    }
+
+    #[test]
     fn unreachable_density_is_a_clear_error() {
         let spec = GenerateSpec {
             objects: 40,
@@ -408,6 +694,7 @@ mod tests {
             seed: 1,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         };
         let e = generate(&spec).unwrap_err().to_string();
         assert!(e.contains("density 0.85 cannot be reached"), "{e}");

@@ -102,12 +102,26 @@ fn hostile_numbers_in_every_numeric_flag_never_crash() {
         "-o",
         "{out}",
     ];
+    let generate_shapes = [
+        "generate",
+        "--objects",
+        "3",
+        "--density",
+        "0.1",
+        "--shapes",
+        "rect:2x1,disc:1",
+        "-o",
+        "{out}",
+    ];
     let solve = ["solve", ring, "--time-limit", "5", "-o", "{out}"];
     let cases = vec![
         case(&generate, "--objects"),
         case(&generate, "--density"),
         case(&generate, "--seed"),
         case(&generate, "--workspace-width"),
+        case(&generate, "--shapes"),
+        case(&generate_shapes, "--workspace-width"),
+        case(&generate_shapes, "--mix"),
         case(&solve, "--time-limit"),
         case(&solve, "--max-nodes"),
         case(&solve, "--seed"),

@@ -214,6 +214,7 @@ fn plans_respect_the_lower_bound_and_the_optimum() {
             seed: 300 + seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         })
         .unwrap();
         let lb = lower_bound(&inst).actions;
@@ -257,6 +258,7 @@ fn dense_tables_are_solved_within_a_node_budget() {
             seed: 7_300_030_000 + seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         })
         .unwrap();
         let plan = run(&inst, "lazy", budget(20_000));

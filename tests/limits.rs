@@ -43,6 +43,7 @@ fn generated(objects: usize, density: f64, sizes: Vec<(f64, f64)>) -> Instance {
         seed: 1,
         workspace_width: None,
         sizes,
+        shapes: Vec::new(),
     })
     .unwrap()
 }

@@ -21,6 +21,7 @@ fn small_random() -> Vec<Instance> {
                         seed: seed * 1000 + n as u64,
                         workspace_width: None,
                         sizes: Vec::new(),
+                        shapes: Vec::new(),
                     })
                     .unwrap(),
                 );

@@ -97,6 +97,7 @@ fn informed_never_beats_the_optimum_on_random_instances() {
             seed: 100 + seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         })
         .unwrap();
         let opt = run_with(&inst, "optimal", nodes(200_000), seed);
@@ -124,6 +125,7 @@ fn the_same_seed_gives_the_same_plan() {
         seed: 5,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap();
     // A node budget instead of a deadline: the outcome may not depend on speed.

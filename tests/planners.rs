@@ -35,6 +35,7 @@ fn instances() -> Vec<(String, Instance, bool)> {
             seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         };
         v.push((
             format!("random seed {seed}"),
@@ -143,6 +144,7 @@ fn a_zero_time_limit_gives_timeout() {
         seed: 1,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap();
     for p in planners::registry() {

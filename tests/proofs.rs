@@ -214,6 +214,7 @@ fn random_instances() -> Vec<Instance> {
                 seed: 900 + k as u64,
                 workspace_width: None,
                 sizes: Vec::new(),
+                shapes: Vec::new(),
             })
             .unwrap()
         })

@@ -242,6 +242,7 @@ fn the_same_seed_gives_byte_identical_plan_files_at_any_load() {
             seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         })
         .unwrap();
         std::fs::write(&f, inst.to_json()).unwrap();
@@ -295,6 +296,7 @@ fn benchmark_rows_do_not_depend_on_the_thread_count() {
                     seed,
                     workspace_width: None,
                     sizes: Vec::new(),
+                    shapes: Vec::new(),
                 })
                 .unwrap(),
             );
@@ -332,6 +334,7 @@ fn small_instance() -> impl Strategy<Value = Instance> {
             seed,
             workspace_width: None,
             sizes: Vec::new(),
+            shapes: Vec::new(),
         })
         .unwrap()
     })
@@ -366,7 +369,7 @@ proptest! {
         (n, seed, density) in (2usize..6, any::<u64>(), 0.3f64..0.45)
     ) {
         // Dense little tables, where discs cut each other's ways.
-        let Ok(i) = generate(&GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new() }) else {
+        let Ok(i) = generate(&GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new(), shapes: Vec::new() }) else {
             return Ok(());
         };
         let ctx = Context::new(&i, 0);

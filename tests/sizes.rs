@@ -165,6 +165,7 @@ fn tables() -> Vec<(String, Instance)> {
             seed,
             workspace_width: None,
             sizes: vec![(1.0, 0.5), (big, 0.5)],
+            shapes: Vec::new(),
         };
         out.push((
             format!("seed {seed}, sizes 1 : {big}"),
@@ -348,6 +349,7 @@ proptest::proptest! {
             seed,
             workspace_width: None,
             sizes: vec![(1.0, share), (big, 1.0 - share)],
+            shapes: Vec::new(),
         };
         let Ok(inst) = generate(&spec) else { return Ok(()) };
         let optimal = run(&inst, "optimal", &budget());

@@ -98,6 +98,7 @@ class Instance:
         workspace_width: Optional[float] = None,
         sizes: Optional[Sequence[float]] = None,
         mix: Optional[Sequence[float]] = None,
+        shapes: Optional[Sequence[Union[str, Dict[str, Any]]]] = None,
     ) -> "Instance":
         """A seeded instance in a square workspace (see `generate`)."""
     @property
@@ -214,9 +215,11 @@ def generate(
     workspace_width: Optional[float] = None,
     sizes: Optional[Sequence[float]] = None,
     mix: Optional[Sequence[float]] = None,
+    shapes: Optional[Sequence[Union[str, Dict[str, Any]]]] = None,
 ) -> Instance:
     """A seeded instance in a square workspace; kind: any, monotone or non-monotone;
-    sizes: radii of discs of several sizes, mix: their shares of the objects."""
+    sizes: radii of discs of several sizes, shapes: outlines ("rect:2x1" or
+    {"rectangle": [2, 1]}) at random angles, mix: their shares of the objects."""
 
 def render_svg(instance: Instance, plan: Optional[Plan] = None, regions: bool = False) -> str:
     """The instance (and its regions, a plan) as an SVG picture."""

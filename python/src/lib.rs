@@ -14,6 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rearrange::generate::{GenerateSpec, Kind, generate_kind};
 use rearrange::geometry::Point;
+use rearrange::geometry::shape::Shape;
 use rearrange::plan::{Plan as CorePlan, check as core_check};
 use rearrange::planners::{self, Context, Limits, options};
 use rearrange::regions::{RegionGraph, RegionSettings};
@@ -183,7 +184,7 @@ impl Instance {
 
     /// A seeded instance in a square workspace (see `rearrange.generate`).
     #[staticmethod]
-    #[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None))]
+    #[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None, shapes = None))]
     #[allow(clippy::too_many_arguments)]
     fn generate(
         py: Python<'_>,
@@ -194,6 +195,7 @@ impl Instance {
         workspace_width: Option<f64>,
         sizes: Option<Vec<f64>>,
         mix: Option<Vec<f64>>,
+        shapes: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         generate(
             py,
@@ -204,6 +206,7 @@ impl Instance {
             workspace_width,
             sizes,
             mix,
+            shapes,
         )
     }
 
@@ -574,10 +577,12 @@ fn planners_info(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
 /// `density`; `kind` is `any`, `monotone` or `non-monotone` (seeds from `seed`
 /// on are tried until DFS_DP classifies one so); `workspace_width` fixes the
 /// square's side (the radius then follows), by default the radius is 1;
-/// `sizes` asks for discs of several radii (e.g. `[1, 1.5]`), `mix` for
-/// their shares of the objects (default: equal).
+/// `sizes` asks for discs of several radii (e.g. `[1, 1.5]`), `shapes` for
+/// objects of any shape (each as the command line writes it, `"rect:2x1"`,
+/// or as the JSON format, `{"rectangle": [2, 1]}`; each start and goal angle
+/// drawn at random), `mix` for their shares of the objects (default: equal).
 #[pyfunction]
-#[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None))]
+#[pyo3(signature = (objects, density, seed = 0, kind = "any", workspace_width = None, sizes = None, mix = None, shapes = None))]
 #[allow(clippy::too_many_arguments)]
 fn generate(
     py: Python<'_>,
@@ -588,13 +593,32 @@ fn generate(
     workspace_width: Option<f64>,
     sizes: Option<Vec<f64>>,
     mix: Option<Vec<f64>>,
+    shapes: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Instance> {
     let Some(kind) = Kind::from_name(kind) else {
         return Err(InstanceError::new_err(format!(
             "kind must be 'any', 'monotone' or 'non-monotone', got {kind:?}"
         )));
     };
-    let sizes = options::size_mix(&sizes.unwrap_or_default(), &mix.unwrap_or_default())
+    let outlines = match shapes {
+        Some(list) => generator_shapes(py, list)?,
+        None => Vec::new(),
+    };
+    let sizes = sizes.unwrap_or_default();
+    if !sizes.is_empty() && !outlines.is_empty() {
+        return Err(InstanceError::new_err(
+            "give either sizes of discs or shapes, not both",
+        ));
+    }
+    let mix = mix.unwrap_or_default();
+    let (mix_sizes, mix_shapes): (&[f64], &[f64]) = if outlines.is_empty() {
+        (&mix, &[])
+    } else {
+        (&[], &mix)
+    };
+    let sizes = options::size_mix(&sizes, mix_sizes)
+        .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
+    let shapes = options::size_mix(&outlines, mix_shapes)
         .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
     let spec = GenerateSpec {
         objects,
@@ -602,6 +626,7 @@ fn generate(
         seed,
         workspace_width,
         sizes,
+        shapes,
     };
     let made = py.detach(|| generate_kind(&spec, kind));
     match made {
@@ -610,6 +635,26 @@ fn generate(
         }),
         Err(e) => Err(InstanceError::new_err(e.to_string())),
     }
+}
+
+/// The generator's outlines: each a string as the command line's `--shapes`
+/// writes it or a dict of the JSON format.
+fn generator_shapes(py: Python<'_>, list: &Bound<'_, PyAny>) -> PyResult<Vec<Shape>> {
+    let json = py.import("json")?;
+    let mut out = Vec::new();
+    for (k, item) in list.try_iter()?.enumerate() {
+        let item = item?;
+        let shape = if let Ok(text) = item.extract::<String>() {
+            options::shape(&text).map_err(|e| InstanceError::new_err(e.to_string()))?
+        } else {
+            let text: String = json.call_method1("dumps", (jsonable(&item)?,))?.extract()?;
+            serde_json::from_str::<Shape>(&text).map_err(|e| {
+                InstanceError::new_err(format!("shape {k} of the mix cannot be read: {e}"))
+            })?
+        };
+        out.push(shape);
+    }
+    Ok(out)
 }
 
 /// The instance (and optionally its regions and a plan) as an SVG picture; an

@@ -76,6 +76,24 @@ def test_objects_of_any_shape_slide_and_turn():
     assert fixture("ring5.json").shapes is None
 
 
+def test_the_generator_makes_objects_of_any_shape():
+    made = rearrange.generate(
+        6, 0.2, seed=4, shapes=["rect:2x1", {"ellipse": [1.5, 0.8]}], mix=[2, 1]
+    )
+    assert made.shapes[:4] == [{"rectangle": [2.0, 1.0]}] * 4
+    assert made.shapes[4:] == [{"ellipse": [1.5, 0.8]}] * 2
+    assert abs(made.density - 0.2) < 1e-9
+    assert not np.allclose(made.start_angles, made.goal_angles)
+    again = rearrange.generate(6, 0.2, seed=4, shapes=["rect:2x1", "ellipse:1.5x0.8"], mix=[2, 1])
+    assert again.to_json() == made.to_json()
+    plan = rearrange.solve(made, planner="lazy", time_limit=30)
+    assert plan.status == "solved"
+    rearrange.check(made, plan)
+    with pytest.raises(rearrange.InstanceError, match="unknown kind"):
+        rearrange.generate(6, 0.2, shapes=["star:5"])
+    with pytest.raises(rearrange.InstanceError, match="not both"):
+        rearrange.generate(6, 0.2, sizes=[1, 2], shapes=["disc:1"])
+
 def test_a_bad_instance_names_its_culprit():
     text = json.dumps(
         {

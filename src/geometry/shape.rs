@@ -61,6 +61,16 @@ impl Shape {
         }
     }
 
+    /// The shape scaled by `s` about its reference point.
+    pub fn scaled(&self, s: f64) -> Shape {
+        match self {
+            Shape::Disc(r) => Shape::Disc(r * s),
+            Shape::Ellipse([a, b]) => Shape::Ellipse([a * s, b * s]),
+            Shape::Rectangle([w, h]) => Shape::Rectangle([w * s, h * s]),
+            Shape::Polygon(ring) => Shape::Polygon(ring.iter().map(|v| v.scale(s)).collect()),
+        }
+    }
+
     /// Whether the shape is a disc (its angle never matters).
     pub fn is_disc(&self) -> bool {
         matches!(self, Shape::Disc(_))

@@ -13,7 +13,7 @@ mod json;
 #[cfg(test)]
 mod tests;
 mod trlb;
-mod validate;
+pub(crate) mod validate;
 
 pub use error::InstanceError;
 

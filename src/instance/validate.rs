@@ -256,7 +256,7 @@ fn simple(which: &str, ring: &[Point]) -> Result<(), InstanceError> {
 
 /// Whether object `object`'s outline is a usable shape: finite positive
 /// sizes, a simple polygon.
-fn check_shape(object: usize, shape: &Shape) -> Result<(), InstanceError> {
+pub(crate) fn check_shape(object: usize, shape: &Shape) -> Result<(), InstanceError> {
     let bad = |defect: String| Err(InstanceError::BadShape { object, defect });
     let sizes: Vec<f64> = match shape {
         Shape::Disc(r) => vec![*r],

@@ -42,24 +42,108 @@ pub enum OptionError {
     /// More instances per cell than a benchmark runs, or fewer than none.
     #[error("must be a whole number from 0 to {MAX_INSTANCES}, got {0}")]
     Instances(String),
-    /// Shares of the objects for sizes of discs, not one per size.
-    #[error("gives {shares} shares for {sizes} sizes: one share per size")]
+    /// Shares of the objects for sizes of discs or shapes, not one per size
+    /// or shape.
+    #[error("gives {shares} shares for {sizes} sizes or shapes: one share per size or shape")]
     Mix {
         /// Shares given.
         shares: usize,
-        /// Sizes given.
+        /// Sizes or shapes given.
         sizes: usize,
+    },
+    /// A shape that cannot be read (see [`shape`]).
+    #[error("cannot read the shape {given:?}: {why}")]
+    Shape {
+        /// The text given.
+        given: String,
+        /// What is wrong with it.
+        why: String,
     },
 }
 
-/// The sizes of discs with their shares of the objects, as the generator
-/// takes them: `shares` empty means equal shares.
+/// An object's outline as the generator's `--shapes` writes it:
+/// `disc:R`, `ellipse:AxB` (semi-axes), `rect:WxH` (or `rectangle:WxH`,
+/// sides) or `polygon:X:Y/X:Y/...` (vertices in order, at least three),
+/// every number finite and every size positive.
+///
+/// # Errors
+/// [`OptionError::Shape`], naming what is wrong.
+///
+/// # Examples
+/// ```
+/// use rearrange::geometry::shape::Shape;
+/// use rearrange::planners::options::shape;
+/// assert_eq!(shape("rect:2x1").unwrap(), Shape::Rectangle([2.0, 1.0]));
+/// assert_eq!(shape("disc:1.5").unwrap(), Shape::Disc(1.5));
+/// assert!(shape("star:5").is_err());
+/// ```
+pub fn shape(text: &str) -> Result<crate::geometry::shape::Shape, OptionError> {
+    use crate::geometry::shape::Shape;
+    let fail = |why: &str| OptionError::Shape {
+        given: text.into(),
+        why: why.into(),
+    };
+    let number = |t: &str| -> Result<f64, OptionError> {
+        match t.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(fail(&format!("{t:?} is not a finite number"))),
+        }
+    };
+    let positive = |t: &str| -> Result<f64, OptionError> {
+        let x = number(t)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(fail(&format!("sizes must be positive, got {x}")))
+        }
+    };
+    let pair = |t: &str| -> Result<[f64; 2], OptionError> {
+        match t.split_once(['x', 'X']) {
+            Some((a, b)) => Ok([positive(a)?, positive(b)?]),
+            None => Err(fail("give two sizes as AxB")),
+        }
+    };
+    let Some((kind, rest)) = text.trim().split_once(':') else {
+        return Err(fail(
+            "write disc:R, ellipse:AxB, rect:WxH or polygon:X:Y/X:Y/...",
+        ));
+    };
+    let shape = match kind {
+        "disc" => Shape::Disc(positive(rest)?),
+        "ellipse" => Shape::Ellipse(pair(rest)?),
+        "rect" | "rectangle" => Shape::Rectangle(pair(rest)?),
+        "polygon" => {
+            let mut ring = Vec::new();
+            for vertex in rest.split('/') {
+                let Some((x, y)) = vertex.split_once(':') else {
+                    return Err(fail(&format!("vertex {vertex:?} is not X:Y")));
+                };
+                ring.push(crate::geometry::Point::new(number(x)?, number(y)?));
+            }
+            let polygon = Shape::Polygon(ring);
+            if let Err(e) = crate::instance::validate::check_shape(0, &polygon) {
+                let why = e.to_string().replacen("the shape of object 0 ", "", 1);
+                return Err(fail(&why));
+            }
+            polygon
+        }
+        other => {
+            return Err(fail(&format!(
+                "unknown kind {other:?}; known: disc, ellipse, rect, polygon"
+            )));
+        }
+    };
+    Ok(shape)
+}
+
+/// The sizes of discs (or the shapes) with their shares of the objects, as
+/// the generator takes them: `shares` empty means equal shares.
 ///
 /// # Errors
 /// [`OptionError::Mix`] when `shares` is neither empty nor one per size.
-pub fn size_mix(sizes: &[f64], shares: &[f64]) -> Result<Vec<(f64, f64)>, OptionError> {
+pub fn size_mix<T: Clone>(sizes: &[T], shares: &[f64]) -> Result<Vec<(T, f64)>, OptionError> {
     if shares.is_empty() {
-        return Ok(sizes.iter().map(|&r| (r, 1.0)).collect());
+        return Ok(sizes.iter().map(|r| (r.clone(), 1.0)).collect());
     }
     if shares.len() != sizes.len() {
         return Err(OptionError::Mix {
@@ -67,7 +151,7 @@ pub fn size_mix(sizes: &[f64], shares: &[f64]) -> Result<Vec<(f64, f64)>, Option
             sizes: sizes.len(),
         });
     }
-    Ok(sizes.iter().copied().zip(shares.iter().copied()).collect())
+    Ok(sizes.iter().cloned().zip(shares.iter().copied()).collect())
 }
 
 /// A time limit in seconds: finite and not negative. (A limit too large for
@@ -131,6 +215,7 @@ pub fn instances(instances: i128) -> Result<usize, OptionError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::shape::Shape;
 
     #[test]
     fn settings_out_of_range_are_named_with_what_was_given() {
@@ -150,8 +235,28 @@ mod tests {
         assert_eq!(size_mix(&[1.0, 2.0], &[]), Ok(vec![(1.0, 1.0), (2.0, 1.0)]));
         assert_eq!(
             size_mix(&[1.0, 2.0], &[1.0]).unwrap_err().to_string(),
-            "gives 1 shares for 2 sizes: one share per size"
+            "gives 1 shares for 2 sizes or shapes: one share per size or shape"
         );
+        assert_eq!(shape("ellipse:1.5x0.8"), Ok(Shape::Ellipse([1.5, 0.8])));
+        assert_eq!(
+            shape("polygon:0:0/2:0/0:1"),
+            Ok(Shape::Polygon(vec![
+                crate::geometry::Point::new(0.0, 0.0),
+                crate::geometry::Point::new(2.0, 0.0),
+                crate::geometry::Point::new(0.0, 1.0),
+            ]))
+        );
+        for (bad, says) in [
+            ("rect:2", "give two sizes as AxB"),
+            ("disc:-1", "sizes must be positive"),
+            ("disc:inf", "is not a finite number"),
+            ("polygon:0:0/1:0", "fewer than three distinct vertices"),
+            ("polygon:0:0/1", "is not X:Y"),
+            ("box", "write disc:R"),
+        ] {
+            let e = shape(bad).unwrap_err().to_string();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
         assert_eq!(threads(0), Ok(0));
         assert_eq!(
             threads(100_000_000),

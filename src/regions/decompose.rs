@@ -413,6 +413,7 @@ mod tests {
                 seed: 7 + k as u64,
                 workspace_width: None,
                 sizes: Vec::new(),
+                shapes: Vec::new(),
             })
             .unwrap();
             let space = crate::regions::testing::space(&inst, Default::default());

@@ -32,6 +32,7 @@ fn random_instances() -> Vec<Instance> {
                     seed: 100 * k as u64 + seed,
                     workspace_width: None,
                     sizes: Vec::new(),
+                    shapes: Vec::new(),
                 })
                 .unwrap(),
             );
@@ -482,6 +483,7 @@ fn a_deadline_in_the_middle_of_a_region_graph_build_stops_it() {
         seed: 2,
         workspace_width: Some(100.0),
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap();
     let space = testing::space(&big, RegionSettings::default());
@@ -500,6 +502,7 @@ fn proof_instances() -> Vec<Instance> {
                 seed: 900 + k as u64,
                 workspace_width: None,
                 sizes: Vec::new(),
+                shapes: Vec::new(),
             })
             .unwrap()
         })
@@ -556,6 +559,7 @@ fn discs_of_two_sizes_get_a_layer_each_built_either_way_and_grown_spot_by_spot()
             seed,
             workspace_width: None,
             sizes: vec![(1.0, 0.5), (1.6, 0.5)],
+            shapes: Vec::new(),
         })
         .unwrap();
         let mut g = RegionGraph::build(&inst, RegionSettings::default());

@@ -52,6 +52,7 @@ pub fn fig4(opts: &BenchOptions) -> Result<Report, BenchError> {
                 seed,
                 workspace_width: None,
                 sizes: Vec::new(),
+                shapes: Vec::new(),
             };
             match generate(&spec) {
                 Ok(inst) => {

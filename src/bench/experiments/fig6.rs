@@ -91,6 +91,7 @@ pub fn fig6(opts: &BenchOptions) -> Result<Report, BenchError> {
                         seed,
                         workspace_width: None,
                         sizes: Vec::new(),
+                        shapes: Vec::new(),
                     })?;
                     Ok(Task {
                         experiment: "fig6-classify".into(),

@@ -55,6 +55,7 @@ fn tables(quick: bool, dataset: Option<&Path>) -> Result<Vec<Table>, BenchError>
             seed: 1,
             workspace_width: None,
             sizes,
+            shapes: Vec::new(),
         })
     };
     let mut out = vec![

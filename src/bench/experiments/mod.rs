@@ -163,6 +163,7 @@ fn generated_tasks(
                     seed,
                     workspace_width: None,
                     sizes: Vec::new(),
+                    shapes: Vec::new(),
                 })?;
                 let id = format!("{name}_d{d}_n{n}_{k:02}");
                 write_instance(&inst_dir, &id, &inst)?;

@@ -52,6 +52,7 @@ pub fn sizes(opts: &BenchOptions) -> Result<Report, BenchError> {
                         seed,
                         workspace_width: None,
                         sizes: vec![(1.0, 0.5), (big, 0.5)],
+                        shapes: Vec::new(),
                     })?;
                     let Workspace::Rect { width, .. } = mixed.workspace else {
                         unreachable!("the generator makes squares")
@@ -62,6 +63,7 @@ pub fn sizes(opts: &BenchOptions) -> Result<Report, BenchError> {
                         seed,
                         workspace_width: Some(width),
                         sizes: Vec::new(),
+                        shapes: Vec::new(),
                     })?;
                     for (inst, class, tag) in
                         [(mixed, mixed_class, "mix"), (uniform, uniform_class, "one")]

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use rearrange::bench::experiments;
 use rearrange::generate::Kind;
+use rearrange::geometry::shape::Shape;
 use rearrange::instance::{Instance, InstanceError};
 use rearrange::planners::{self, options, options::OptionError};
 use std::path::PathBuf;
@@ -99,6 +100,10 @@ fn density(s: &str) -> Result<f64, String> {
 }
 
 /// A share of a mix: a finite number at least zero.
+fn shape(s: &str) -> Result<Shape, String> {
+    options::shape(s).map_err(|e| e.to_string())
+}
+
 fn share(s: &str) -> Result<f64, String> {
     let v: f64 = s
         .parse()
@@ -292,9 +297,18 @@ pub enum Command {
         /// to meet the density when a workspace width is given). Default: one size.
         #[arg(long, value_delimiter = ',', value_parser = length, allow_negative_numbers = true)]
         sizes: Vec<f64>,
-        /// The share of the objects of each of `--sizes`, e.g. `0.5,0.5`
-        /// (default: equal shares); objects 0, 1, ... take the sizes in order.
-        #[arg(long, value_delimiter = ',', value_parser = share, allow_negative_numbers = true, requires = "sizes")]
+        /// Objects of any shape: `disc:R`, `ellipse:AxB` (semi-axes),
+        /// `rect:WxH` or `polygon:X:Y/X:Y/...`, e.g.
+        /// `rect:2x1,disc:1,ellipse:1.5x0.8` (taken as given, or scaled
+        /// together to meet the density when a workspace width is given);
+        /// each start and goal angle is drawn at random. Default: discs.
+        #[arg(long, value_delimiter = ',', value_parser = shape, allow_negative_numbers = true,
+              conflicts_with = "sizes")]
+        shapes: Vec<Shape>,
+        /// The share of the objects of each of `--sizes` or `--shapes`, e.g.
+        /// `0.5,0.5` (default: equal shares); objects 0, 1, ... take them in
+        /// order.
+        #[arg(long, value_delimiter = ',', value_parser = share, allow_negative_numbers = true)]
         mix: Vec<f64>,
         /// The kind of instance: seeds S, S+1, ... are tried (up to 1000) until
         /// DFS_DP classifies one as asked.

@@ -117,13 +117,21 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
             seed,
             workspace_width,
             sizes,
+            shapes,
             mix,
             kind,
             output,
         } => {
-            let sizes = match options::size_mix(&sizes, &mix) {
-                Ok(sizes) => sizes,
-                Err(e) => {
+            if !mix.is_empty() && sizes.is_empty() && shapes.is_empty() {
+                eprintln!("error: --mix gives the shares of --sizes or --shapes: give one of them");
+                return Ok(ExitCode::from(2));
+            }
+            let (sizes, shapes) = match (
+                options::size_mix(&sizes, if shapes.is_empty() { &mix } else { &[] }),
+                options::size_mix(&shapes, if shapes.is_empty() { &[] } else { &mix }),
+            ) {
+                (Ok(sizes), Ok(shapes)) => (sizes, shapes),
+                (Err(e), _) | (_, Err(e)) => {
                     eprintln!("error: --mix {e}");
                     return Ok(ExitCode::from(2));
                 }
@@ -134,6 +142,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 seed,
                 workspace_width,
                 sizes,
+                shapes,
             };
             generate(&spec, kind.into(), &output)
         }

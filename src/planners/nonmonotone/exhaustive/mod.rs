@@ -261,7 +261,7 @@ mod tests {
         fn the_cuts_keep_the_optimum(
             (n, seed, density) in (3usize..8, 0u64..1_000_000, 0.3f64..0.45)
         ) {
-            let spec = GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new() };
+            let spec = GenerateSpec { objects: n, density, seed, workspace_width: None, sizes: Vec::new(), shapes: Vec::new() };
             let Ok((inst, _)) = generate_kind(&spec, Kind::NonMonotone) else {
                 return Ok(());
             };

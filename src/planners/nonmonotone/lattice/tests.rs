@@ -8,6 +8,7 @@ fn table(objects: usize, density: f64, seed: u64) -> Instance {
         seed,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap()
 }

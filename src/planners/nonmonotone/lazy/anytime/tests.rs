@@ -35,6 +35,7 @@ fn crowded() -> Instance {
         seed: 2,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap()
 }
@@ -136,6 +137,7 @@ fn the_exhaustive_search_proves_the_best_plan_optimal_among_its_candidates() {
         seed: 0,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap();
     let ctx = Context::new(&inst, 0);

@@ -25,6 +25,7 @@ pub(in crate::planners::nonmonotone::lazy) fn generated(
         seed,
         workspace_width: None,
         sizes: Vec::new(),
+        shapes: Vec::new(),
     })
     .unwrap();
     let g = RegionGraph::build(&inst, RegionSettings::default());
