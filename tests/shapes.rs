@@ -281,6 +281,47 @@ fn the_checker_and_the_judge_refuse_a_turn_into_a_neighbour() {
 /// The public HeteTORO tables beside the repository, `None` (after saying
 /// that the caller skips them) when there is no copy; with
 /// `REARRANGE_REQUIRE_HETETORO` set (as CI does) a missing copy fails.
+#[test]
+fn generated_tables_of_mixed_shapes_are_solved_and_none_beats_optimal() {
+    use rearrange::generate::{GenerateSpec, generate};
+    // Boxes, an L-shaped bracket (not convex), ellipses and discs at random
+    // angles.
+    let bracket = Shape::Polygon(vec![
+        Point::new(-1.0, -0.5),
+        Point::new(1.0, -0.5),
+        Point::new(1.0, 0.5),
+        Point::new(0.0, 0.5),
+        Point::new(0.0, 1.0),
+        Point::new(-1.0, 1.0),
+    ]);
+    let mix = vec![
+        (Shape::Rectangle([2.0, 0.8]), 1.0),
+        (bracket, 1.0),
+        (Shape::Ellipse([1.2, 0.6]), 1.0),
+        (Shape::Disc(0.7), 1.0),
+    ];
+    for seed in 1..7 {
+        let inst = generate(&GenerateSpec {
+            objects: 5,
+            density: 0.2,
+            seed,
+            workspace_width: None,
+            sizes: Vec::new(),
+            shapes: mix.clone(),
+        })
+        .unwrap();
+        assert!(inst.is_shaped());
+        let optimal = solved(&inst, "optimal", &budget(300_000));
+        for planner in ["lazy", "informed"] {
+            let plan = solved(&inst, planner, &budget(300_000));
+            assert!(
+                plan.actions.len() >= optimal.actions.len(),
+                "seed {seed}: {planner} beats the optimum"
+            );
+        }
+    }
+}
+
 fn hetetoro() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/datasets/hetetoro-objects");
     if dir.join("random_general").is_dir() {

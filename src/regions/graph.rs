@@ -74,7 +74,7 @@ impl RegionGraph {
                 return None;
             }
             let mut g = Self::build_layers(super::shaped::body_layers(inst, settings), interrupt)?;
-            g.add_turns();
+            g.add_turns(&[]);
             return Some(g);
         }
         let centres = inst.positions();

@@ -89,12 +89,14 @@ pub(crate) enum Kind {
 }
 
 /// The graph of bodies over `positions` (each a family and a pose; the
-/// instance's first, in its order), turn nodes added; `None` when
+/// instance's first, in its order), turn nodes added (at the positions, at
+/// open spots and about the `pivots`, each for a family); `None` when
 /// interrupted.
 pub(crate) fn graph_of_bodies(
     inst: &Instance,
     settings: RegionSettings,
     positions: &[(usize, Pose)],
+    pivots: &[(usize, Point)],
     interrupt: &dyn super::Interrupt,
 ) -> Option<super::RegionGraph> {
     let families = Arc::new(Families::new(inst, sides(settings)));
@@ -108,7 +110,7 @@ pub(crate) fn graph_of_bodies(
         ));
     }
     let mut g = super::RegionGraph::build_layers(layers, interrupt)?;
-    g.add_turns();
+    g.add_turns(pivots);
     Some(g)
 }
 

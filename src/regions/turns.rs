@@ -69,9 +69,10 @@ impl RegionGraph {
         out
     }
 
-    /// Adds the turn nodes of a graph of bodies (see the module doc).
-    pub(super) fn add_turns(&mut self) {
-        for (_, layers) in self.family_layers() {
+    /// Adds the turn nodes of a graph of bodies (see the module doc), and
+    /// turns about the `pivots` given for a family (`(family, point)`).
+    pub(super) fn add_turns(&mut self, pivots: &[(usize, Point)]) {
+        for (family, layers) in self.family_layers() {
             let mut spots: Vec<Point> = Vec::new();
             for &k in &layers {
                 let space = &self.layers[k];
@@ -84,6 +85,7 @@ impl RegionGraph {
             for &k in &layers {
                 spots.extend(self.open_spots(k));
             }
+            spots.extend(pivots.iter().filter(|(f, _)| *f == family).map(|&(_, q)| q));
             // One turn per place (a start on its own goal, say).
             let mut seen = rustc_hash::FxHashSet::default();
             spots.retain(|q| seen.insert((q.x.to_bits(), q.y.to_bits())));
@@ -159,6 +161,19 @@ impl RegionGraph {
             v.sort_unstable();
         }
         Some(id)
+    }
+
+    /// The pivots of the graph's turn nodes, with their families (for
+    /// [`super::graph_of_bodies`] to turn where this graph turns).
+    pub(crate) fn turn_pivots(&self) -> Vec<(usize, Point)> {
+        self.regions
+            .iter()
+            .filter_map(|r| {
+                let turn = r.turn.as_ref()?;
+                let family = self.layers[turn.layers[0]].shaped.as_ref()?.family;
+                Some((family, turn.at))
+            })
+            .collect()
     }
 
     /// After position `p` was added to a graph of bodies: the turns its body

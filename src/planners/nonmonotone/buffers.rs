@@ -355,7 +355,12 @@ impl BufferedGraph {
                 positions.push((family, Pose::new(c, angle)));
             }
         }
-        let graph = crate::regions::graph_of_bodies(inst, space.settings, &positions, interrupt)?;
+        // Turns where the graph of the instance's positions turns too (its
+        // open spots, which the spots added here may cover), so that no walk
+        // of that graph is lost.
+        let pivots = base.turn_pivots();
+        let graph =
+            crate::regions::graph_of_bodies(inst, space.settings, &positions, &pivots, interrupt)?;
         let all = positions.len();
         let g = graph.space();
         let sg = first_buffer_id(inst.n());

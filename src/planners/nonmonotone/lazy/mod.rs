@@ -48,6 +48,7 @@ mod ways;
 
 use super::buffers::BufferSettings;
 use super::optimal;
+use crate::instance::PositionId;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings};
 use serde::Serialize;
 
@@ -138,8 +139,9 @@ const SPOT_RUN_NODES: u64 = 20_000;
 
 /// Where the first `runs` runs of `lazy` (greedy, then with the lookahead)
 /// park objects on the graph `base` of an instance's positions: the centres
-/// of the spots their shortened plans use, with what is parked there (the
-/// disc's radius, or the body and its angle), for the candidates of the exhaustive search (the source of
+/// of the spots their shortened plans use (to park, or on shapes to turn
+/// at), with what is parked there (the disc's radius, or the body and its
+/// angle), for the candidates of the exhaustive search (the source of
 /// [`BufferSettings::lazy_runs`]).
 pub(crate) fn parking_spots(
     base: &crate::regions::RegionGraph,
@@ -171,8 +173,18 @@ pub(crate) fn parking_spots(
         }
         let moves = run.decisions();
         let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves);
-        for (_, p) in moves {
-            let space = world.graph.space();
+        let space = world.graph.space();
+        let mut used: Vec<PositionId> = moves.iter().map(|&(_, p)| p).collect();
+        if space.shaped.is_some() {
+            // The spots the plan turns at, whose turn nodes came with them.
+            used.extend(turn_spots(
+                &world.graph,
+                base.space().num_positions(),
+                &start,
+                &moves,
+            ));
+        }
+        for p in used {
             let c = (space.centres[p], space.kind_of(p));
             if p >= base.space().num_positions() && !spots.contains(&c) {
                 spots.push(c);
@@ -180,6 +192,31 @@ pub(crate) fn parking_spots(
         }
     }
     spots
+}
+
+/// The positions from `first` on of `graph` (spots added by a run) at whose
+/// anchors the realized plan of `moves` from `start` turns an object.
+fn turn_spots(
+    graph: &crate::regions::RegionGraph,
+    first: PositionId,
+    start: &[PositionId],
+    moves: &[(usize, PositionId)],
+) -> Vec<PositionId> {
+    let Ok(actions) = crate::planners::moves::realize_moves(graph, start.to_vec(), moves) else {
+        return Vec::new();
+    };
+    let space = graph.space();
+    let mut out = Vec::new();
+    for a in &actions {
+        for s in 0..a.path.len().saturating_sub(1) {
+            let (p, q) = (a.pose(s), a.pose(s + 1));
+            if p.at != q.at || p.theta == q.theta {
+                continue;
+            }
+            out.extend((first..space.num_positions()).filter(|&k| space.anchors[k] == p.at));
+        }
+    }
+    out
 }
 
 impl Planner for Lazy {
