@@ -6,6 +6,7 @@ mod common;
 
 use rearrange::generate::{GenerateSpec, generate};
 use rearrange::geometry::Point;
+use rearrange::geometry::shape::Shape;
 use rearrange::instance::{Instance, Workspace};
 use rearrange::plan::Status;
 use rearrange::planners::{self, Context, Limits, bounds, stop_when};
@@ -70,6 +71,23 @@ fn tables() -> Vec<(String, Instance, Vec<&'static str>)> {
             "proofs d 0.3 n 30".into(),
             generated(30, 0.3, Vec::new()),
             vec!["dfs-dp", "informed", "optimal"],
+        ),
+        (
+            "shapes d 0.25 n 12".into(),
+            generate(&GenerateSpec {
+                objects: 12,
+                density: 0.25,
+                seed: 1,
+                workspace_width: None,
+                sizes: Vec::new(),
+                shapes: vec![
+                    (Shape::Rectangle([2.0, 0.8]), 1.0),
+                    (Shape::Ellipse([1.2, 0.6]), 1.0),
+                    (Shape::Disc(0.7), 1.0),
+                ],
+            })
+            .unwrap(),
+            vec!["lazy", "optimal"],
         ),
     ];
     if let Some(dir) = common::trlb_dataset() {

@@ -73,8 +73,9 @@ impl RegionGraph {
             if bound == super::Bound::Outer {
                 return None;
             }
-            let mut g = Self::build_layers(super::shaped::body_layers(inst, settings), interrupt)?;
-            g.add_turns(&[]);
+            let layers = super::shaped::body_layers(inst, settings, interrupt)?;
+            let mut g = Self::build_layers(layers, interrupt)?;
+            g.add_turns(&[], interrupt)?;
             return Some(g);
         }
         let centres = inst.positions();
@@ -133,7 +134,7 @@ impl RegionGraph {
     }
 
     /// Whether region `i` lies in layer `layer` and holds the grid point `ip`.
-    fn region_holds(&self, i: RegionId, layer: usize, ip: IntPoint<i32>) -> bool {
+    pub(super) fn region_holds(&self, i: RegionId, layer: usize, ip: IntPoint<i32>) -> bool {
         let r = &self.regions[i as usize];
         r.layer == layer && r.bbox_meets(ip, ip) && overlay::shape_contains(&r.shape, ip)
     }

@@ -65,19 +65,28 @@ pub(crate) fn classes(
     out
 }
 
-/// One inner layer per class of the instance's bodies (see the module doc).
-pub(crate) fn body_layers(inst: &Instance, settings: RegionSettings) -> Vec<Space> {
+/// One inner layer per class of the instance's bodies (see the module doc);
+/// `None` when interrupted.
+pub(crate) fn body_layers(
+    inst: &Instance,
+    settings: RegionSettings,
+    interrupt: &dyn super::Interrupt,
+) -> Option<Vec<Space>> {
     let families = Arc::new(Families::new(inst, sides(settings)));
     let positions = body_positions(inst, &families);
-    classes(&families, &positions, inst.n())
+    let mut layers = Vec::new();
+    for (k, class) in classes(&families, &positions, inst.n())
         .into_iter()
         .enumerate()
-        .map(|(k, class)| {
-            let mut space = Space::body_layer(inst, &families, class, &positions, settings);
-            space.layer = k;
-            space
-        })
-        .collect()
+    {
+        if interrupt.should_stop() {
+            return None;
+        }
+        let mut space = Space::body_layer(inst, &families, class, &positions, settings);
+        space.layer = k;
+        layers.push(space);
+    }
+    Some(layers)
 }
 
 /// What a position holds, as the planners add positions: a disc of a
@@ -110,7 +119,7 @@ pub(crate) fn graph_of_bodies(
         ));
     }
     let mut g = super::RegionGraph::build_layers(layers, interrupt)?;
-    g.add_turns(pivots);
+    g.add_turns(pivots, interrupt)?;
     Some(g)
 }
 

@@ -13,7 +13,8 @@
 //! it stands, at its goal or on a parking spot) and at a few open spots of
 //! each layer (regions that no position covers, largest first).
 
-use super::decompose::Region;
+use super::adjacency::RegionIndex;
+use super::decompose::{Interrupt, Region};
 use super::graph::{RegionGraph, RegionId};
 use crate::bitset::PosSet;
 use crate::geometry::Point;
@@ -70,8 +71,16 @@ impl RegionGraph {
     }
 
     /// Adds the turn nodes of a graph of bodies (see the module doc), and
-    /// turns about the `pivots` given for a family (`(family, point)`).
-    pub(super) fn add_turns(&mut self, pivots: &[(usize, Point)]) {
+    /// turns about the `pivots` given for a family (`(family, point)`);
+    /// `None` when interrupted (the graph then lacks turns).
+    pub(super) fn add_turns(
+        &mut self,
+        pivots: &[(usize, Point)],
+        interrupt: &dyn Interrupt,
+    ) -> Option<()> {
+        // The regions holding a pivot, found through an index of the
+        // regions with a shape (turn nodes, added below, have none).
+        let index = RegionIndex::new(&self.regions);
         for (family, layers) in self.family_layers() {
             let mut spots: Vec<Point> = Vec::new();
             for &k in &layers {
@@ -91,12 +100,21 @@ impl RegionGraph {
             spots.retain(|q| seen.insert((q.x.to_bits(), q.y.to_bits())));
             for (a, &la) in layers.iter().enumerate() {
                 for &lb in &layers[a + 1..] {
+                    if interrupt.should_stop() {
+                        return None;
+                    }
                     for &q in &spots {
-                        self.add_turn(q, la, lb);
+                        let ip = self.space().grid.to_int(q);
+                        let holder =
+                            |l: usize| index.candidates(ip).find(|&i| self.region_holds(i, l, ip));
+                        if let (Some(ra), Some(rb)) = (holder(la), holder(lb)) {
+                            self.add_turn_between(q, (la, ra), (lb, rb));
+                        }
                     }
                 }
             }
         }
+        Some(())
     }
 
     /// Up to [`OPEN_SPOTS`] points of layer `k`'s largest regions that no
@@ -124,6 +142,17 @@ impl RegionGraph {
     pub(crate) fn add_turn(&mut self, q: Point, la: usize, lb: usize) -> Option<RegionId> {
         let ra = self.locate_in(la, q)?;
         let rb = self.locate_in(lb, q)?;
+        self.add_turn_between(q, (la, ra), (lb, rb))
+    }
+
+    /// [`RegionGraph::add_turn`] with the regions `ra` of layer `la` and `rb`
+    /// of layer `lb` that hold `q`.
+    fn add_turn_between(
+        &mut self,
+        q: Point,
+        (la, ra): (usize, RegionId),
+        (lb, rb): (usize, RegionId),
+    ) -> Option<RegionId> {
         let space = &self.layers[la];
         let sh = space.shaped.as_ref()?;
         let to = self.layers[lb].shaped.as_ref()?.angle;
@@ -238,5 +267,67 @@ impl RegionGraph {
             }
         }
         covered
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{GenerateSpec, generate};
+    use crate::geometry::shape::Shape;
+    use crate::regions::{Bound, RegionSettings, shaped};
+    use std::cell::Cell;
+
+    /// Counts the questions; says stop from the `stop_at`-th on.
+    struct Countdown {
+        asked: Cell<u64>,
+        stop_at: u64,
+    }
+
+    impl Interrupt for Countdown {
+        fn should_stop(&self) -> bool {
+            self.asked.set(self.asked.get() + 1);
+            self.asked.get() >= self.stop_at
+        }
+    }
+
+    #[test]
+    fn a_stop_while_the_turns_are_added_ends_the_build() {
+        let inst = generate(&GenerateSpec {
+            objects: 6,
+            density: 0.2,
+            seed: 3,
+            workspace_width: None,
+            sizes: Vec::new(),
+            shapes: vec![
+                (Shape::Rectangle([2.0, 0.8]), 1.0),
+                (Shape::Ellipse([1.2, 0.6]), 1.0),
+            ],
+        })
+        .unwrap();
+        let settings = RegionSettings::default();
+        // The questions the layers alone ask.
+        let never = Countdown {
+            asked: Cell::new(0),
+            stop_at: u64::MAX,
+        };
+        let layers = shaped::body_layers(&inst, settings, &never).expect("not stopped");
+        let mut g = RegionGraph::build_layers(layers, &never).expect("not stopped");
+        let for_layers = never.asked.get();
+        assert!(g.add_turns(&[], &never).is_some());
+        assert!(never.asked.get() > for_layers, "adding turns asks too");
+        let turns = g.regions.iter().filter(|r| r.turn.is_some()).count();
+        assert!(turns > 0);
+        // A stop raised once the layers are done ends the build there.
+        let late = Countdown {
+            asked: Cell::new(0),
+            stop_at: for_layers + 1,
+        };
+        assert!(RegionGraph::of_instance(&inst, settings, Bound::Inner, &late).is_none());
+        let built = RegionGraph::of_instance(&inst, settings, Bound::Inner, &()).unwrap();
+        assert_eq!(
+            built.regions.iter().filter(|r| r.turn.is_some()).count(),
+            turns
+        );
     }
 }

@@ -3,6 +3,8 @@
 //! and decompositions against a second implementation of the collision model.
 #![allow(dead_code)]
 
+pub mod bodies;
+
 use rearrange::geometry::Point;
 use rearrange::instance::Instance;
 use rearrange::plan::{Plan, Status};
@@ -93,13 +95,18 @@ pub fn replay(inst: &Instance, plan: &Plan) -> Result<(), String> {
     }
 }
 
-/// The crate's checker and [`replay`] both accept `plan` (`what` names it in
-/// the failure).
+/// The crate's checker and [`replay`] (on objects of other shapes,
+/// [`bodies::judge`]) both accept `plan` (`what` names it in the failure).
 pub fn assert_valid(inst: &Instance, plan: &Plan, what: &str) {
     if let Err(e) = rearrange::plan::check(inst, plan) {
         panic!("{what}: the checker rejects the plan: {e}");
     }
-    if let Err(e) = replay(inst, plan) {
+    let replayed = if inst.is_shaped() && plan.status == Status::Solved {
+        bodies::judge(inst, plan)
+    } else {
+        replay(inst, plan)
+    };
+    if let Err(e) = replayed {
         panic!("{what}: the independent replay rejects the plan: {e}");
     }
 }

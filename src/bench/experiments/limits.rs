@@ -1,14 +1,15 @@
 //! Beyond the paper: whether a time limit holds. Every kind of table the
 //! project serves (a ring of thousands of discs along a strip, a large
-//! generated table, discs of two sizes, the public TRLB tables where the
-//! lattice runs, the proofs of the monotone planner and the exhaustive
-//! search), each solved with the time limit and with none at all (`0`): how
+//! generated table, discs of two sizes, objects of other shapes, the public
+//! TRLB tables where the lattice runs, the proofs of the monotone planner and
+//! the exhaustive search), each solved with the time limit and with none at all (`0`): how
 //! long the solve took past its limit.
 
 use super::{BenchOptions, Report, write_instance};
 use crate::bench::{BenchError, Class, Row, Task, run, write_csv};
 use crate::generate::{GenerateSpec, generate};
 use crate::geometry::Point;
+use crate::geometry::shape::Shape;
 use crate::instance::{Instance, Workspace};
 use std::path::Path;
 use std::sync::Arc;
@@ -58,6 +59,28 @@ fn tables(quick: bool, dataset: Option<&Path>) -> Result<Vec<Table>, BenchError>
             shapes: Vec::new(),
         })
     };
+    // Boxes, L-brackets, ellipses and discs at random angles.
+    let bracket = Shape::Polygon(vec![
+        Point::new(-1.0, -0.5),
+        Point::new(1.0, -0.5),
+        Point::new(1.0, 0.5),
+        Point::new(0.0, 0.5),
+        Point::new(0.0, 1.0),
+        Point::new(-1.0, 1.0),
+    ]);
+    let shaped = generate(&GenerateSpec {
+        objects: 60 / scale,
+        density: 0.25,
+        seed: 1,
+        workspace_width: None,
+        sizes: Vec::new(),
+        shapes: vec![
+            (Shape::Rectangle([2.0, 0.8]), 1.0),
+            (bracket, 1.0),
+            (Shape::Ellipse([1.2, 0.6]), 1.0),
+            (Shape::Disc(0.7), 1.0),
+        ],
+    })?;
     let mut out = vec![
         (
             format!("ring_strip_n{}", 20_000 / scale),
@@ -73,6 +96,11 @@ fn tables(quick: bool, dataset: Option<&Path>) -> Result<Vec<Table>, BenchError>
             "two_sizes_d0.3_n200".into(),
             generated(200, 0.3, vec![(1.0, 0.5), (2.0, 0.5)])?,
             vec!["lazy"],
+        ),
+        (
+            format!("shapes_d0.25_n{}", 60 / scale),
+            shaped,
+            vec!["lazy", "optimal"],
         ),
         (
             "proofs_d0.3_n30".into(),
