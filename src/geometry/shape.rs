@@ -245,7 +245,7 @@ impl Piece {
     }
 
     /// The box `(min, max)` of the piece.
-    fn bbox(&self) -> (Point, Point) {
+    pub(crate) fn bbox(&self) -> (Point, Point) {
         let (lo, hi) = super::bbox(&self.core);
         let r = Point::new(self.r, self.r);
         (lo.minus(r), hi.plus(r))

@@ -10,6 +10,7 @@
 
 use super::Plan;
 use super::check::{CheckError, Fault};
+use crate::geometry::Point;
 use crate::geometry::clearance::{self, WallHit, WallPieces};
 use crate::geometry::shape::{Body, Piece, Pose, Shape, pieces_gap, turn_hit};
 use crate::instance::Instance;
@@ -23,6 +24,7 @@ pub(super) fn check_bodies(inst: &Instance, plan: &Plan) -> Result<(), CheckErro
     let wall_pieces = walls.all();
     let mut at: Vec<Pose> = (0..n).map(|i| inst.start_pose(i)).collect();
     let mut placed: Vec<Vec<Piece>> = (0..n).map(|i| bodies[i].placed(&at[i])).collect();
+    let mut boxes: Vec<(Point, Point)> = placed.iter().map(|p| pieces_box(p)).collect();
     for (k, act) in plan.actions.iter().enumerate() {
         let o = act.object;
         let fail = |fault| {
@@ -64,7 +66,12 @@ pub(super) fn check_bodies(inst: &Instance, plan: &Plan) -> Result<(), CheckErro
                 if let Some(hit) = walls.hit(&sweep, clearance::body_tolerance(body.reach, 0.0)) {
                     return fail(wall_fault(o, s, hit));
                 }
+                let swept_box = pieces_box(&sweep);
                 for j in others {
+                    // Boxes apart: the interiors cannot meet.
+                    if boxes_apart(swept_box, boxes[j]) {
+                        continue;
+                    }
                     let tol = clearance::body_tolerance(body.reach, bodies[j].reach);
                     let g = pieces_gap(&sweep, &placed[j], f64::INFINITY);
                     if g < -tol {
@@ -107,6 +114,7 @@ pub(super) fn check_bodies(inst: &Instance, plan: &Plan) -> Result<(), CheckErro
         }
         at[o] = act.pose(act.path.len() - 1);
         placed[o] = bodies[o].placed(&at[o]);
+        boxes[o] = pieces_box(&placed[o]);
     }
     for (i, pose) in at.iter().enumerate() {
         if !inst.same_pose(i, *pose, inst.goal_pose(i)) {
@@ -121,6 +129,27 @@ pub(super) fn check_bodies(inst: &Instance, plan: &Plan) -> Result<(), CheckErro
         }
     }
     Ok(())
+}
+
+/// The box `(min, max)` of pieces (grown by their radii).
+fn pieces_box(pieces: &[Piece]) -> (Point, Point) {
+    pieces.iter().map(Piece::bbox).fold(
+        (
+            Point::new(f64::MAX, f64::MAX),
+            Point::new(f64::MIN, f64::MIN),
+        ),
+        |(lo, hi), (a, b)| {
+            (
+                Point::new(lo.x.min(a.x), lo.y.min(a.y)),
+                Point::new(hi.x.max(b.x), hi.y.max(b.y)),
+            )
+        },
+    )
+}
+
+/// Whether two boxes are apart (touching is not apart).
+fn boxes_apart(a: (Point, Point), b: (Point, Point)) -> bool {
+    a.1.x < b.0.x || b.1.x < a.0.x || a.1.y < b.0.y || b.1.y < a.0.y
 }
 
 fn wall_fault(object: usize, segment: usize, hit: WallHit) -> Fault {
