@@ -329,6 +329,8 @@ fn the_instance_schema_declares_what_the_loader_reads() {
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
         cases: 6,
+        // The same cases on every run, CI's included.
+        rng_seed: proptest::test_runner::RngSeed::Fixed(34),
         ..proptest::prelude::ProptestConfig::default()
     })]
 
