@@ -326,9 +326,52 @@ fn the_instance_schema_declares_what_the_loader_reads() {
     }
 }
 
+/// Two tables random cases found: `lazy` parked the large disc on a spot
+/// `optimal` did not consider (8 actions against its 9), and a monotone plan
+/// that `optimal`'s finer graph lost (DFS_DP 6, `optimal` 7). `optimal`
+/// now takes `lazy`'s spots and DFS_DP's plan.
+#[test]
+fn optimal_is_never_beaten_on_two_tables_random_cases_found() {
+    for (seed, big, share, density, fewest) in [
+        (
+            9489,
+            2.308872279466538,
+            0.7897451529897086,
+            0.2317581981206181,
+            8,
+        ),
+        (
+            3036,
+            2.216240132653768,
+            0.7946362784058945,
+            0.29857281058697277,
+            6,
+        ),
+    ] {
+        let inst = generate(&GenerateSpec {
+            objects: 6,
+            density,
+            seed,
+            workspace_width: None,
+            sizes: vec![(1.0, share), (big, 1.0 - share)],
+            shapes: Vec::new(),
+        })
+        .unwrap();
+        let optimal = run(&inst, "optimal", &budget());
+        assert_eq!(optimal.status, Status::Solved, "seed {seed}");
+        assert_eq!(optimal.actions.len(), fewest, "seed {seed}");
+        for planner in ["dfs-dp", "lazy", "informed"] {
+            let plan = run(&inst, planner, &budget());
+            if plan.status == Status::Solved {
+                assert!(plan.actions.len() >= fewest, "seed {seed}: {planner}");
+            }
+        }
+    }
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig {
-        cases: 6,
+        cases: 24,
         // The same cases on every run, CI's included.
         rng_seed: proptest::test_runner::RngSeed::Fixed(34),
         ..proptest::prelude::ProptestConfig::default()

@@ -7,9 +7,11 @@
 use super::buffers::{BufferSettings, BufferedGraph};
 use super::exhaustive::{Deepening, deepen};
 use super::{Problem, lazy};
+use crate::geometry::Point;
 use crate::plan::Status;
 use crate::planners::bounds;
 use crate::planners::{Context, Limits, Outcome, Planner, Specs, planner_settings, straight_plan};
+use crate::regions::Kind;
 use serde::Serialize;
 use std::rc::Rc;
 
@@ -50,13 +52,75 @@ impl Optimal {
     }
 }
 
+/// Nodes of the DFS_DP search [`Optimal`] tries first.
+const MONOTONE_NODES: u64 = 20_000;
+
+/// Nodes of the `lazy` run whose parking spots [`Optimal`] adds to its
+/// candidates.
+const LAZY_PLAN_NODES: u64 = 20_000;
+
+impl Optimal {
+    /// The graph of the candidate positions with the spots where `lazy`'s
+    /// plan (a run of at most [`LAZY_PLAN_NODES`] nodes) parks discs added,
+    /// when some is not a candidate yet, so that no plan of `lazy`'s has
+    /// fewer actions than the optimum; `None` when there is nothing to add
+    /// (or on objects of other shapes, whose spots carry an orientation).
+    fn with_lazy_plan(
+        &self,
+        ctx: &Context,
+        bg: &BufferedGraph,
+        limits: &Limits,
+    ) -> Option<Rc<BufferedGraph>> {
+        let inst = ctx.instance;
+        if inst.is_shaped() {
+            return None;
+        }
+        let plan = lazy::Lazy::default().solve(ctx, &limits.capped(LAZY_PLAN_NODES));
+        if plan.status != Status::Solved {
+            return None;
+        }
+        let space = bg.graph.space();
+        let known = |at: Point, r: f64| {
+            (0..space.num_positions())
+                .any(|p| space.radii[p] == r && inst.same_place(space.centres[p], at))
+        };
+        let mut spots: Vec<(Point, Kind)> = Vec::new();
+        for a in &plan.actions {
+            let (o, end) = (a.object, *a.path.last()?);
+            let r = inst.radius_of(o);
+            if inst.same_place(end, inst.goals[o]) || known(end, r) {
+                continue;
+            }
+            if !spots.contains(&(end, Kind::Disc(r))) {
+                spots.push((end, Kind::Disc(r)));
+            }
+        }
+        if spots.is_empty() {
+            return None;
+        }
+        let base = ctx.graph(limits)?;
+        let mut extra = lazy::parking_spots(base, self.buffers.lazy_runs, limits);
+        extra.extend(spots);
+        BufferedGraph::build(inst, base, self.buffers, &extra, ctx.seed, limits).map(Rc::new)
+    }
+}
+
 impl Planner for Optimal {
     planner_settings!(name: "optimal", specs: Specs::EXHAUSTIVE, buffers);
 
     fn solve(&self, ctx: &Context, limits: &Limits) -> Outcome {
+        // A monotone plan moves each object once, which no plan beats: DFS_DP
+        // on the graph of the instance's own positions finds one where the
+        // graph with the candidates, cut finer, may not.
+        let monotone = crate::planners::monotone::dfs_dp::DfsDp::default()
+            .solve(ctx, &limits.capped(MONOTONE_NODES));
+        if monotone.status == Status::Solved {
+            return monotone.stat("extra_actions", 0);
+        }
         let Some(bg) = self.buffered(ctx, limits) else {
             return Outcome::unsolved(Status::Timeout);
         };
+        let bg = self.with_lazy_plan(ctx, &bg, limits).unwrap_or(bg);
         let mut prob = Problem::new(ctx, &bg);
         // No plan has fewer extra actions than the in-plane bound proves.
         let bound = bounds::plane_bound(ctx, limits)
