@@ -604,22 +604,12 @@ fn generate(
         Some(list) => generator_shapes(py, list)?,
         None => Vec::new(),
     };
-    let sizes = sizes.unwrap_or_default();
-    if !sizes.is_empty() && !outlines.is_empty() {
-        return Err(InstanceError::new_err(
-            "give either sizes of discs or shapes, not both",
-        ));
-    }
-    let mix = mix.unwrap_or_default();
-    let (mix_sizes, mix_shapes): (&[f64], &[f64]) = if outlines.is_empty() {
-        (&mix, &[])
-    } else {
-        (&[], &mix)
-    };
-    let sizes = options::size_mix(&sizes, mix_sizes)
-        .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
-    let shapes = options::size_mix(&outlines, mix_shapes)
-        .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
+    let (sizes, shapes) = options::object_mix(
+        &sizes.unwrap_or_default(),
+        &outlines,
+        &mix.unwrap_or_default(),
+    )
+    .map_err(|e| InstanceError::new_err(format!("mix {e}")))?;
     let spec = GenerateSpec {
         objects,
         density,

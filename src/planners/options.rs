@@ -154,6 +154,26 @@ pub fn size_mix<T: Clone>(sizes: &[T], shares: &[f64]) -> Result<Vec<(T, f64)>, 
     Ok(sizes.iter().cloned().zip(shares.iter().copied()).collect())
 }
 
+/// [`size_mix`] for the generator's two lists: the shares go with the
+/// shapes when there are any, else with the sizes (the generator refuses
+/// both at once).
+///
+/// # Errors
+/// [`OptionError::Mix`] as for [`size_mix`].
+#[allow(clippy::type_complexity)]
+pub fn object_mix(
+    sizes: &[f64],
+    shapes: &[crate::geometry::shape::Shape],
+    shares: &[f64],
+) -> Result<(Vec<(f64, f64)>, Vec<(crate::geometry::shape::Shape, f64)>), OptionError> {
+    let (of_sizes, of_shapes) = if shapes.is_empty() {
+        (shares, &[][..])
+    } else {
+        (&[][..], shares)
+    };
+    Ok((size_mix(sizes, of_sizes)?, size_mix(shapes, of_shapes)?))
+}
+
 /// A time limit in seconds: finite and not negative. (A limit too large for
 /// the clock is accepted and means no deadline, see
 /// [`Limits::with_time`](super::Limits::with_time).)

@@ -126,12 +126,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
                 eprintln!("error: --mix gives the shares of --sizes or --shapes: give one of them");
                 return Ok(ExitCode::from(2));
             }
-            let (sizes, shapes) = match (
-                options::size_mix(&sizes, if shapes.is_empty() { &mix } else { &[] }),
-                options::size_mix(&shapes, if shapes.is_empty() { &[] } else { &mix }),
-            ) {
-                (Ok(sizes), Ok(shapes)) => (sizes, shapes),
-                (Err(e), _) | (_, Err(e)) => {
+            let (sizes, shapes) = match options::object_mix(&sizes, &shapes, &mix) {
+                Ok(mixes) => mixes,
+                Err(e) => {
                     eprintln!("error: --mix {e}");
                     return Ok(ExitCode::from(2));
                 }
