@@ -4,7 +4,7 @@
 //! `target/`, then runs pytest against it and the command line.
 //!
 //! Needs `python3` (3.9 or later) with `venv` and access to PyPI for maturin,
-//! numpy, pytest and mypy (whose `stubtest` checks the type stubs against the
+//! numpy, pytest, MuJoCo (the `sim` extra) and mypy (whose `stubtest` checks the type stubs against the
 //! module). Without them the test says so and passes, unless
 //! `REARRANGE_REQUIRE_PYTHON` is set (as in CI).
 
@@ -78,9 +78,10 @@ fn the_python_package_passes_its_tests() {
         return;
     };
     let python = env.join("bin").join("python");
-    // The package as a user installs it: `pip install ./python`.
+    // The package as a user installs it, with the simulator's extra:
+    // `pip install './python[sim]'` (MuJoCo, for `rearrange.sim`).
     run(pip_install(&python)
-        .arg(repo.join("python"))
+        .arg(format!("{}[sim]", repo.join("python").display()))
         .env("CARGO_TARGET_DIR", repo.join("target").join("python-build")))
     .unwrap_or_else(|e| panic!("{e}"));
     // The stubs agree with the module (names, signatures, defaults).
