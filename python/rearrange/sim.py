@@ -40,7 +40,11 @@ its height off the floor (so that the floor does not drag it; the walls,
 obstacles and other objects are taller than that), drives it along the
 action's path (each step of the path with a smooth start and stop, at
 ``speed`` along a slide and ``turn_speed`` through a turn), lowers it and
-lets go; the objects then settle for ``SETTLE_S`` before the next action.
+lets go; the objects then settle for ``SETTLE_S`` before the next action. A
+turn goes through every angle between its two values, as in the plan. The
+weld is stiff (its time constant twice the step) but gives a little: with
+``grip="rigid"`` the carried object follows the path exactly instead (see
+``execute``).
 """
 
 from __future__ import annotations
@@ -320,7 +324,7 @@ def _build(instance: Instance, unit: Optional[float]) -> _Scene:
         world.extend(body)
     world.append('    <body name="gripper" mocap="true" pos="0 0 0"/>')
     welds = [
-        f'    <weld name="grip_{i}" body1="gripper" body2="object_{i}" relpose="0 0 0 1 0 0 0" active="false" solref="0.01 1"/>'
+        f'    <weld name="grip_{i}" body1="gripper" body2="object_{i}" relpose="0 0 0 1 0 0 0" active="false" solref="{_fmt(2 * TIMESTEP)} 1"/>'
         for i in range(len(shapes))
     ]
     extent = float(np.max(hi - lo))
@@ -381,6 +385,9 @@ class ActionReport:
     pushed_object: Optional[int]
     tracking: float
     """The largest distance between the carried object and the gripper."""
+    pairs: List[Tuple[str, str, float]] = field(default_factory=list)
+    """Every pair in contact deeper than the tolerance, with its deepest
+    penetration, deepest first."""
 
     def to_dict(self) -> Dict[str, Any]:
         return {
@@ -392,6 +399,7 @@ class ActionReport:
             "pushed": self.pushed,
             "pushed_object": self.pushed_object,
             "tracking": self.tracking,
+            "pairs": [[a, b, d] for a, b, d in self.pairs],
         }
 
 
@@ -487,6 +495,7 @@ def execute(
     unit: Optional[float] = None,
     frame_every: Optional[float] = None,
     frame_size: Tuple[int, int] = (480, 640),
+    grip: str = "weld",
 ) -> Report:
     """Runs ``plan`` on ``instance`` in MuJoCo and reports each action's
     contacts, the pushes it gave the objects at rest and how far each object
@@ -502,7 +511,17 @@ def execute(
     With ``frame_every`` (simulated seconds), pictures of the run are taken
     that often, from a camera above the table, into ``Report.frames``
     (``frame_size`` is height and width; needs an OpenGL context, such as
-    ``MUJOCO_GL=egl`` on a machine without a display)."""
+    ``MUJOCO_GL=egl`` on a machine without a display).
+
+    ``grip="weld"`` holds the carried object by MuJoCo's weld constraint,
+    as a gripper does: stiff but not rigid, so the object trails the
+    gripper by a little (``ActionReport.tracking``, about 3% of a 5 cm
+    object at 0.2 m/s along the path) and turns a hair under the forces on
+    it; a slide that grazes another object (touching is allowed) can then
+    press on it and drag it along by friction. ``grip="rigid"`` sets the
+    carried object's pose and velocity to the gripper's at every step: it
+    follows the path exactly and the others answer physically, which tells
+    the plan's geometry apart from the grip's give."""
     mujoco = _mujoco()
     t0 = time.perf_counter()
     if not (speed > 0 and turn_speed > 0):
@@ -531,6 +550,10 @@ def execute(
         owner[g] = sc.geom_owners.get(name, _FLOOR)
     qadr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"object_{i}")] for i in range(n)]
     qadr_arr = np.array(qadr, dtype=int)
+    vadr = [model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"object_{i}")] for i in range(n)]
+    rigid = grip == "rigid"
+    if grip not in ("weld", "rigid"):
+        raise ValueError(f"grip must be 'weld' or 'rigid', not {grip!r}")
     weld = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, f"grip_{i}") for i in range(n)]
     gripper = int(model.body_mocapid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "gripper")])
     dt = model.opt.timestep
@@ -559,7 +582,7 @@ def execute(
         a = qadr[i]
         return data.qpos[a : a + 3].copy(), data.qpos[a + 3 : a + 7].copy()
 
-    state: Dict[str, Any] = dict(contacts=0, deepest=0.0, pair=None, tracking=0.0)
+    state: Dict[str, Any] = dict(contacts=0, deepest=0.0, pair=None, tracking=0.0, pairs={})
 
     def step(carried: int) -> None:
         nonlocal steps_done
@@ -579,7 +602,13 @@ def execute(
             keep = (o1 != _FLOOR) & (o2 != _FLOOR) & ((o1 >= 0) | (o2 >= 0))
             if keep.any():
                 depth = -dist[keep] / s
-                state["contacts"] += int(np.count_nonzero(depth > ctol))
+                deep = depth > ctol
+                if deep.any():
+                    state["contacts"] += int(np.count_nonzero(deep))
+                    for a, b, d in zip(o1[keep][deep], o2[keep][deep], depth[deep]):
+                        key = tuple(sorted((_label(int(a)), _label(int(b)))))
+                        if d > state["pairs"].get(key, 0.0):
+                            state["pairs"][key] = float(d)
                 j = int(np.argmax(depth))
                 if depth[j] > state["deepest"]:
                     state["deepest"] = float(depth[j])
@@ -590,16 +619,25 @@ def execute(
             gap = float(np.linalg.norm(p[:2] - data.mocap_pos[gripper][:2])) / s
             state["tracking"] = max(state["tracking"], gap)
 
-    def drive(carried: int, frm: np.ndarray, to: np.ndarray) -> None:
-        """Moves the gripper from pose ``frm`` to ``to`` ([x, y, z, theta], metres)."""
+    def drive(carried: int, frm: np.ndarray, to: np.ndarray, shortest: bool = False) -> None:
+        """Moves the gripper from pose ``frm`` to ``to`` ([x, y, z, theta],
+        metres), turning through every angle between the two values (the
+        plan's turns), or the shorter way round with ``shortest``."""
         dist = float(np.linalg.norm(to[:3] - frm[:3]))
-        turn = abs(_wrap(to[3] - frm[3]))
-        duration = 1.5 * max(dist / speed, turn / turn_speed)
+        delta = _wrap(to[3] - frm[3]) if shortest else float(to[3] - frm[3])
+        duration = 1.5 * max(dist / speed, abs(delta) / turn_speed)
         count = max(1, int(math.ceil(duration / dt)))
+        a, v = qadr[carried], vadr[carried]
         for k in range(1, count + 1):
             u = _smooth(k / count)
+            du = (_smooth(k / count) - _smooth((k - 1) / count)) / dt
             data.mocap_pos[gripper] = frm[:3] + (to[:3] - frm[:3]) * u
-            data.mocap_quat[gripper] = _yaw_quat(frm[3] + _wrap(to[3] - frm[3]) * u)
+            data.mocap_quat[gripper] = _yaw_quat(frm[3] + delta * u)
+            if rigid:
+                data.qpos[a : a + 3] = data.mocap_pos[gripper]
+                data.qpos[a + 3 : a + 7] = data.mocap_quat[gripper]
+                data.qvel[v : v + 3] = (to[:3] - frm[:3]) * du
+                data.qvel[v + 3 : v + 6] = (0.0, 0.0, delta * du)
             step(carried)
 
     def settle(seconds: float) -> None:
@@ -612,7 +650,7 @@ def execute(
     for k, action in enumerate(plan.actions):
         i = action.object
         current[0] = k
-        state.update(contacts=0, deepest=0.0, pair=None, tracking=0.0)
+        state.update(contacts=0, deepest=0.0, pair=None, tracking=0.0, pairs={})
         rest = positions()
         p, q = pose(i)
         h = sc.heights[i]
@@ -627,7 +665,7 @@ def execute(
         angles = np.asarray(action.angles, dtype=float)
         here = np.array([p[0], p[1], p[2], _yaw(q)])
         first = np.array([path[0][0], path[0][1], lifted, angles[0]])
-        drive(i, here, first)
+        drive(i, here, first, shortest=True)
         for j in range(1, len(path)):
             nxt = np.array([path[j][0], path[j][1], lifted, angles[j]])
             drive(i, first, nxt)
@@ -647,6 +685,7 @@ def execute(
                 index=k,
                 object=i,
                 contacts=state["contacts"],
+                pairs=sorted(((a, b, d) for (a, b), d in state["pairs"].items()), key=lambda x: -x[2]),
                 deepest=state["deepest"],
                 pair=state["pair"],
                 pushed=float(moved.max(initial=0.0)),
@@ -715,6 +754,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser.add_argument("--contact-tolerance", type=float, help="instance units (default 1%% of the smallest object)")
     parser.add_argument("--goal-tolerance", type=float, help="instance units (default 5%% of the smallest object)")
     parser.add_argument("--unit", type=float, help="metres per instance unit (default: the median object 5 cm)")
+    parser.add_argument(
+        "--grip",
+        choices=["weld", "rigid"],
+        default="weld",
+        help="weld: the gripper holds by a stiff weld (default); rigid: the carried object follows the path exactly",
+    )
     parser.add_argument("--scene", help="write the MJCF model here and stop")
     try:
         args = parser.parse_args(argv)
@@ -743,6 +788,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             contact_tolerance=args.contact_tolerance,
             goal_tolerance=args.goal_tolerance,
             unit=args.unit,
+            grip=args.grip,
         )
     except SimulatorMissingError as e:
         print(f"error: {e}", file=sys.stderr)

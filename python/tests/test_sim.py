@@ -92,6 +92,23 @@ def test_the_fixtures_plans_run_cleanly(name):
     assert report.angle_errors.max() < 0.01
 
 
+def test_the_rigid_grip_follows_the_path_exactly(demo):
+    instance, plan_file = demo
+    inst = rearrange.Instance.load(instance)
+    plan = rearrange.Plan.from_json(Path(plan_file).read_text())
+    weld = sim.execute(inst, plan)
+    rigid = sim.execute(inst, plan, grip="rigid")
+    assert weld.ok and rigid.ok
+    assert max(a.tracking for a in rigid.actions) < 1e-3  # one step of motion
+    assert max(a.tracking for a in weld.actions) > 1e-3  # the weld gives a little
+    # The plan's paths only touch: the rigid replay pushes nothing and puts
+    # every disc on its goal (to the settling of the contacts).
+    assert max(a.pushed for a in rigid.actions) < 1e-3
+    assert rigid.goal_errors.max() < 1e-3 <= weld.goal_errors.max() + 1e-3
+    with pytest.raises(ValueError, match="grip"):
+        sim.execute(inst, plan, grip="magnetic")
+
+
 def test_objects_of_any_shape_run_cleanly():
     # Boxes, an L-bracket (not convex: a prism per triangle), ellipses, discs.
     inst = rearrange.generate(
