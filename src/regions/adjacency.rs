@@ -138,7 +138,8 @@ pub(super) fn shared_segment_adjacency(space: &Space, regions: &[Region]) -> Vec
 }
 
 /// Pairs among the regions `ids` that share boundary of length at least
-/// `min_shared * r`, each pair once (smaller id first).
+/// `min_shared * r`, each pair once (smaller id first), among the pairs with
+/// at least one region that `wanted` names.
 ///
 /// Boundaries of regions that come from separate boolean operations need not
 /// share vertices exactly, so shared pieces are found geometrically:
@@ -148,10 +149,12 @@ pub(super) fn adjacent_pairs(
     space: &Space,
     regions: &[Region],
     ids: &[RegionId],
-    wanted: impl Fn(RegionId, RegionId) -> bool,
+    wanted: impl Fn(RegionId) -> bool,
 ) -> Vec<(RegionId, RegionId)> {
     struct Edge {
         region: RegionId,
+        /// Whether `wanted` names the edge's region.
+        wanted: bool,
         a: IntPoint<i32>,
         b: IntPoint<i32>,
         /// Cell range of the edge's bounding box.
@@ -169,12 +172,14 @@ pub(super) fn adjacent_pairs(
         }
         lo = IntPoint::new(lo.x.min(r.lo.x), lo.y.min(r.lo.y));
         hi = IntPoint::new(hi.x.max(r.hi.x), hi.y.max(r.hi.y));
+        let named = wanted(i);
         for ring in &r.shape {
             for k in 0..ring.len() {
                 let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
                 if a != b {
                     edges.push(Edge {
                         region: i,
+                        wanted: named,
                         a,
                         b,
                         cells: (0, 0, 0, 0),
@@ -248,7 +253,16 @@ pub(super) fn adjacent_pairs(
         for (i, &ei) in list.iter().enumerate() {
             for &ej in &list[i + 1..] {
                 let (e, f) = (&edges[ei as usize], &edges[ej as usize]);
-                if e.region == f.region || !wanted(e.region, f.region) {
+                if e.region == f.region || !(e.wanted || f.wanted) {
+                    continue;
+                }
+                // Edges along each other (within the tolerance) have boxes
+                // that come within it of each other.
+                let apart = |e: &Edge, f: &Edge| {
+                    e.a.x.max(e.b.x) + 3 < f.a.x.min(f.b.x)
+                        || e.a.y.max(e.b.y) + 3 < f.a.y.min(f.b.y)
+                };
+                if apart(e, f) || apart(f, e) {
                     continue;
                 }
                 // Two edges meet in several cells when both span them: count

@@ -103,6 +103,13 @@ pub(crate) fn split_region(r: &Region, p: usize, space: &Space) -> Split {
     {
         return split;
     }
+    // A body's polygon is convex for a convex outline: decided exactly
+    // without a boolean operation where nothing touches.
+    if space.shaped.is_some()
+        && let Some(split) = convex_split(r, disc)
+    {
+        return split;
+    }
     let (inside, outside) = overlay::split(&r.shape, disc);
     if inside.is_empty() {
         return Split::Outside;
@@ -198,6 +205,67 @@ fn plain_split(
         })
     });
     (far && !overlay::shape_contains(&r.shape, disc[0])).then_some(Split::Outside)
+}
+
+/// Twice the signed area of the triangle `a b c` (positive when
+/// counter-clockwise), exact on the grid.
+fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
+    (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64)
+        - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64)
+}
+
+/// Whether the closed segments `a b` and `c d` meet (touching counts), exact.
+fn segments_meet(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>, d: IntPoint<i32>) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)) {
+        return true;
+    }
+    let on = |p: IntPoint<i32>, q: IntPoint<i32>, x: IntPoint<i32>| {
+        p.x.min(q.x) <= x.x && x.x <= p.x.max(q.x) && p.y.min(q.y) <= x.y && x.y <= p.y.max(q.y)
+    };
+    (d1 == 0 && on(c, d, a))
+        || (d2 == 0 && on(c, d, b))
+        || (d3 == 0 && on(a, b, c))
+        || (d4 == 0 && on(a, b, d))
+}
+
+/// The split of region `r` by `ring` when the ring is convex and the answer
+/// needs no boolean operation, exactly (integer orientation tests):
+/// [`Split::Inside`] when every vertex of the region's outer ring lies in the
+/// closed polygon; [`Split::Outside`] when no edge of the region meets the
+/// polygon's boundary (not even touching), no vertex of the region lies in
+/// it and a vertex of the polygon lies outside the region. `None` otherwise
+/// (a ring that is not convex, a cut, a touch): the boolean operation decides.
+fn convex_split(r: &Region, ring: &[IntPoint<i32>]) -> Option<Split> {
+    let outer = r.shape.first()?;
+    let k = ring.len();
+    if k < 3 {
+        return None;
+    }
+    let sign: i64 = if overlay::ring_area2(ring) > 0 { 1 } else { -1 };
+    let convex = (0..k).all(|i| sign * orient(ring[i], ring[(i + 1) % k], ring[(i + 2) % k]) >= 0);
+    if !convex {
+        return None;
+    }
+    let inside =
+        |v: IntPoint<i32>| (0..k).all(|i| sign * orient(ring[i], ring[(i + 1) % k], v) >= 0);
+    if outer.iter().all(|&v| inside(v)) {
+        return Some(Split::Inside);
+    }
+    for contour in &r.shape {
+        let n = contour.len();
+        for i in 0..n {
+            let (a, b) = (contour[i], contour[(i + 1) % n]);
+            if inside(a) {
+                return None;
+            }
+            if (0..k).any(|j| segments_meet(a, b, ring[j], ring[(j + 1) % k])) {
+                return None;
+            }
+        }
+    }
+    (!overlay::shape_contains(&r.shape, ring[0])).then_some(Split::Outside)
 }
 
 /// Alg. 1 as the paper writes it: every region split by the disc of every
@@ -446,6 +514,95 @@ mod tests {
         assert!(
             inside > 50 && outside > 50,
             "{decided}: {inside} in, {outside} out"
+        );
+    }
+
+    /// Where the convex test decides, the boolean operation agrees: on every
+    /// region of generated tables, against the polygon of every position and
+    /// against long thin rectangles at every angle through each of them (the
+    /// polygons of sticks), and it decides most of them.
+    #[test]
+    fn the_convex_split_agrees_with_the_boolean_operation() {
+        let (mut tried, mut inside, mut outside) = (0, 0, 0);
+        for (k, (n, d)) in [(8, 0.2), (12, 0.3), (20, 0.35)].into_iter().enumerate() {
+            let inst = generate(&GenerateSpec {
+                objects: n,
+                density: d,
+                seed: 17 + k as u64,
+                workspace_width: None,
+                sizes: Vec::new(),
+                shapes: Vec::new(),
+            })
+            .unwrap();
+            let space = crate::regions::testing::space(&inst, Default::default());
+            let regions = decompose(&space, &()).unwrap();
+            let mut cutters: Vec<Vec<IntPoint<i32>>> = space.discs.clone();
+            for (j, disc) in space.discs.iter().enumerate() {
+                let (lo, hi) = overlay::ring_bbox(disc);
+                let (cx, cy) = (
+                    (lo.x as f64 + hi.x as f64) / 2.0,
+                    (lo.y as f64 + hi.y as f64) / 2.0,
+                );
+                let (half_l, half_w) = ((hi.x - lo.x) as f64 * 1.5, (hi.x - lo.x) as f64 * 0.2);
+                let t = 0.7 * j as f64;
+                let (c, s) = (t.cos(), t.sin());
+                let mut ring: Vec<IntPoint<i32>> =
+                    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                        .iter()
+                        .map(|&(u, v)| {
+                            let (x, y) = (u * half_l, v * half_w);
+                            IntPoint::new(
+                                (cx + c * x - s * y).round() as i32,
+                                (cy + s * x + c * y).round() as i32,
+                            )
+                        })
+                        .collect();
+                if j % 2 == 1 {
+                    ring.reverse(); // either orientation
+                }
+                cutters.push(ring);
+            }
+            // A ring that is not convex is left to the boolean operation.
+            let notch = {
+                let (lo, hi) = overlay::ring_bbox(&space.discs[0]);
+                let m = IntPoint::new((lo.x + hi.x) / 2, (lo.y + hi.y) / 2);
+                vec![
+                    lo,
+                    IntPoint::new(hi.x, lo.y),
+                    m,
+                    IntPoint::new(hi.x, hi.y),
+                    IntPoint::new(lo.x, hi.y),
+                ]
+            };
+            for r in regions.iter().filter(|r| !r.shape.is_empty()) {
+                assert!(convex_split(r, &notch).is_none());
+                for ring in &cutters {
+                    let (lo, hi) = overlay::ring_bbox(ring);
+                    if !r.bbox_meets(lo, hi) {
+                        continue;
+                    }
+                    tried += 1;
+                    let Some(split) = convex_split(r, ring) else {
+                        continue;
+                    };
+                    let (ins, outs) = overlay::split(&r.shape, ring);
+                    match split {
+                        Split::Inside => {
+                            inside += 1;
+                            assert!(outs.is_empty() && ins.len() == 1);
+                        }
+                        Split::Outside => {
+                            outside += 1;
+                            assert!(ins.is_empty());
+                        }
+                        Split::Pieces(_) => unreachable!(),
+                    }
+                }
+            }
+        }
+        assert!(
+            inside > 50 && outside > 50 && inside + outside > tried / 3,
+            "{tried}: {inside} in, {outside} out"
         );
     }
 }

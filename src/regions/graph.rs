@@ -209,7 +209,7 @@ impl RegionGraph {
             let ids: Vec<RegionId> = (0..regions.len() as RegionId)
                 .filter(|&r| regions[r as usize].layer == k)
                 .collect();
-            for (a, b) in adjacent_pairs(space, &regions, &ids, |_, _| true) {
+            for (a, b) in adjacent_pairs(space, &regions, &ids, |_| true) {
                 adjacency[a as usize].push(b);
                 adjacency[b as usize].push(a);
             }
@@ -350,9 +350,7 @@ impl RegionGraph {
                     r.layer == k && !r.shape.is_empty()
                 })
                 .collect();
-            let pairs = adjacent_pairs(layer, &self.regions, &live, |a, b| {
-                fresh.contains(&a) || fresh.contains(&b)
-            });
+            let pairs = adjacent_pairs(layer, &self.regions, &live, |a| fresh.contains(&a));
             for (a, b) in pairs {
                 self.adjacency[a as usize].push(b);
                 self.adjacency[b as usize].push(a);
