@@ -334,6 +334,16 @@ fn paths_layer(inst: &Instance, plan: &Plan, f: &Frame, bad: Option<usize>) -> G
             line = line.set("stroke-dasharray", "7,4");
         }
         layer = layer.add(line);
+        for (at, from, to) in turns_in_place(a) {
+            layer = layer.add(turn_mark(
+                f,
+                at,
+                from,
+                to,
+                &object_colour(a.object),
+                a.object,
+            ));
+        }
         if !ends_at_goal(inst, a) {
             // Where the object is put down: a small diamond.
             let (x, y) = f.map(*a.path.last().unwrap());
@@ -351,6 +361,102 @@ fn paths_layer(inst: &Instance, plan: &Plan, f: &Frame, bad: Option<usize>) -> G
         }
     }
     layer
+}
+
+/// The turns in place of an action: where, and from which angle to which
+/// (consecutive turn steps at one point merged), in order.
+pub(crate) fn turns_in_place(a: &crate::plan::Action) -> Vec<(Point, f64, f64)> {
+    let mut out: Vec<(Point, f64, f64)> = Vec::new();
+    if a.angles.len() != a.path.len() {
+        return out;
+    }
+    let mut merging = false;
+    for k in 1..a.path.len() {
+        if a.angles[k] == a.angles[k - 1] {
+            merging = false;
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if merging && last.0 == a.path[k] => last.2 = a.angles[k],
+            _ => out.push((a.path[k - 1], a.angles[k - 1], a.angles[k])),
+        }
+        merging = true;
+    }
+    out
+}
+
+/// A turn in place drawn as an arc round the pivot, through the angles it
+/// sweeps (at most nearly a whole turn), with an arrowhead at its end and a
+/// tooltip naming the object and the angle.
+fn turn_mark(f: &Frame, at: Point, from: f64, to: f64, colour: &str, object: usize) -> Group {
+    let (cx, cy) = f.map(at);
+    turn_mark_at(cx, cy, from, to, colour, Some(object))
+}
+
+/// [`turn_mark`] at picture coordinates `cx, cy` (the legend's has no object).
+pub(crate) fn turn_mark_at(
+    cx: f64,
+    cy: f64,
+    from: f64,
+    to: f64,
+    colour: &str,
+    object: Option<usize>,
+) -> Group {
+    use std::f64::consts::PI;
+    // Round the badge that may stand on the pivot.
+    let r = if object.is_some() { 13.0 } else { 7.0 };
+    let sweep = (to - from).clamp(-1.95 * PI, 1.95 * PI);
+    // The plane's y points up, the picture's down: angles flip sign.
+    let point = |t: f64| (cx + r * t.cos(), cy - r * t.sin());
+    let (x0, y0) = point(from);
+    let (x1, y1) = point(from + sweep);
+    let large = u8::from(sweep.abs() > PI);
+    // SVG's sweep flag 1 is clockwise on the screen: a turn clockwise in the plane.
+    let flag = u8::from(sweep < 0.0);
+    let d = format!("M {x0:.2} {y0:.2} A {r} {r} 0 {large} {flag} {x1:.2} {y1:.2}");
+    // The arrowhead points along the turn at its end.
+    let end = from + sweep;
+    let dir = if sweep > 0.0 { 1.0 } else { -1.0 };
+    let (tx, ty) = (-end.sin() * dir, -end.cos() * dir); // along the arc, on the screen
+    let (nx, ny) = (end.cos(), -end.sin()); // outwards, on the screen
+    let head = format!(
+        "{:.2},{:.2} {:.2},{:.2} {:.2},{:.2}",
+        x1 + 5.0 * tx,
+        y1 + 5.0 * ty,
+        x1 + 3.5 * nx,
+        y1 + 3.5 * ny,
+        x1 - 3.5 * nx,
+        y1 - 3.5 * ny
+    );
+    let mut g = Group::new().set("class", "turn");
+    if let Some(i) = object {
+        g = g.add(svg::node::element::Title::new(format!(
+            "object {i} turns {:+.0}\u{b0} here",
+            (to - from).to_degrees()
+        )));
+    }
+    // A white halo keeps the arc visible over the object's own colour.
+    g.add(
+        svg::node::element::Path::new()
+            .set("d", d.clone())
+            .set("fill", "none")
+            .set("stroke", "white")
+            .set("stroke-width", 4.5),
+    )
+    .add(
+        svg::node::element::Path::new()
+            .set("d", d)
+            .set("fill", "none")
+            .set("stroke", colour.to_string())
+            .set("stroke-width", 2.0),
+    )
+    .add(
+        Polygon::new()
+            .set("points", head)
+            .set("fill", colour.to_string())
+            .set("stroke", "white")
+            .set("stroke-width", 0.8),
+    )
 }
 
 /// Badge boxes placed so far: centres and half sizes, to keep badges apart.

@@ -203,3 +203,54 @@ fn invalid_public_tables_are_refused_naming_the_pair() {
     let err = Instance::load(&file).unwrap_err().to_string();
     assert!(err.contains("objects 1 and 5 overlap"), "{err}");
 }
+
+#[test]
+fn the_picture_marks_each_turn_in_place_and_discs_have_none() {
+    use rearrange::render::{RenderOptions, render};
+    let inst = corridor_turn();
+    let plan = solved(&inst, "lazy", &budget(200_000));
+    let turns: usize = plan
+        .actions
+        .iter()
+        .map(|a| {
+            // Turn steps at one point count once (one mark).
+            let mut marks = 0;
+            for k in 1..a.path.len() {
+                let turning = a.angles.get(k) != a.angles.get(k - 1);
+                let again = k >= 2
+                    && a.angles.get(k - 1) != a.angles.get(k - 2)
+                    && a.path[k - 1] == a.path[k];
+                marks += usize::from(turning && !again);
+            }
+            marks
+        })
+        .sum();
+    assert!(turns >= 1);
+    let svg = render(
+        &inst,
+        &RenderOptions {
+            regions: None,
+            plan: Some(&plan),
+            bad_action: None,
+        },
+    );
+    // One mark per turn in the picture, one in the legend.
+    assert_eq!(svg.matches("class=\"turn\"").count(), turns + 1, "{svg}");
+    assert!(
+        svg.contains("object 0 turns +180\u{b0} here")
+            || svg.contains("object 0 turns -180\u{b0} here")
+    );
+    assert!(svg.contains("turn in place"));
+    // A plan of discs draws no turn and no such legend row.
+    let discs = common::fixture("ring5.json");
+    let plan = solved(&discs, "lazy", &budget(200_000));
+    let svg = render(
+        &discs,
+        &RenderOptions {
+            regions: None,
+            plan: Some(&plan),
+            bad_action: None,
+        },
+    );
+    assert!(!svg.contains("class=\"turn\"") && !svg.contains("turn in place"));
+}

@@ -8,7 +8,8 @@ use svg::node::element::{Circle, Group, Polyline, Rectangle, Text};
 
 pub(super) fn legend_height(inst: &Instance) -> f64 {
     let rows = if inst.radii.is_empty() { 6.0 } else { 7.0 };
-    rows * 20.0 + 20.0
+    let turns = if inst.is_shaped() { 1.0 } else { 0.0 };
+    (rows + turns) * 20.0 + 20.0
 }
 
 /// A legend's dashed ring on the row whose baseline is `y`.
@@ -89,6 +90,23 @@ pub(super) fn panel_layer(
             x0,
             y,
             &format!("discs drawn to size: radii {}", sizes.join(", ")),
+            "#222",
+        ));
+    }
+    if inst.is_shaped() {
+        y = row(y);
+        g = g.add(super::turn_mark_at(
+            x0 + 8.0,
+            y - 4.0,
+            0.3,
+            2.6,
+            &object_colour(0),
+            None,
+        ));
+        g = g.add(text(
+            x0 + 24.0,
+            y,
+            "turn in place (its angle on hover)",
             "#222",
         ));
     }
