@@ -72,7 +72,9 @@ impl RegionGraph {
             |_| (),
             |r, d, relax| {
                 for &nb in &self.adjacency[r] {
-                    if allowed(nb) {
+                    // A step costs at least nothing: a neighbour already
+                    // expanded, or reached as cheaply, is spared its tests.
+                    if relax.improves(nb as usize, d) && allowed(nb) {
                         relax.offer(nb as usize, d + step(Some(r as RegionId), nb));
                     }
                 }
