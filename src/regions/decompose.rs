@@ -469,23 +469,58 @@ mod tests {
     use super::*;
     use crate::generate::{GenerateSpec, generate};
 
+    /// The spaces and regions of three generated tables of discs (densities
+    /// 0.2 to 0.35), from `seed` on.
+    fn tables(seed: u64) -> Vec<(Space, Vec<Region>)> {
+        [(8, 0.2), (12, 0.3), (20, 0.35)]
+            .into_iter()
+            .enumerate()
+            .map(|(k, (n, d))| {
+                let inst = generate(&GenerateSpec {
+                    objects: n,
+                    density: d,
+                    seed: seed + k as u64,
+                    workspace_width: None,
+                    sizes: Vec::new(),
+                    shapes: Vec::new(),
+                })
+                .unwrap();
+                let space = crate::regions::testing::space(&inst, Default::default());
+                let regions = decompose(&space, &()).unwrap();
+                (space, regions)
+            })
+            .collect()
+    }
+
+    /// Requires the boolean operation to agree with a verdict `split` on
+    /// region `r` cut by `ring`; counts the verdict in `inside` or `outside`.
+    fn agrees(
+        r: &Region,
+        ring: &[IntPoint<i32>],
+        split: Split,
+        inside: &mut usize,
+        outside: &mut usize,
+    ) {
+        let (ins, outs) = overlay::split(&r.shape, ring);
+        match split {
+            Split::Inside => {
+                *inside += 1;
+                assert!(outs.is_empty() && ins.len() == 1);
+            }
+            Split::Outside => {
+                *outside += 1;
+                assert!(ins.is_empty());
+            }
+            Split::Pieces(_) => unreachable!(),
+        }
+    }
+
     /// Where the plain test decides, the boolean operation agrees: on every
     /// region of generated tables, against the disc of every position.
     #[test]
     fn the_plain_split_agrees_with_the_boolean_operation() {
         let (mut decided, mut inside, mut outside) = (0, 0, 0);
-        for (k, (n, d)) in [(8, 0.2), (12, 0.3), (20, 0.35)].into_iter().enumerate() {
-            let inst = generate(&GenerateSpec {
-                objects: n,
-                density: d,
-                seed: 7 + k as u64,
-                workspace_width: None,
-                sizes: Vec::new(),
-                shapes: Vec::new(),
-            })
-            .unwrap();
-            let space = crate::regions::testing::space(&inst, Default::default());
-            let regions = decompose(&space, &()).unwrap();
+        for (space, regions) in tables(7) {
             for r in &regions {
                 for disc in &space.discs {
                     let (lo, hi) = overlay::ring_bbox(disc);
@@ -496,18 +531,7 @@ mod tests {
                         continue;
                     };
                     decided += 1;
-                    let (ins, outs) = overlay::split(&r.shape, disc);
-                    match split {
-                        Split::Inside => {
-                            inside += 1;
-                            assert!(outs.is_empty() && ins.len() == 1);
-                        }
-                        Split::Outside => {
-                            outside += 1;
-                            assert!(ins.is_empty());
-                        }
-                        Split::Pieces(_) => unreachable!(),
-                    }
+                    agrees(r, disc, split, &mut inside, &mut outside);
                 }
             }
         }
@@ -524,18 +548,7 @@ mod tests {
     #[test]
     fn the_convex_split_agrees_with_the_boolean_operation() {
         let (mut tried, mut inside, mut outside) = (0, 0, 0);
-        for (k, (n, d)) in [(8, 0.2), (12, 0.3), (20, 0.35)].into_iter().enumerate() {
-            let inst = generate(&GenerateSpec {
-                objects: n,
-                density: d,
-                seed: 17 + k as u64,
-                workspace_width: None,
-                sizes: Vec::new(),
-                shapes: Vec::new(),
-            })
-            .unwrap();
-            let space = crate::regions::testing::space(&inst, Default::default());
-            let regions = decompose(&space, &()).unwrap();
+        for (space, regions) in tables(17) {
             let mut cutters: Vec<Vec<IntPoint<i32>>> = space.discs.clone();
             for (j, disc) in space.discs.iter().enumerate() {
                 let (lo, hi) = overlay::ring_bbox(disc);
@@ -585,18 +598,7 @@ mod tests {
                     let Some(split) = convex_split(r, ring) else {
                         continue;
                     };
-                    let (ins, outs) = overlay::split(&r.shape, ring);
-                    match split {
-                        Split::Inside => {
-                            inside += 1;
-                            assert!(outs.is_empty() && ins.len() == 1);
-                        }
-                        Split::Outside => {
-                            outside += 1;
-                            assert!(ins.is_empty());
-                        }
-                        Split::Pieces(_) => unreachable!(),
-                    }
+                    agrees(r, ring, split, &mut inside, &mut outside);
                 }
             }
         }
