@@ -103,6 +103,36 @@ pub(crate) fn split(shape: &IntShape, cutter: &[IntPoint<i32>]) -> (Vec<IntShape
     }
 }
 
+/// Twice the signed area of the triangle `a b c` (positive when
+/// counter-clockwise), exact on the grid.
+pub(crate) fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
+    (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64)
+        - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64)
+}
+
+/// Whether the closed segments `a b` and `c d` meet (touching counts),
+/// exactly: [`crate::geometry::segments_intersect`] on the grid, where the
+/// products of coordinates up to 2^29 need integers to stay exact.
+pub(crate) fn segments_meet(
+    a: IntPoint<i32>,
+    b: IntPoint<i32>,
+    c: IntPoint<i32>,
+    d: IntPoint<i32>,
+) -> bool {
+    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
+    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
+    if ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)) {
+        return true;
+    }
+    let on = |p: IntPoint<i32>, q: IntPoint<i32>, x: IntPoint<i32>| {
+        p.x.min(q.x) <= x.x && x.x <= p.x.max(q.x) && p.y.min(q.y) <= x.y && x.y <= p.y.max(q.y)
+    };
+    (d1 == 0 && on(c, d, a))
+        || (d2 == 0 && on(c, d, b))
+        || (d3 == 0 && on(a, b, c))
+        || (d4 == 0 && on(a, b, d))
+}
+
 /// Twice the signed area of a grid ring, exactly.
 pub(crate) fn ring_area2(ring: &[IntPoint<i32>]) -> i128 {
     let n = ring.len();

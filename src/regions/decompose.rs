@@ -185,8 +185,7 @@ fn plain_split(
         }
         (0..k).all(|i| {
             let (a, b) = (disc[i], disc[(i + 1) % k]);
-            let cross = (b.x as i64 - a.x as i64) * (v.y as i64 - a.y as i64)
-                - (b.y as i64 - a.y as i64) * (v.x as i64 - a.x as i64);
+            let cross = overlay::orient(a, b, *v);
             if ccw { cross >= 0 } else { cross <= 0 }
         })
     };
@@ -207,29 +206,6 @@ fn plain_split(
     (far && !overlay::shape_contains(&r.shape, disc[0])).then_some(Split::Outside)
 }
 
-/// Twice the signed area of the triangle `a b c` (positive when
-/// counter-clockwise), exact on the grid.
-fn orient(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>) -> i64 {
-    (b.x as i64 - a.x as i64) * (c.y as i64 - a.y as i64)
-        - (b.y as i64 - a.y as i64) * (c.x as i64 - a.x as i64)
-}
-
-/// Whether the closed segments `a b` and `c d` meet (touching counts), exact.
-fn segments_meet(a: IntPoint<i32>, b: IntPoint<i32>, c: IntPoint<i32>, d: IntPoint<i32>) -> bool {
-    let (d1, d2) = (orient(c, d, a), orient(c, d, b));
-    let (d3, d4) = (orient(a, b, c), orient(a, b, d));
-    if ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)) {
-        return true;
-    }
-    let on = |p: IntPoint<i32>, q: IntPoint<i32>, x: IntPoint<i32>| {
-        p.x.min(q.x) <= x.x && x.x <= p.x.max(q.x) && p.y.min(q.y) <= x.y && x.y <= p.y.max(q.y)
-    };
-    (d1 == 0 && on(c, d, a))
-        || (d2 == 0 && on(c, d, b))
-        || (d3 == 0 && on(a, b, c))
-        || (d4 == 0 && on(a, b, d))
-}
-
 /// The split of region `r` by `ring` when the ring is convex and the answer
 /// needs no boolean operation, exactly (integer orientation tests):
 /// [`Split::Inside`] when every vertex of the region's outer ring lies in the
@@ -244,12 +220,14 @@ fn convex_split(r: &Region, ring: &[IntPoint<i32>]) -> Option<Split> {
         return None;
     }
     let sign: i64 = if overlay::ring_area2(ring) > 0 { 1 } else { -1 };
-    let convex = (0..k).all(|i| sign * orient(ring[i], ring[(i + 1) % k], ring[(i + 2) % k]) >= 0);
+    let convex =
+        (0..k).all(|i| sign * overlay::orient(ring[i], ring[(i + 1) % k], ring[(i + 2) % k]) >= 0);
     if !convex {
         return None;
     }
-    let inside =
-        |v: IntPoint<i32>| (0..k).all(|i| sign * orient(ring[i], ring[(i + 1) % k], v) >= 0);
+    let inside = |v: IntPoint<i32>| {
+        (0..k).all(|i| sign * overlay::orient(ring[i], ring[(i + 1) % k], v) >= 0)
+    };
     if outer.iter().all(|&v| inside(v)) {
         return Some(Split::Inside);
     }
@@ -260,7 +238,7 @@ fn convex_split(r: &Region, ring: &[IntPoint<i32>]) -> Option<Split> {
             if inside(a) {
                 return None;
             }
-            if (0..k).any(|j| segments_meet(a, b, ring[j], ring[(j + 1) % k])) {
+            if (0..k).any(|j| overlay::segments_meet(a, b, ring[j], ring[(j + 1) % k])) {
                 return None;
             }
         }

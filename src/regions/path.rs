@@ -404,10 +404,7 @@ pub(super) fn shortest_path(
     let corner = |t: usize, k: usize| pts[idx[3 * t + k]];
     let (ia, ib) = (space.grid.to_int(a), space.grid.to_int(b));
     let contains = |t: usize, p: IntPoint<i32>| {
-        let o = |u: IntPoint<i32>, v: IntPoint<i32>| {
-            (v.x as i64 - u.x as i64) * (p.y as i64 - u.y as i64)
-                - (v.y as i64 - u.y as i64) * (p.x as i64 - u.x as i64)
-        };
+        let o = |u: IntPoint<i32>, v: IntPoint<i32>| overlay::orient(u, v, p);
         let (x, y, z) = (corner(t, 0), corner(t, 1), corner(t, 2));
         let (d0, d1, d2) = (o(x, y), o(y, z), o(z, x));
         (d0 >= 0 && d1 >= 0 && d2 >= 0) || (d0 <= 0 && d1 <= 0 && d2 <= 0)
