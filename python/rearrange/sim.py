@@ -205,9 +205,13 @@ def _wall_pieces(workspace: np.ndarray, thickness: float) -> List[np.ndarray]:
     for i in range(n):
         n0, n1 = normals[i - 1], normals[i]
         m = n0 + n1
-        cos_half = float(np.dot(m / np.linalg.norm(m), n1)) if np.linalg.norm(m) > 1e-12 else 0.0
-        reach = thickness / max(cos_half, 0.25)  # a mitre, capped at 4x on needles
-        offset.append(p[i] + m / np.linalg.norm(m) * reach if np.linalg.norm(m) > 1e-12 else p[i] + n1 * thickness)
+        length = float(np.linalg.norm(m))
+        if length <= 1e-12:  # the edges fold back on each other
+            offset.append(p[i] + n1 * thickness)
+            continue
+        bisector = m / length
+        reach = thickness / max(float(np.dot(bisector, n1)), 0.25)  # a mitre, capped at 4x on needles
+        offset.append(p[i] + bisector * reach)
     pieces = []
     for i in range(n):
         j = (i + 1) % n
@@ -228,6 +232,8 @@ class _Scene:
     unit: float  # metres per instance unit
     heights: List[float]  # each object's half height, metres
     geom_owners: Dict[str, int]  # geom name -> owner code
+    shapes: List[Dict[str, Any]]  # each object's outline, as the instance gives it
+    radii: List[float]  # each object's equivalent radius, instance units
 
 
 def _fmt(v: float) -> str:
@@ -351,7 +357,7 @@ def _build(instance: Instance, unit: Optional[float]) -> _Scene:
             "",
         ]
     )
-    return _Scene(xml, s, heights, owners)
+    return _Scene(xml, s, heights, owners, shapes, radii)
 
 
 def scene(instance: Instance, unit: Optional[float] = None) -> str:
@@ -526,6 +532,8 @@ def execute(
     t0 = time.perf_counter()
     if not (speed > 0 and turn_speed > 0):
         raise ValueError("speed and turn_speed must be positive")
+    if grip not in ("weld", "rigid"):
+        raise ValueError(f"grip must be 'weld' or 'rigid', not {grip!r}")
     n = instance.n
     if plan.status != "solved":
         raise ValueError(f"the plan's status is '{plan.status}': it has no actions to run")
@@ -536,8 +544,7 @@ def execute(
             raise ValueError(f"action {k} has an empty path")
     sc = _build(instance, unit)
     s = sc.unit
-    radii = [_equivalent_radius(x) for x in _shapes(instance)]
-    smallest = min(radii, default=1.0)
+    smallest = min(sc.radii, default=1.0)
     ctol = 0.01 * smallest if contact_tolerance is None else float(contact_tolerance)
     gtol = 0.05 * smallest if goal_tolerance is None else float(goal_tolerance)
 
@@ -552,8 +559,6 @@ def execute(
     qadr_arr = np.array(qadr, dtype=int)
     vadr = [model.jnt_dofadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"object_{i}")] for i in range(n)]
     rigid = grip == "rigid"
-    if grip not in ("weld", "rigid"):
-        raise ValueError(f"grip must be 'weld' or 'rigid', not {grip!r}")
     weld = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_EQUALITY, f"grip_{i}") for i in range(n)]
     gripper = int(model.body_mocapid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "gripper")])
     dt = model.opt.timestep
@@ -696,9 +701,8 @@ def execute(
     final = positions() / s
     goals = np.asarray(instance.goals, dtype=float)
     goal_errors = np.linalg.norm(final - goals, axis=1) if n else np.zeros(0)
-    shapes = _shapes(instance)
     angle_errors = np.array(
-        [0.0 if "disc" in shapes[i] else abs(_wrap(_yaw(pose(i)[1]) - intended[i])) for i in range(n)]
+        [0.0 if "disc" in sc.shapes[i] else abs(_wrap(_yaw(pose(i)[1]) - intended[i])) for i in range(n)]
     )
     if renderer is not None:
         getattr(renderer, "close", lambda: None)()
