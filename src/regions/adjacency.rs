@@ -207,12 +207,23 @@ pub(super) fn adjacent_pairs(
             to_cell(a.y.max(b.y)),
         );
     }
-    let mut buckets: FxHashMap<(i32, i32), Vec<u32>> = Default::default();
-    for (e_idx, e) in edges.iter().enumerate() {
-        let (cx0, cx1, cy0, cy1) = e.cells;
-        for cx in cx0..=cx1 {
-            for cy in cy0..=cy1 {
-                buckets.entry((cx, cy)).or_default().push(e_idx as u32);
+    // Only pairs with a wanted edge count: wanted edges fill the cells, and
+    // the others join only the cells a wanted edge is in, apart from them.
+    let mut buckets: FxHashMap<(i32, i32), (Vec<u32>, Vec<u32>)> = Default::default();
+    for pass_wanted in [true, false] {
+        for (e_idx, e) in edges.iter().enumerate() {
+            if e.wanted != pass_wanted {
+                continue;
+            }
+            let (cx0, cx1, cy0, cy1) = e.cells;
+            for cx in cx0..=cx1 {
+                for cy in cy0..=cy1 {
+                    if pass_wanted {
+                        buckets.entry((cx, cy)).or_default().0.push(e_idx as u32);
+                    } else if let Some(b) = buckets.get_mut(&(cx, cy)) {
+                        b.1.push(e_idx as u32);
+                    }
+                }
             }
         }
     }
@@ -249,20 +260,17 @@ pub(super) fn adjacent_pairs(
         (hi - lo).max(0.0)
     };
     let mut shared: FxHashMap<(RegionId, RegionId), f64> = Default::default();
-    for (&(cx, cy), list) in &buckets {
-        for (i, &ei) in list.iter().enumerate() {
-            for &ej in &list[i + 1..] {
-                let (e, f) = (&edges[ei as usize], &edges[ej as usize]);
-                if e.region == f.region || !(e.wanted || f.wanted) {
-                    continue;
-                }
-                // Edges along each other (within the tolerance) have boxes
-                // that come within it of each other.
-                let apart = |e: &Edge, f: &Edge| {
-                    e.a.x.max(e.b.x) + 3 < f.a.x.min(f.b.x)
-                        || e.a.y.max(e.b.y) + 3 < f.a.y.min(f.b.y)
-                };
-                if apart(e, f) || apart(f, e) {
+    // Edges along each other (within the tolerance) have boxes that come
+    // within it of each other.
+    let apart = |e: &Edge, f: &Edge| {
+        e.a.x.max(e.b.x) + 3 < f.a.x.min(f.b.x) || e.a.y.max(e.b.y) + 3 < f.a.y.min(f.b.y)
+    };
+    for (&(cx, cy), (wanted_here, others_here)) in &buckets {
+        for (i, &ei) in wanted_here.iter().enumerate() {
+            let e = &edges[ei as usize];
+            for &ej in wanted_here[i + 1..].iter().chain(others_here) {
+                let f = &edges[ej as usize];
+                if e.region == f.region || apart(e, f) || apart(f, e) {
                     continue;
                 }
                 // Two edges meet in several cells when both span them: count

@@ -26,8 +26,13 @@ pub struct RegionGraph {
     pub(crate) regions: Vec<Region>,
     /// Neighbours of each region, sorted.
     pub(crate) adjacency: Vec<Vec<RegionId>>,
-    /// The region holding each position's anchor (`None`: not in the free space).
+    /// The region holding each position's anchor (`None`: not in the free space,
+    /// or a spot given up, see [`RegionGraph::retire`]).
     pub(crate) position_region: Vec<Option<RegionId>>,
+    /// A position added to some layers only ([`RegionGraph::add_kind_in`]),
+    /// with the layers it has yet to cut; `None` when every position is in
+    /// every layer.
+    partial: Option<(PositionId, Vec<bool>)>,
 }
 
 /// A walk on the region graph and the positions it interferes with.
@@ -117,6 +122,7 @@ impl RegionGraph {
             regions,
             adjacency,
             position_region: Vec::new(),
+            partial: None,
         };
         let index = RegionIndex::new(&g.regions);
         g.position_region = (0..g.space().num_positions())
@@ -279,16 +285,107 @@ impl RegionGraph {
     /// Adds the position that `push` adds to each layer.
     fn add_with(
         &mut self,
-        mut push: impl FnMut(&mut Space) -> PositionId,
+        push: impl FnMut(&mut Space) -> PositionId,
     ) -> (PositionId, Vec<RegionId>) {
+        let p = self.push_everywhere(push);
+        let every = vec![true; self.layers.len()];
+        let covered = self.cut_in(p, &every, true);
+        (p, covered)
+    }
+
+    /// Pushes a position to every layer's space (the same id in each).
+    fn push_everywhere(&mut self, mut push: impl FnMut(&mut Space) -> PositionId) -> PositionId {
+        debug_assert!(self.partial.is_none(), "a position is still partly added");
         let added: Vec<PositionId> = self.layers.iter_mut().map(&mut push).collect();
         let p = added[0];
         debug_assert!(added.iter().all(|&q| q == p));
+        p
+    }
+
+    /// Adds a body of `kind` at `at` to the regions of the layers of the
+    /// families that `movers` (layers) belong to only, and to the spaces of
+    /// every layer: a spot tried for a few objects, before it is kept
+    /// ([`RegionGraph::complete`], which cuts the other layers) or given up
+    /// ([`RegionGraph::retire`]). Until then only walks of those families
+    /// may be asked for, and no other position may be added. Returns the
+    /// position and the regions it covers in those layers; on discs (no
+    /// families) the position is added whole, as by
+    /// [`RegionGraph::add_kind_touching`].
+    pub(crate) fn add_kind_in(
+        &mut self,
+        at: Point,
+        kind: super::Kind,
+        movers: &[usize],
+    ) -> (PositionId, Vec<RegionId>) {
+        let super::Kind::Body { family, angle } = kind else {
+            return self.add_kind_touching(at, kind);
+        };
+        let pose = crate::geometry::shape::Pose::new(at, angle);
+        let p = self.push_everywhere(|l| l.push_body(family, pose));
+        let families: Vec<Option<usize>> = movers
+            .iter()
+            .map(|&k| self.layers[k].shaped.as_ref().map(|sh| sh.family))
+            .chain([Some(family)])
+            .collect();
+        let now: Vec<bool> = self
+            .layers
+            .iter()
+            .map(|l| families.contains(&l.shaped.as_ref().map(|sh| sh.family)))
+            .collect();
+        let covered = self.cut_in(p, &now, true);
+        let later: Vec<bool> = now.iter().map(|&c| !c).collect();
+        if later.iter().any(|&c| c) {
+            self.partial = Some((p, later));
+        }
+        (p, covered)
+    }
+
+    /// Cuts the partly added position `p` into the layers it has yet to cut
+    /// (see [`RegionGraph::add_kind_in`]); returns the regions it covers
+    /// there. Nothing to do for a position added whole.
+    pub(crate) fn complete(&mut self, p: PositionId) -> Vec<RegionId> {
+        match self.partial.take() {
+            Some((q, later)) if q == p => self.cut_in(p, &later, false),
+            other => {
+                self.partial = other;
+                Vec::new()
+            }
+        }
+    }
+
+    /// Gives up the partly added position `p`: no object may stand there
+    /// (it has no region, as a position outside the free space), so the
+    /// layers it never cut need not know it. A position added whole stays
+    /// as it is.
+    pub(crate) fn retire(&mut self, p: PositionId) {
+        if let Some((q, _)) = &self.partial
+            && *q == p
+        {
+            self.partial = None;
+            self.position_region[p] = None;
+        }
+    }
+
+    /// Whether every position is cut into every layer (no position is
+    /// partly added).
+    pub(crate) fn is_whole(&self) -> bool {
+        self.partial.is_none()
+    }
+
+    /// Cuts position `p`, pushed to every layer's space, into the regions
+    /// of the layers `mask` names; `first`: the first cut of `p`, which
+    /// locates its region and adds the turns at it. Returns the regions
+    /// (and turn nodes) it covers there.
+    fn cut_in(&mut self, p: PositionId, mask: &[bool], first: bool) -> Vec<RegionId> {
         let mut changed: Vec<RegionId> = Vec::new();
         let mut split: Vec<RegionId> = Vec::new();
         let mut covered: Vec<RegionId> = Vec::new();
         for id in 0..self.regions.len() {
-            let layer = &self.layers[self.regions[id].layer];
+            let k = self.regions[id].layer;
+            if !mask[k] {
+                continue;
+            }
+            let layer = &self.layers[k];
             match split_region(&self.regions[id], p, layer) {
                 Split::Outside => {}
                 Split::Inside => {
@@ -342,6 +439,9 @@ impl RegionGraph {
             // the pieces that hold its pivot.
         }
         for (k, layer) in self.layers.iter().enumerate() {
+            if !mask[k] {
+                continue;
+            }
             let live: Vec<RegionId> = ids
                 .iter()
                 .copied()
@@ -361,7 +461,7 @@ impl RegionGraph {
         }
         // Positions whose region was cut lie in one of the pieces now.
         let split: FxHashSet<RegionId> = split.into_iter().collect();
-        for q in 0..p {
+        for q in 0..self.position_region.len() {
             if let Some(r) = self.position_region[q]
                 && split.contains(&r)
             {
@@ -370,10 +470,12 @@ impl RegionGraph {
                 self.position_region[q] = self.locate_among(anchor, layer, &changed);
             }
         }
-        let at = self.locate_position(p);
-        self.position_region.push(at);
+        if first {
+            let at = self.locate_position(p);
+            self.position_region.push(at);
+        }
         if self.layers[0].shaped.is_some() {
-            covered.extend(self.update_turns(p, &split, &changed));
+            covered.extend(self.update_turns(p, &split, &changed, mask, first));
         }
         covered.extend(split.iter().copied());
         covered.extend(
@@ -384,7 +486,7 @@ impl RegionGraph {
         );
         covered.sort_unstable();
         covered.dedup();
-        (p, covered)
+        covered
     }
 
     /// The region of `layer` among `ids` containing a point, if any.

@@ -729,3 +729,111 @@ fn an_outline_of_many_pieces_is_coarsened_into_hulls_that_contain_it() {
         );
     }
 }
+
+/// A spot to try: where, what stands there, and the layers of the two
+/// objects it is tried for.
+type TrialSpot = (Point, super::Kind, [usize; 2]);
+
+/// A table of several families (each object its own size, two classes
+/// each), and spots of one family next to the objects of another.
+fn families_table(seed: u64) -> (Instance, RegionGraph, Vec<TrialSpot>) {
+    use crate::geometry::shape::Shape;
+    let inst = generate(&GenerateSpec {
+        objects: 6,
+        density: 0.2,
+        seed,
+        workspace_width: None,
+        sizes: Vec::new(),
+        shapes: vec![
+            (Shape::Rectangle([2.0, 0.8]), 1.0),
+            (Shape::Ellipse([1.2, 0.6]), 1.0),
+            (Shape::Rectangle([1.4, 1.0]), 1.0),
+        ],
+    })
+    .unwrap();
+    let g = RegionGraph::build(&inst, RegionSettings::default());
+    let n = inst.n();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut spots = Vec::new();
+    for _ in 0..200 {
+        if spots.len() == 5 {
+            break;
+        }
+        let (b, o) = (rng.random_range(0..n), rng.random_range(0..n));
+        let layer = g.layer_index(b);
+        let reg = rng.random_range(0..g.len()) as super::RegionId;
+        if g.regions[reg as usize].layer != layer {
+            continue;
+        }
+        if let Some(at) = g.interior_point(reg) {
+            spots.push((at, g.layers[layer].mover_kind(), [layer, g.layer_index(o)]));
+        }
+    }
+    assert_eq!(spots.len(), 5);
+    (inst, g, spots)
+}
+
+#[test]
+fn a_spot_cut_into_some_layers_then_kept_is_the_spot_added_whole() {
+    for seed in [1, 2, 3] {
+        let (inst, base, spots) = families_table(seed);
+        let (mut partly, mut whole) = (base.clone(), base);
+        let mut deferred = 0;
+        for &(at, kind, movers) in &spots {
+            let (p, _) = partly.add_kind_in(at, kind, &movers);
+            deferred += usize::from(!partly.is_whole());
+            partly.complete(p);
+            assert!(partly.is_whole());
+            whole.add_kind_touching(at, kind);
+        }
+        assert!(deferred > 0, "some spot left layers for later");
+        assert_eq!(signature(&partly), signature(&whole), "seed {seed}");
+        assert_eq!(
+            turn_ends_hold_pivots(&partly),
+            turn_ends_hold_pivots(&whole)
+        );
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let objects: Vec<usize> = (0..inst.n()).collect();
+        assert_same_walks(&partly, &whole, inst.n(), &objects, &mut rng);
+    }
+}
+
+#[test]
+fn a_spot_given_up_holds_no_object_and_leaves_the_other_layers_alone() {
+    for seed in [1, 2, 3] {
+        let (inst, base, spots) = families_table(seed);
+        for &(at, kind, movers) in &spots {
+            let mut g = base.clone();
+            let (p, _) = g.add_kind_in(at, kind, &movers);
+            let cut: Vec<usize> = (0..g.layers.len())
+                .filter(|&k| {
+                    g.regions
+                        .iter()
+                        .any(|r| r.layer == k && r.interference.contains(p))
+                })
+                .collect();
+            g.retire(p);
+            assert!(g.is_whole());
+            assert_eq!(g.position_region[p], None, "no object may stand there");
+            let family = |k: usize| g.layers[k].shaped.as_ref().map(|sh| sh.family);
+            let families: Vec<_> = movers.iter().map(|&k| family(k)).collect();
+            assert!(
+                cut.iter().all(|&k| families.contains(&family(k))),
+                "seed {seed}: cut layers {cut:?}, movers {movers:?}"
+            );
+            // Walks among the other positions are those of the graph without it.
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let objects: Vec<usize> = (0..inst.n()).collect();
+            for &o in &objects {
+                let forbidden: PosSet = (0..p)
+                    .filter(|&q| q != o && q != inst.n() + o && rng.random_bool(0.3))
+                    .collect();
+                assert_eq!(
+                    g.walk(o, inst.n() + o, &forbidden).is_some(),
+                    base.walk(o, inst.n() + o, &forbidden).is_some(),
+                    "seed {seed}, object {o}"
+                );
+            }
+        }
+    }
+}

@@ -205,15 +205,18 @@ impl RegionGraph {
             .collect()
     }
 
-    /// After position `p` was added to a graph of bodies: the turns its body
-    /// would meet list it, the turns whose regions were cut (`split`) are
-    /// joined to the pieces (`changed`), and turns are added at `p`'s
-    /// anchor. Returns the turn nodes that now list `p`.
+    /// After position `p` was cut into the layers `mask` names, in a graph
+    /// of bodies: the turns of those layers that its body would meet list
+    /// it, the turns whose regions were cut (`split`) are joined to the
+    /// pieces (`changed`), and (on its `first` cut) turns are added at
+    /// `p`'s anchor. Returns the turn nodes that now list `p`.
     pub(super) fn update_turns(
         &mut self,
         p: PositionId,
         split: &FxHashSet<RegionId>,
         changed: &[RegionId],
+        mask: &[bool],
+        first: bool,
     ) -> Vec<RegionId> {
         let mut covered = Vec::new();
         let turns: Vec<RegionId> = (0..self.regions.len() as RegionId)
@@ -224,7 +227,9 @@ impl RegionGraph {
             let [la, lb] = turn.layers;
             let space = &self.layers[la];
             let sh = space.shaped.as_ref().expect("a layer of bodies");
-            if space.centres[p].dist(turn.at) <= sh.reach + space.disc_radius
+            // A turn joins two layers of one family, cut together.
+            if mask[la]
+                && space.centres[p].dist(turn.at) <= sh.reach + space.disc_radius
                 && sh
                     .turn_meets(turn.at, (sh.angle, sh.angle + turn.delta), [p])
                     .is_none_or(|m| !m.is_empty())
@@ -256,7 +261,7 @@ impl RegionGraph {
         }
         // Turns at the new position, for a body of a family with classes
         // in more than one layer.
-        if let Some(k) = self.own_layer(p) {
+        if let Some(k) = self.own_layer(p).filter(|_| first) {
             let family = self.layers[k].shaped.as_ref().map(|sh| sh.family);
             let others: Vec<usize> = (0..self.layers.len())
                 .filter(|&l| l != k && self.layers[l].shaped.as_ref().map(|sh| sh.family) == family)

@@ -78,13 +78,32 @@ impl Run<'_> {
     }
 
     /// Adds a position at `spot` to the graph, holding `b` as it stands in
-    /// the spot's layer; the ways through the regions its disc (or body)
+    /// the spot's layer, to be tried for `b` and `o`: on a table of shapes it
+    /// cuts only the layers of their families until it is kept
+    /// ([`Run::keep_spot`]) or given up ([`Run::drop_spot`]), since most
+    /// spots tried are given up at once and each layer cut costs a boolean
+    /// operation per region it meets. The ways through the regions its body
     /// covers are found again.
-    fn add_spot(&mut self, spot: Spot) -> PositionId {
+    fn add_spot(&mut self, spot: Spot, b: usize, o: usize) -> PositionId {
         let kind = self.w.graph.layers[spot.layer].mover_kind();
-        let (p, covered) = self.w.graph.add_kind_touching(spot.at, kind);
+        let movers = [
+            self.w.graph.layer_index(self.at[b]),
+            self.w.graph.layer_index(self.at[o]),
+        ];
+        let (p, covered) = self.w.graph.add_kind_in(spot.at, kind, &movers);
         self.ways.cover(covered);
         p
+    }
+
+    /// Keeps the spot `p` just added: every layer knows it.
+    fn keep_spot(&mut self, p: PositionId) {
+        let covered = self.w.graph.complete(p);
+        self.ways.cover(covered);
+    }
+
+    /// Gives up the spot `p` just added (no object stands there).
+    fn drop_spot(&mut self, p: PositionId) {
+        self.w.graph.retire(p);
     }
 
     /// Moves `b` out of the way of `path` (the path `o` will take): to its goal
@@ -118,10 +137,12 @@ impl Run<'_> {
         if self.limits.expired() {
             return false;
         }
-        let p = self.add_spot(spot);
+        let p = self.add_spot(spot, b, o);
         if !self.can_move(b, p) {
+            self.drop_spot(p);
             return false;
         }
+        self.keep_spot(p);
         self.apply_clearing(b, p, o);
         true
     }
@@ -138,8 +159,9 @@ impl Run<'_> {
             if self.limits.expired() {
                 return false;
             }
-            let p = self.add_spot(spot);
+            let p = self.add_spot(spot, b, o);
             if !self.can_move(b, p) {
+                self.drop_spot(p);
                 continue;
             }
             let mark = self.moves.len();
@@ -147,9 +169,11 @@ impl Run<'_> {
             let through = super::ways::find_way(&self.w.graph, &self.at, &self.goals, o)
                 .is_some_and(|w| w.blockers.contains(&b));
             if !through {
+                self.keep_spot(p);
                 return true;
             }
             self.undo_to(mark);
+            self.drop_spot(p);
         }
         false
     }

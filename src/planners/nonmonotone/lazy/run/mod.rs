@@ -253,12 +253,14 @@ impl<'w> Run<'w> {
 
     /// Brings the ways of the pending objects up to date.
     pub fn refresh_ways(&mut self) {
+        debug_assert!(self.w.graph.is_whole(), "a spot is still partly added");
         let pending = self.pending();
         self.ways
             .refresh(&self.w.graph, &self.at, &self.goals, &pending, self.limits);
     }
 
     fn check_limits(&self) -> Result<(), Stuck> {
+        debug_assert!(self.w.graph.is_whole(), "a spot is still partly added");
         if self.limits.expired() {
             Err(Stuck::Limit)
         } else if self.limits.over_budget(self.nodes as usize) {
