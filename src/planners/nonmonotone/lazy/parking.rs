@@ -9,6 +9,12 @@
 //! ([`RegionGraph::add_position_touching`]), and the ways through the regions
 //! it covers are found again. When no spot clear of the path exists, an object
 //! may be parked on the path where the mover can still go around it.
+//!
+//! On a table of shapes a spot is tried first in the layers of the two
+//! objects concerned (the parked one and the one it clears the way for) and
+//! cut into the others only once it is kept: most spots tried off a way are
+//! given up at once, and those never cost the other layers anything
+//! ([`RegionGraph::add_kind_in`]).
 
 use super::run::Run;
 use crate::geometry::stand::Stand;
