@@ -380,9 +380,18 @@ impl RegionGraph {
         let mut changed: Vec<RegionId> = Vec::new();
         let mut split: Vec<RegionId> = Vec::new();
         let mut covered: Vec<RegionId> = Vec::new();
+        // The box of `p`'s polygon in each layer cut: most regions lie
+        // outside it, and are passed over before any test.
+        let boxes: Vec<Option<(IntPoint<i32>, IntPoint<i32>)>> = self
+            .layers
+            .iter()
+            .zip(mask)
+            .map(|(l, &cut)| cut.then(|| overlay::ring_bbox(&l.discs[p])))
+            .collect();
         for id in 0..self.regions.len() {
             let k = self.regions[id].layer;
-            if !mask[k] {
+            let Some((lo, hi)) = boxes[k] else { continue };
+            if !self.regions[id].bbox_meets(lo, hi) {
                 continue;
             }
             let layer = &self.layers[k];

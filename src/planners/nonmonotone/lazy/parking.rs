@@ -49,16 +49,33 @@ const GOAL_LEAVES_FOR_ONE: usize = 2;
 /// left it four times for others.
 const GOAL_LEAVES: usize = 12;
 
-/// An interior point of each region, by region id and area (a region that a
-/// new spot cuts changes its area, and its point is found again).
+/// Candidate spots per region on a table of shapes, at least the mover's
+/// radius apart (centroids of the region's largest triangles). Spots tried
+/// and given up there cut only two families' layers, which leaves the
+/// others' regions large: with one point each, the spots offered later to
+/// the other objects were too few (`various_sticks` 0.25, n = 40: 64.7
+/// actions a table against 60.3 with three).
+const BODY_SPOTS_PER_REGION: usize = 3;
+
+/// Interior points of each region, by region id and area (a region that a
+/// new spot cuts changes its area, and its points are found again).
 #[derive(Default)]
-pub(super) struct SpotCache(FxHashMap<(RegionId, u64), Option<Point>>);
+pub(super) struct SpotCache(FxHashMap<(RegionId, u64), Vec<Point>>);
 
 impl SpotCache {
-    /// A point strictly inside region `r` of `graph`, if it has area.
-    fn point(&mut self, graph: &RegionGraph, r: RegionId) -> Option<Point> {
+    /// Points strictly inside region `r` of `graph` (none when it has no
+    /// area): one on discs, up to [`BODY_SPOTS_PER_REGION`] on a table of
+    /// shapes.
+    fn points(&mut self, graph: &RegionGraph, r: RegionId) -> &[Point] {
         let key = (r, graph.regions[r as usize].area.to_bits());
-        *self.0.entry(key).or_insert_with(|| graph.interior_point(r))
+        self.0.entry(key).or_insert_with(|| {
+            let space = &graph.layers[graph.regions[r as usize].layer];
+            if space.shaped.is_some() {
+                graph.interior_points(r, BODY_SPOTS_PER_REGION, space.radius)
+            } else {
+                graph.interior_point(r).into_iter().collect()
+            }
+        })
     }
 }
 
@@ -227,10 +244,12 @@ impl Run<'_> {
             (o != b).then(|| layer.stand(self.goals[o])),
         );
         let mut scored: Vec<(f64, Spot)> = Vec::new();
+        let mut candidates: Vec<(RegionId, Point)> = Vec::new();
         for reg in regions {
-            let Some(x) = self.w.spots.point(&self.w.graph, reg) else {
-                continue;
-            };
+            let points = self.w.spots.points(&self.w.graph, reg);
+            candidates.extend(points.iter().map(|&x| (reg, x)));
+        }
+        for (reg, x) in candidates {
             // The spot's layer: `b`'s own, or another class of its outline
             // that a turn on the way reaches.
             let spot_layer = self.w.graph.regions[reg as usize].layer;
