@@ -140,3 +140,27 @@ fn sizes_runs_two_size_tables_beside_their_one_size_counterparts() {
         assert!(f.is_file(), "{}", f.display());
     }
 }
+
+#[test]
+fn scale_fits_an_exponent_to_each_growth_and_draws_it_on_log_scales() {
+    let out = dir("scale");
+    let opts = BenchOptions {
+        planners: Some(vec!["lazy".into()]),
+        objects: Some(vec![6, 12]),
+        densities: Some(vec![0.3]),
+        instances: Some(2),
+        threads: 1,
+        ..tiny(out.clone())
+    };
+    let report = experiments::scale(&opts).unwrap();
+    assert_eq!(report.rows.len(), 2 * 2);
+    assert!(out.join("instances/scale_d0.3_n12_01.json").is_file());
+    let svg = std::fs::read_to_string(out.join("scale.svg")).unwrap();
+    // The two time charts name the lazy line by its fitted exponent; the
+    // memory chart has no points here (the counting allocator is the
+    // binary's, not the test harness's).
+    assert_eq!(svg.matches("lazy: n^").count(), 2, "{svg}");
+    for title in ["first plan", "whole run", "peak memory"] {
+        assert!(svg.contains(title), "{title} missing");
+    }
+}

@@ -23,6 +23,8 @@ pub(crate) struct Chart {
     pub(crate) series: Vec<Series>,
     /// Logarithmic y axis (for times).
     pub(crate) log_y: bool,
+    /// Logarithmic x axis (for growth over orders of magnitude).
+    pub(crate) log_x: bool,
 }
 
 impl Chart {
@@ -39,6 +41,7 @@ impl Chart {
             y_label: y_label.into(),
             series,
             log_y,
+            log_x: false,
         }
     }
 }
@@ -80,10 +83,13 @@ fn chart_group(c: &Chart) -> Group {
         .series
         .iter()
         .flat_map(|s| s.points.iter().copied())
-        .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.log_y || p.1 > 0.0))
+        .filter(|p| {
+            p.0.is_finite() && p.1.is_finite() && (!c.log_y || p.1 > 0.0) && (!c.log_x || p.0 > 0.0)
+        })
         .collect();
+    let tx = |x: f64| if c.log_x { x.max(1e-9).log10() } else { x };
     let (mut x0, mut x1) = pts.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
-        (a.0.min(p.0), a.1.max(p.0))
+        (a.0.min(tx(p.0)), a.1.max(tx(p.0)))
     });
     if !x0.is_finite() {
         (x0, x1) = (0.0, 1.0);
@@ -108,7 +114,7 @@ fn chart_group(c: &Chart) -> Group {
     }
     let pw = W - ML - MR;
     let ph = H - MT - MB;
-    let sx = |x: f64| ML + (x - x0) / (x1 - x0) * pw;
+    let sx = |x: f64| ML + (tx(x) - x0) / (x1 - x0) * pw;
     let sy = |y: f64| MT + ph - (ty(y) - y0) / (y1 - y0) * ph;
     let mut g = Group::new();
     g = g.add(
@@ -169,7 +175,12 @@ fn chart_group(c: &Chart) -> Group {
             .points
             .iter()
             .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite() && (!c.log_y || p.1 > 0.0))
+            .filter(|p| {
+                p.0.is_finite()
+                    && p.1.is_finite()
+                    && (!c.log_y || p.1 > 0.0)
+                    && (!c.log_x || p.0 > 0.0)
+            })
             .collect();
         let attr: String = p
             .iter()

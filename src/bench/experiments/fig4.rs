@@ -155,6 +155,7 @@ pub(crate) fn fig4_figure(rows: &[Row]) -> String {
         y_label: "instances".into(),
         series,
         log_y: false,
+        log_x: false,
     };
     figure(
         "Fig. 4: monotone, non-monotone and failed instances",

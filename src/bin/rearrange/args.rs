@@ -216,6 +216,9 @@ pub enum BenchCommand {
     Fig6(BenchArgs),
     /// Beyond the paper: lazy and informed at density 0.3 with n = 30 and 50 (or as given).
     Sweep(BenchArgs),
+    /// Beyond the paper: lazy's first plan, whole run and peak memory against n
+    /// (10 to 1,000 objects, density 0.3), log scales and fitted exponents.
+    Scale(BenchArgs),
     /// Beyond the paper: discs of two sizes (1 : 1.5 and 1 : 2, half each) beside the
     /// same tables with discs of one size, densities 0.2 and 0.3, n = 10 to 50.
     Sizes(BenchArgs),

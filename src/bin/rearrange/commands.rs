@@ -384,6 +384,7 @@ fn bench(cmd: BenchCommand) -> Result<ExitCode> {
         BenchCommand::Fig5(a) => (bench_options("fig5", a)?, Box::new(experiments::fig5)),
         BenchCommand::Fig6(a) => (bench_options("fig6", a)?, Box::new(experiments::fig6)),
         BenchCommand::Sweep(a) => (bench_options("sweep", a)?, Box::new(experiments::sweep)),
+        BenchCommand::Scale(a) => (bench_options("scale", a)?, Box::new(experiments::scale)),
         BenchCommand::Sizes(a) => (bench_options("sizes", a)?, Box::new(experiments::sizes)),
         BenchCommand::Trlb { args, dataset } => {
             let opts = bench_options("trlb", args)?;
