@@ -226,14 +226,17 @@ fn the_picture_marks_each_turn_in_place_and_discs_have_none() {
         })
         .sum();
     assert!(turns >= 1);
-    let svg = render(
-        &inst,
-        &RenderOptions {
-            regions: None,
-            plan: Some(&plan),
-            bad_action: None,
-        },
-    );
+    let picture = |inst: &Instance, plan: &Plan| {
+        render(
+            inst,
+            &RenderOptions {
+                regions: None,
+                plan: Some(plan),
+                bad_action: None,
+            },
+        )
+    };
+    let svg = picture(&inst, &plan);
     // One mark per turn in the picture, one in the legend.
     assert_eq!(svg.matches("class=\"turn\"").count(), turns + 1, "{svg}");
     assert!(
@@ -244,13 +247,6 @@ fn the_picture_marks_each_turn_in_place_and_discs_have_none() {
     // A plan of discs draws no turn and no such legend row.
     let discs = common::fixture("ring5.json");
     let plan = solved(&discs, "lazy", &budget(200_000));
-    let svg = render(
-        &discs,
-        &RenderOptions {
-            regions: None,
-            plan: Some(&plan),
-            bad_action: None,
-        },
-    );
+    let svg = picture(&discs, &plan);
     assert!(!svg.contains("class=\"turn\"") && !svg.contains("turn in place"));
 }

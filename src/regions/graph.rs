@@ -324,13 +324,13 @@ impl RegionGraph {
         let p = self.push_everywhere(|l| l.push_body(family, pose));
         let families: Vec<Option<usize>> = movers
             .iter()
-            .map(|&k| self.layers[k].shaped.as_ref().map(|sh| sh.family))
+            .map(|&k| self.layers[k].mover_family())
             .chain([Some(family)])
             .collect();
         let now: Vec<bool> = self
             .layers
             .iter()
-            .map(|l| families.contains(&l.shaped.as_ref().map(|sh| sh.family)))
+            .map(|l| families.contains(&l.mover_family()))
             .collect();
         let covered = self.cut_in(p, &now, true);
         let later: Vec<bool> = now.iter().map(|&c| !c).collect();

@@ -135,6 +135,11 @@ impl Space {
         }
     }
 
+    /// The family of the bodies that move in this layer (`None` for discs).
+    pub(crate) fn mover_family(&self) -> Option<usize> {
+        self.shaped.as_ref().map(|sh| sh.family)
+    }
+
     /// What moves in this layer.
     pub(crate) fn mover_kind(&self) -> Kind {
         match &self.shaped {

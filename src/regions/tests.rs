@@ -815,7 +815,7 @@ fn a_spot_given_up_holds_no_object_and_leaves_the_other_layers_alone() {
             g.retire(p);
             assert!(g.is_whole());
             assert_eq!(g.position_region[p], None, "no object may stand there");
-            let family = |k: usize| g.layers[k].shaped.as_ref().map(|sh| sh.family);
+            let family = |k: usize| g.layers[k].mover_family();
             let families: Vec<_> = movers.iter().map(|&k| family(k)).collect();
             assert!(
                 cut.iter().all(|&k| families.contains(&family(k))),

@@ -262,9 +262,9 @@ impl RegionGraph {
         // Turns at the new position, for a body of a family with classes
         // in more than one layer.
         if let Some(k) = self.own_layer(p).filter(|_| first) {
-            let family = self.layers[k].shaped.as_ref().map(|sh| sh.family);
+            let family = self.layers[k].mover_family();
             let others: Vec<usize> = (0..self.layers.len())
-                .filter(|&l| l != k && self.layers[l].shaped.as_ref().map(|sh| sh.family) == family)
+                .filter(|&l| l != k && self.layers[l].mover_family() == family)
                 .collect();
             let q = self.layers[k].anchors[p];
             for l in others {
