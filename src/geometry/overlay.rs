@@ -79,6 +79,14 @@ pub(crate) fn difference(subject: &[IntShape], clip: &[IntShape]) -> Vec<IntShap
     o.overlay(OverlayRule::Difference, FillRule::NonZero)
 }
 
+/// `subject ∩ clip`, both read with the non-zero rule.
+pub(crate) fn intersection(subject: &[IntShape], clip: &[IntShape]) -> Vec<IntShape> {
+    let mut o = Overlay::new(64);
+    o.add_source(subject, ShapeType::Subject);
+    o.add_source(clip, ShapeType::Clip);
+    o.overlay(OverlayRule::Intersect, FillRule::NonZero)
+}
+
 /// The union of the given shapes (non-zero rule).
 pub(crate) fn union(shapes: &[IntShape]) -> Vec<IntShape> {
     let mut o = Overlay::new(shapes.iter().flatten().map(Vec::len).sum());

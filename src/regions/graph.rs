@@ -340,6 +340,36 @@ impl RegionGraph {
         (p, covered)
     }
 
+    /// This graph as it would be had only the positions it added since
+    /// `base` (the graph it grew from by added positions) that `keep` names
+    /// been cut into it: `base` with each later position pushed again, cut
+    /// into every layer when kept and otherwise given no region (as a spot
+    /// given up), so that every position keeps its id. The regions that the
+    /// other spots cut, and the empty ones their cuts left, are gone.
+    pub(crate) fn regrown(&self, base: &RegionGraph, keep: impl Fn(PositionId) -> bool) -> Self {
+        debug_assert!(self.is_whole() && base.is_whole());
+        let mut out = base.clone();
+        let space = self.space();
+        for p in base.space().num_positions()..space.num_positions() {
+            let at = space.centres[p];
+            let push = |l: &mut Space| match space.kind_of(p) {
+                super::Kind::Disc(r) => l.push_position(at, r),
+                super::Kind::Body { family, angle } => {
+                    l.push_body(family, crate::geometry::shape::Pose::new(at, angle))
+                }
+            };
+            if keep(p) {
+                out.add_with(push);
+            } else {
+                let kind = space.kind_of(p);
+                let q = out.push_everywhere(|l| l.push_unused(at, kind));
+                debug_assert_eq!(q, p);
+                out.position_region.push(None);
+            }
+        }
+        out
+    }
+
     /// Cuts the partly added position `p` into the layers it has yet to cut
     /// (see [`RegionGraph::add_kind_in`]); returns the regions it covers
     /// there. Nothing to do for a position added whole.

@@ -325,9 +325,14 @@ fn path_along(
     verified(space, from, to, middle, others).ok()
 }
 
-/// The shortest path in the whole conservative free space left by `occupied`
+/// The shortest path in the conservative free space left by `occupied`
 /// (the last resort of [`realize`]; a planner that decides what to move out
-/// of a path's way takes this path, which hugs the other discs).
+/// of a path's way takes this path, which hugs the other discs). It is looked
+/// for first in a window round the two positions ([`WINDOW_PADS`]), whose
+/// free space costs a boolean operation over the few discs in it rather than
+/// over every occupied one, and in the whole free space when the window does
+/// not join them: the path then stays near the straight segment even where
+/// a shorter one would go round a far cluster.
 pub(crate) fn realize_in(
     space: &Space,
     from: PositionId,
@@ -340,8 +345,26 @@ pub(crate) fn realize_in(
         return Ok(vec![src, dst]);
     }
     let (a_src, a_dst) = (space.anchors[from], space.anchors[to]);
-    let free = free_left(space, occupied);
     let (is, it) = (space.grid.to_int(a_src), space.grid.to_int(a_dst));
+    for pad in WINDOW_PADS {
+        let reach = pad * space.blocking_reach_of(space.radius);
+        let lo = space.grid.to_int(Point::new(
+            a_src.x.min(a_dst.x) - reach,
+            a_src.y.min(a_dst.y) - reach,
+        ));
+        let hi = space.grid.to_int(Point::new(
+            a_src.x.max(a_dst.x) + reach,
+            a_src.y.max(a_dst.y) + reach,
+        ));
+        let free = free_in_window(space, occupied, lo, hi);
+        if let Some(piece) = free.iter().find(|s| overlay::shape_contains(s, is))
+            && overlay::shape_contains(piece, it)
+            && let Some(middle) = shortest_path(space, piece, a_src, a_dst)
+        {
+            return verified(space, from, to, middle, others);
+        }
+    }
+    let free = free_left(space, occupied);
     let piece = free
         .iter()
         .find(|s| overlay::shape_contains(s, is))
@@ -356,6 +379,42 @@ pub(crate) fn realize_in(
     let middle =
         shortest_path(space, piece, a_src, a_dst).ok_or(RealizeError::Disconnected(from, to))?;
     verified(space, from, to, middle, others)
+}
+
+/// The windows [`realize_in`] tries before the whole free space: the box
+/// of the two anchors widened by these many reaches of a blocking disc
+/// (centre distance at which it touches the mover).
+const WINDOW_PADS: [f64; 2] = [2.0, 6.0];
+
+/// The free space left by `occupied` inside the box `lo`..`hi` (grid
+/// coordinates): the layer's free space cut to the box, less the polygons of
+/// the occupied positions whose boxes meet it.
+fn free_in_window(
+    space: &Space,
+    occupied: &PosSet,
+    lo: IntPoint<i32>,
+    hi: IntPoint<i32>,
+) -> Vec<IntShape> {
+    let window: IntShape = vec![vec![
+        IntPoint::new(lo.x, lo.y),
+        IntPoint::new(hi.x, lo.y),
+        IntPoint::new(hi.x, hi.y),
+        IntPoint::new(lo.x, hi.y),
+    ]];
+    let inside = overlay::intersection(&space.free, &[window]);
+    let clip: Vec<IntShape> = occupied
+        .iter()
+        .filter(|&q| {
+            let (a, b) = overlay::ring_bbox(&space.discs[q]);
+            a.x <= hi.x && b.x >= lo.x && a.y <= hi.y && b.y >= lo.y
+        })
+        .map(|q| vec![space.discs[q].clone()])
+        .collect();
+    if clip.is_empty() {
+        inside
+    } else {
+        overlay::difference(&inside, &clip)
+    }
 }
 
 /// The polyline from `from`'s centre through `middle` (anchor to anchor) to

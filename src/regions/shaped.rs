@@ -227,7 +227,7 @@ impl Space {
     }
 
     /// Adds the polygon of a body of family `f` at `pose` (no anchor).
-    fn place_body(&mut self, f: usize, pose: Pose) {
+    pub(super) fn place_body(&mut self, f: usize, pose: Pose) {
         let sh = self.shaped.as_mut().expect("a layer of bodies");
         sh.place(f, pose);
         let p = sh.family_of.len() - 1;

@@ -324,6 +324,32 @@ impl Space {
         p
     }
 
+    /// Adds a position holding `kind` at `at` that no object will stand on
+    /// (a spot given up, see [`RegionGraph::regrown`]): its polygon as for
+    /// any position, its anchor the point itself, not moved off the
+    /// polygons of the positions before it (which costs a test against
+    /// each). Returns its id.
+    ///
+    /// [`RegionGraph::regrown`]: super::RegionGraph::regrown
+    pub(crate) fn push_unused(&mut self, at: Point, kind: super::Kind) -> PositionId {
+        match kind {
+            super::Kind::Disc(r) => {
+                let k = self.sides();
+                self.centres.push(at);
+                self.radii.push(r);
+                let d = (self.radius + r) + self.pad;
+                self.disc_radii.push(d);
+                self.discs
+                    .push(self.grid.ring(&disc_polygon(self.bound, at, d, k)));
+            }
+            super::Kind::Body { family, angle } => {
+                self.place_body(family, crate::geometry::shape::Pose::new(at, angle));
+            }
+        }
+        self.anchors.push(at);
+        self.centres.len() - 1
+    }
+
     /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a
     /// safety band of a few grid steps, tested exactly against the polygon's edges.
     pub(crate) fn outside_disc_polygon(&self, p: Point, q: PositionId) -> bool {

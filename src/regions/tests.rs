@@ -837,3 +837,95 @@ fn a_spot_given_up_holds_no_object_and_leaves_the_other_layers_alone() {
         }
     }
 }
+
+/// `g`'s signature with its positions renumbered by `map` (`None`: a
+/// position left out, which must have no region).
+fn signature_renumbered(g: &RegionGraph, map: &[Option<usize>]) -> Signature {
+    let (sets, pairs, located) = signature(g);
+    let renumber = |set: Vec<usize>| {
+        let mut out: Vec<usize> = set.into_iter().map(|q| map[q].unwrap()).collect();
+        out.sort_unstable();
+        out
+    };
+    let mut sets: Vec<Vec<usize>> = sets.into_iter().map(renumber).collect();
+    sets.sort();
+    let mut pairs: Vec<(Vec<usize>, Vec<usize>)> = pairs
+        .into_iter()
+        .map(|(a, b)| {
+            let (a, b) = (renumber(a), renumber(b));
+            if a <= b { (a, b) } else { (b, a) }
+        })
+        .collect();
+    pairs.sort();
+    let mut kept = Vec::new();
+    for (q, r) in located.into_iter().enumerate() {
+        match map[q] {
+            Some(_) => kept.push(r.map(renumber)),
+            None => assert_eq!(r, None, "position {q} was left out"),
+        }
+    }
+    (sets, pairs, kept)
+}
+
+#[test]
+fn a_graph_grown_again_with_some_spots_is_the_graph_that_only_ever_had_them() {
+    type Spots = Vec<(Point, crate::regions::Kind)>;
+    let mut tables: Vec<(Instance, RegionGraph, Spots)> = Vec::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for inst in random_instances().into_iter().take(4) {
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let (lo, hi) = bbox(&inst.workspace.ring());
+        let mut spots = Vec::new();
+        while spots.len() < 6 {
+            let p = Point::new(rng.random_range(lo.x..hi.x), rng.random_range(lo.y..hi.y));
+            if g.space().in_free_space(p) {
+                spots.push((p, g.space().mover_kind()));
+            }
+        }
+        tables.push((inst, g, spots));
+    }
+    for seed in [1, 2] {
+        let (inst, g, spots) = families_table(seed);
+        let spots = spots.iter().map(|&(at, kind, _)| (at, kind)).collect();
+        tables.push((inst, g, spots));
+    }
+    for (inst, base, spots) in &tables {
+        let mut grown = base.clone();
+        let mut only = base.clone();
+        let first = base.space().num_positions();
+        let mut map: Vec<Option<usize>> = (0..first).map(Some).collect();
+        for (k, &(at, kind)) in spots.iter().enumerate() {
+            grown.add_kind_touching(at, kind);
+            if k % 2 == 0 {
+                map.push(Some(only.add_kind_touching(at, kind).0));
+            } else {
+                map.push(None);
+            }
+        }
+        let regrown = grown.regrown(base, |p| map[p].is_some());
+        assert_eq!(
+            regrown.space().num_positions(),
+            grown.space().num_positions()
+        );
+        assert!(regrown.len() < grown.len(), "{}", inst.to_json());
+        // The same regions, positions in them and pairs of adjacent regions.
+        // (A body's anchor keeps off the polygons of the positions before
+        // it, left-out ones included, so a turn at a kept spot may be joined
+        // to its regions by a different count of edges.)
+        let (mut a, mut b) = (signature_renumbered(&regrown, &map), signature(&only));
+        a.1.dedup();
+        b.1.dedup();
+        assert_eq!(a, b, "{}", inst.to_json());
+        // Walks among the kept positions agree.
+        let n = inst.n();
+        for o in 0..n {
+            let forbidden: PosSet = (0..first)
+                .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
+                .collect();
+            assert_eq!(
+                regrown.walk(o, n + o, &forbidden).is_some(),
+                only.walk(o, n + o, &forbidden).is_some()
+            );
+        }
+    }
+}

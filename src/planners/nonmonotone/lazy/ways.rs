@@ -55,49 +55,95 @@ pub(super) fn find_way(
     goals: &[PositionId],
     o: usize,
 ) -> Option<Way> {
-    let n = at.len();
-    // The object standing on each position (`usize::MAX`: none).
-    let mut holder = vec![usize::MAX; graph.space().num_positions()];
-    for (j, &p) in at.iter().enumerate() {
-        holder[p] = j;
+    find_way_avoiding(graph, at, goals, o, &PosSet::new())
+}
+
+/// [`find_way`] among the walks that overlap no `forbidden` position (where
+/// objects stand that cannot be moved out of the way).
+pub(super) fn find_way_avoiding(
+    graph: &RegionGraph,
+    at: &[PositionId],
+    goals: &[PositionId],
+    o: usize,
+    forbidden: &PosSet,
+) -> Option<Way> {
+    let weights = Weights::new(graph, at, goals, o);
+    let w = graph.min_weight_walk(at[o], goals[o], forbidden, &|q| weights.of(q))?;
+    Some(weights.way(w.regions, w.interference))
+}
+
+/// What clearing each position costs one object `o` (see the module doc).
+struct Weights<'a> {
+    at: &'a [PositionId],
+    goals: &'a [PositionId],
+    o: usize,
+    /// The object standing on each position (`usize::MAX`: none).
+    holder: Vec<usize>,
+}
+
+impl<'a> Weights<'a> {
+    fn new(graph: &RegionGraph, at: &'a [PositionId], goals: &'a [PositionId], o: usize) -> Self {
+        let mut holder = vec![usize::MAX; graph.space().num_positions()];
+        for (j, &p) in at.iter().enumerate() {
+            holder[p] = j;
+        }
+        Weights {
+            at,
+            goals,
+            o,
+            holder,
+        }
     }
-    let held_by = |q: PositionId| Some(holder[q]).filter(|&j| j != usize::MAX);
-    let free_goal_of_other =
-        |q: PositionId| goal_object(n, q).is_some_and(|j| j != o && at[j] != q);
-    let weight = |q: PositionId| -> u64 {
-        match held_by(q) {
-            Some(j) if j == o => 0,
-            Some(j) if at[j] == goals[j] => AT_GOAL_WEIGHT,
+
+    fn held_by(&self, q: PositionId) -> Option<usize> {
+        Some(self.holder[q]).filter(|&j| j != usize::MAX)
+    }
+
+    fn of(&self, q: PositionId) -> u64 {
+        let n = self.at.len();
+        match self.held_by(q) {
+            Some(j) if j == self.o => 0,
+            Some(j) if self.at[j] == self.goals[j] => AT_GOAL_WEIGHT,
             Some(_) => PENDING_WEIGHT,
-            None if free_goal_of_other(q) => FREE_GOAL_WEIGHT,
+            None if goal_object(n, q).is_some_and(|j| j != self.o && self.at[j] != q) => {
+                FREE_GOAL_WEIGHT
+            }
             None => 0,
         }
-    };
-    let w = graph.min_weight_walk(at[o], goals[o], &PosSet::new(), &weight)?;
-    let blockers: Vec<usize> = w
-        .interference
-        .iter()
-        .filter_map(held_by)
-        .filter(|&j| j != o)
-        .collect();
-    let cost = blockers
-        .iter()
-        .map(|&j| weight(at[j]) as f64 / WEIGHT_PER_ACTION as f64)
-        .sum();
-    Some(Way {
-        regions: w.regions,
-        interference: w.interference,
-        blockers,
-        cost,
-    })
+    }
+
+    /// The way along `regions`, whose interference set is `interference`:
+    /// the objects standing on it and what parking them costs.
+    fn way(&self, regions: Vec<RegionId>, interference: PosSet) -> Way {
+        let blockers: Vec<usize> = interference
+            .iter()
+            .filter_map(|q| self.held_by(q))
+            .filter(|&j| j != self.o)
+            .collect();
+        let cost = blockers
+            .iter()
+            .map(|&j| self.of(self.at[j]) as f64 / WEIGHT_PER_ACTION as f64)
+            .sum();
+        Way {
+            regions,
+            interference,
+            blockers,
+            cost,
+        }
+    }
 }
 
 /// Every object's way, kept until a change may have made it wrong.
 #[derive(Clone, Debug)]
 pub(super) struct Ways {
     ways: Vec<Option<Way>>,
-    /// Positions whose occupancy changed since the ways were brought up to date.
+    /// Positions taken since the ways were brought up to date: a way that
+    /// crosses one may no longer be the cheapest.
     dirty: PosSet,
+    /// Positions left since then: a way through one only got cheaper, by
+    /// at least as much as any other walk (the walks that do not cross it
+    /// cost what they did), and stays; its blockers and cost are found again.
+    freed: PosSet,
     /// Regions a new spot covers since the ways were brought up to date.
     covered: Vec<RegionId>,
 }
@@ -108,6 +154,7 @@ impl Ways {
         Ways {
             ways: vec![None; n],
             dirty: PosSet::new(),
+            freed: PosSet::new(),
             covered: Vec::new(),
         }
     }
@@ -119,7 +166,7 @@ impl Ways {
 
     /// Notes that `o` moved from `from` to `to`.
     pub fn moved(&mut self, o: usize, from: PositionId, to: PositionId) {
-        self.dirty.insert(from);
+        self.freed.insert(from);
         self.dirty.insert(to);
         self.ways[o] = None;
     }
@@ -132,6 +179,11 @@ impl Ways {
     /// Notes that position `p` changed hands.
     pub fn touch(&mut self, p: PositionId) {
         self.dirty.insert(p);
+    }
+
+    /// Notes that position `p` was left.
+    pub fn free(&mut self, p: PositionId) {
+        self.freed.insert(p);
     }
 
     /// Notes that a new position covers these regions.
@@ -153,16 +205,23 @@ impl Ways {
         limits: &Limits,
     ) {
         let covered: FxHashSet<RegionId> = self.covered.drain(..).collect();
-        for way in &mut self.ways {
-            let stale = way.as_ref().is_some_and(|w| {
-                w.interference.intersects(&self.dirty)
-                    || w.regions.iter().any(|r| covered.contains(r))
-            });
-            if stale {
+        let mut cheaper = Vec::new();
+        for (o, way) in self.ways.iter_mut().enumerate() {
+            let Some(w) = way else { continue };
+            if w.interference.intersects(&self.dirty)
+                || w.regions.iter().any(|r| covered.contains(r))
+            {
                 *way = None;
+            } else if w.interference.intersects(&self.freed) {
+                cheaper.push(o);
             }
         }
         self.dirty = PosSet::new();
+        self.freed = PosSet::new();
+        for o in cheaper {
+            let w = self.ways[o].take().expect("a way kept above");
+            self.ways[o] = Some(Weights::new(graph, at, goals, o).way(w.regions, w.interference));
+        }
         for &o in pending {
             if self.ways[o].is_none() {
                 if limits.expired() {
@@ -269,5 +328,51 @@ mod tests {
         ways.touch(1);
         ways.refresh(&g, &at, &goals, &[], &Limits::default());
         assert!(ways.get(0).is_none());
+    }
+
+    #[test]
+    fn a_way_round_positions_that_cannot_be_cleared_avoids_them() {
+        // In the corridor every way crosses object 1: none avoids it.
+        let (g, at, goals) = corridor(false);
+        let fixed: PosSet = [at[1]].into_iter().collect();
+        assert!(find_way(&g, &at, &goals, 0).is_some());
+        assert!(find_way_avoiding(&g, &at, &goals, 0, &fixed).is_none());
+        // In a room, object 1 in the middle of the straight way: the way
+        // round it crosses no object.
+        let g = graph(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+            "starts": [[2.0, 6.0], [6.0, 6.0]], "goals": [[10.0, 6.0], [6.0, 6.0]]}));
+        let (at, goals) = (vec![0, 3], vec![2, 3]);
+        let fixed: PosSet = [3].into_iter().collect();
+        let way = find_way_avoiding(&g, &at, &goals, 0, &fixed).unwrap();
+        assert!(
+            !way.interference.contains(3) && way.blockers.is_empty(),
+            "{way:?}"
+        );
+    }
+
+    #[test]
+    fn a_way_through_a_position_left_stays_with_its_blockers_found_again() {
+        // A corridor: object 1 stands on object 0's way, then goes to its
+        // goal past object 0's.
+        let g = graph(serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 20.0, "height": 2.2},
+            "starts": [[1.1, 1.1], [6.0, 1.1]], "goals": [[10.9, 1.1], [18.9, 1.1]]}));
+        let goals = vec![2, 3];
+        let mut at = vec![0, 1];
+        let mut ways = Ways::new(2);
+        ways.refresh(&g, &at, &goals, &[0, 1], &Limits::default());
+        let before = ways.get(0).unwrap().clone();
+        assert_eq!((before.blockers.clone(), before.cost), (vec![1], 1.0));
+        assert!(
+            !before.interference.contains(3),
+            "object 1's goal is off the way"
+        );
+        ways.moved(1, 1, 3);
+        at[1] = 3;
+        ways.refresh(&g, &at, &goals, &[0], &Limits::default());
+        let after = ways.get(0).unwrap();
+        assert_eq!(after.regions, before.regions);
+        assert!(after.blockers.is_empty() && after.cost == 0.0, "{after:?}");
     }
 }

@@ -36,6 +36,7 @@ use super::Lazy;
 use super::guide::Parkers;
 use super::reinsert::Moves;
 use super::run::{Stuck, World};
+use crate::bitset::ObjSet;
 use crate::instance::PositionId;
 use crate::plan::{Action, Status};
 use crate::planners::bounds::{self, LowerBound};
@@ -173,6 +174,11 @@ pub(super) struct Anytime<'c> {
     /// Whether the best plan is the lattice's and no run has reached the
     /// goals.
     from_lattice: bool,
+    /// The objects left away from their goals where the runs that failed
+    /// got stuck: later runs bring them home first, while their ways are
+    /// still open (an object the greedy order leaves for late can be walled
+    /// in by the others at their goals).
+    urgent: ObjSet,
     /// The lower bounds, once computed.
     overhand: Option<LowerBound>,
     plane: Option<LowerBound>,
@@ -206,6 +212,7 @@ impl<'c> Anytime<'c> {
             memo: exhaustive::Memo::default(),
             parkers: Parkers::default(),
             from_lattice: false,
+            urgent: ObjSet::new(),
             overhand: None,
             plane: None,
         })
@@ -279,18 +286,21 @@ impl<'c> Anytime<'c> {
         }
     }
 
+    /// Objects away from their goals at the start.
+    fn moving(&self) -> usize {
+        self.start
+            .iter()
+            .zip(&self.goals)
+            .filter(|(a, g)| a != g)
+            .count()
+    }
+
     /// The loop (see the module doc).
     pub fn search(&mut self) {
         if self.straight_first() {
             return;
         }
-        let moving = self.goals.len()
-            - self
-                .start
-                .iter()
-                .zip(&self.goals)
-                .filter(|(a, g)| a == g)
-                .count();
+        let moving = self.moving();
         let mut round = Round {
             moving,
             bound: None,

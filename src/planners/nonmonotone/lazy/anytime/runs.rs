@@ -1,7 +1,7 @@
 //! The runs of the loop: their limits, how each chooses, and what is kept
 //! of each.
 
-use super::{Anytime, Failure, MIN_RUN_NODES, RUN_SHARE, Round};
+use super::{Anytime, Failure, MIN_RUN_NODES, RECREATE_EARLY_OBJECTS, RUN_SHARE, Round};
 use crate::planners::Limits;
 use crate::planners::nonmonotone::lazy::reinsert::Moves;
 use crate::planners::nonmonotone::lazy::run::{Run, Style, World};
@@ -21,11 +21,17 @@ impl Anytime<'_> {
 
     /// How the next run chooses: the first greedy (a fast first plan), the
     /// second with the lookahead, later ones with noise, with and without it.
+    /// On tables with at least [`RECREATE_EARLY_OBJECTS`] objects away from
+    /// their goals, never with the lookahead: it makes each option of a step
+    /// and takes it back, and on 200-object tables such a run took longer
+    /// than the greedy one and ruin and recreate together.
     fn style(&self) -> Style {
+        let large = self.moving() >= RECREATE_EARLY_OBJECTS;
         let (noise, lookahead) = match self.runs {
             0 => (0.0, 1),
+            1 if large => (0.0, 1),
             1 => (0.0, self.cfg.lookahead),
-            k if k % 2 == 0 => (self.cfg.noise, 1),
+            k if k % 2 == 0 || large => (self.cfg.noise, 1),
             _ => (self.cfg.noise, self.cfg.lookahead),
         };
         Style {
@@ -47,7 +53,15 @@ impl Anytime<'_> {
             self.style(),
             limits,
         );
+        run.urgent = self.urgent.clone();
         let result = run.run();
+        if result.is_err()
+            && let Some(stuck) = &run.stuck_with
+        {
+            for &o in stuck {
+                self.urgent.insert(o);
+            }
+        }
         let moves = run.decisions();
         let nodes = run.nodes;
         self.nodes += nodes;
@@ -70,12 +84,18 @@ impl Anytime<'_> {
             Ok(made) => made,
             Err(why) => return self.failures.push(why),
         };
+        let mut offered = None;
         if self.best.is_none()
             && let Ok(found) = self.realize(&mut world, &moves)
         {
             self.offer(found);
+            offered = Some(moves.clone());
         }
         let moves = self.improve(&mut world, moves);
+        if self.limits.expired() && offered.as_ref() == Some(&moves) {
+            // Past the deadline with the plan just offered: nothing to add.
+            return;
+        }
         match self.realize(&mut world, &moves) {
             Ok(found) => {
                 self.from_lattice = false;

@@ -17,12 +17,14 @@ pub(super) mod tests;
 use super::Lazy;
 use super::parking::SpotCache;
 use super::ways::Ways;
+use crate::bitset::{ObjSet, PosSet};
 use crate::instance::PositionId;
 use crate::planners::dictionary::PathDictionary;
 use crate::planners::{Limits, PathCache};
 use crate::regions::RegionGraph;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::rc::Rc;
 
 /// States of a monotone-finish attempt per pending object (capped by
 /// [`Lazy::finish_nodes`]): enough to go straight down when the pruning's
@@ -33,6 +35,17 @@ const FINISH_STATES_PER_OBJECT: u64 = 4;
 /// with its precedence analysis, and one that fails seldom succeeds a step
 /// later.
 const FINISH_BACKOFF: f64 = 0.9;
+/// The share after an attempt that ran out of states rather than proving
+/// that no monotone finish exists: such an attempt costs a precedence
+/// analysis over every pending object per state (seconds on a 200-object
+/// table), and on the public tables one succeeded only with two objects left.
+const EXHAUSTED_FINISH_BACKOFF: f64 = 0.5;
+/// Past the run's start, no monotone finish is tried (unless a step is given
+/// up) while more objects than this are away from their goals: each state
+/// of the attempt analyses the orderings of all of them, and on the public
+/// tables of density 0.3 to 0.5 none with more than two objects left
+/// succeeded, while one with 174 left took 1.5 s on a 200-object table.
+const FINISH_MAX_PENDING: usize = 64;
 /// What an object with no way at all counts in a lookahead's judgement, in
 /// actions: more than any way usually costs.
 const UNREACHABLE_COST: f64 = 10.0;
@@ -47,12 +60,29 @@ const SPARE_ROUNDS: usize = 2;
 /// needs this many spots is far from a good plan.
 const MAX_GRAPH_GROWTH: usize = 6;
 const SPARE_REGIONS: usize = 1_000;
+/// Steps taken back in a run at most [`Lazy::backtracks`], and at most this
+/// many over the objects away from their goals at the start (but at least
+/// [`MIN_BACKTRACKS`]): a step costs more the more objects there are, and
+/// on a 200-object table of density 0.4 the greedy run's first dead end, one
+/// object walled in by others at their goals, came 300 steps after the step
+/// that could have spared it, while each step taken back tried spots for
+/// seconds. The next run brings those objects home first
+/// ([`Run::stuck_with`]).
+const BACKTRACK_OBJECT_STEPS: usize = 2_000;
+const MIN_BACKTRACKS: usize = 4;
+/// When the graph passes that size, it is grown again from the instance's
+/// positions with only the spots the run's moves use ([`Run::regrow`]): the
+/// spots tried and given up, or used by moves taken back since, only cut
+/// regions. The run goes on when that leaves at most this share of the cap.
+const REGROWN_SHARE: f64 = 0.75;
 
 /// One run's world: the region graph with the spots chosen so far, and what
 /// is known about its walks.
 pub(super) struct World {
     /// The region graph of the instance's positions and the spots added.
     pub graph: RegionGraph,
+    /// The graph of the instance's positions it started from.
+    base: Rc<RegionGraph>,
     /// The path dictionary over that graph.
     pub dict: PathDictionary,
     /// Interior points of its regions, for spots.
@@ -68,6 +98,7 @@ impl World {
     pub fn new(base: &RegionGraph) -> Self {
         World {
             graph: base.clone(),
+            base: Rc::new(base.clone()),
             dict: PathDictionary::default(),
             spots: SpotCache::default(),
             max_regions: MAX_GRAPH_GROWTH * base.len() + SPARE_REGIONS,
@@ -146,6 +177,12 @@ pub(super) struct Run<'w> {
     /// The next monotone finish is tried once at most this many objects are
     /// away from their goals (see [`FINISH_BACKOFF`]).
     finish_at: usize,
+    /// Objects brought home before any other whose way is known (see
+    /// [`Run::stuck_with`]).
+    pub urgent: ObjSet,
+    /// The objects away from their goals where the run first found no
+    /// option for a step (its deepest point, as a rule), if it did.
+    pub stuck_with: Option<Vec<usize>>,
 }
 
 impl<'w> Run<'w> {
@@ -173,6 +210,8 @@ impl<'w> Run<'w> {
             limits,
             nodes: 0,
             finish_at: usize::MAX,
+            urgent: ObjSet::new(),
+            stuck_with: None,
         }
     }
 
@@ -236,7 +275,7 @@ impl<'w> Run<'w> {
         for (o, was) in movers {
             self.ways.forget(o);
             if self.at[o] != was {
-                self.ways.touch(was);
+                self.ways.free(was);
                 self.ways.touch(self.at[o]);
             }
         }
@@ -259,17 +298,39 @@ impl<'w> Run<'w> {
             .refresh(&self.w.graph, &self.at, &self.goals, &pending, self.limits);
     }
 
-    fn check_limits(&self) -> Result<(), Stuck> {
+    fn check_limits(&mut self) -> Result<(), Stuck> {
         debug_assert!(self.w.graph.is_whole(), "a spot is still partly added");
         if self.limits.expired() {
             Err(Stuck::Limit)
         } else if self.limits.over_budget(self.nodes as usize) {
             Err(Stuck::Budget)
-        } else if self.w.graph.len() > self.w.max_regions {
+        } else if self.w.graph.len() > self.w.max_regions && !self.regrow() {
             Err(Stuck::GraphTooLarge)
         } else {
             Ok(())
         }
+    }
+
+    /// Grows the world's graph again from the instance's positions with only
+    /// the spots where objects stand or that the moves so far use (see
+    /// [`RegionGraph::regrown`]; every position keeps its id, the others get
+    /// no region), and forgets what was known of the walks and ways of the
+    /// old one. Whether the graph is then well within its cap (at most
+    /// [`REGROWN_SHARE`] of it).
+    fn regrow(&mut self) -> bool {
+        let mut used = PosSet::new();
+        for &p in &self.at {
+            used.insert(p);
+        }
+        for m in &self.moves {
+            used.insert(m.from);
+            used.insert(m.to);
+        }
+        self.w.graph = self.w.graph.regrown(&self.w.base, |p| used.contains(p));
+        self.w.dict = PathDictionary::default();
+        self.w.spots = SpotCache::default();
+        self.ways = Ways::new(self.n());
+        self.w.graph.len() as f64 <= REGROWN_SHARE * self.w.max_regions as f64
     }
 
     /// The run: the moves from the start arrangement to the goals, as a
@@ -285,7 +346,10 @@ impl<'w> Run<'w> {
             next: usize,
         }
         let cap = self.cfg.actions_per_object * self.pending().len().max(1);
-        let mut backtracks = self.cfg.backtracks;
+        let mut backtracks = self
+            .cfg
+            .backtracks
+            .min((BACKTRACK_OBJECT_STEPS / self.pending().len().max(1)).max(MIN_BACKTRACKS) as u32);
         let mut stack: Vec<Frame> = Vec::new();
         loop {
             self.check_limits()?;
@@ -310,6 +374,9 @@ impl<'w> Run<'w> {
                     // where it started, tried whatever the backoff says.
                     let mark = top.mark;
                     self.undo_to(mark);
+                    if self.stuck_with.is_none() {
+                        self.stuck_with = Some(self.pending());
+                    }
                     if self.finish_monotone(true)? {
                         return Ok(());
                     }

@@ -2,16 +2,17 @@
 //! step (the objects worth bringing home next), and clearing an object's way.
 
 use super::{
-    FINISH_BACKOFF, FINISH_STATES_PER_OBJECT, ROUNDS_PER_BLOCKER, Run, SPARE_ROUNDS, Stuck,
-    UNREACHABLE_COST,
+    EXHAUSTED_FINISH_BACKOFF, FINISH_BACKOFF, FINISH_MAX_PENDING, FINISH_STATES_PER_OBJECT,
+    ROUNDS_PER_BLOCKER, Run, SPARE_ROUNDS, Stuck, UNREACHABLE_COST,
 };
 use crate::bitset::ObjSet;
+use crate::bitset::PosSet;
 use crate::geometry::stand::{Stand, overlapping_stands};
 use crate::plan::Status;
 use crate::planners::bounds::dependency_graph;
 use crate::planners::held_by_others;
 use crate::planners::monotone::dfs_dp::{self, schedule::MoveSet, schedule::Schedule};
-use crate::planners::nonmonotone::lazy::ways::find_way;
+use crate::planners::nonmonotone::lazy::ways::find_way_avoiding;
 use crate::regions::{realize_bodies, realize_in, route_sweep};
 
 impl Run<'_> {
@@ -46,11 +47,15 @@ impl Run<'_> {
     }
 
     /// DFS_DP from here; `true` when it solved (its moves applied). Unless
-    /// `forced`, tried only once the objects away from their goals have
-    /// dropped enough since the last attempt failed.
+    /// `forced`, tried at the start of the run and then only once the objects
+    /// away from their goals have dropped enough since the last attempt
+    /// failed, and to [`FINISH_MAX_PENDING`].
     pub(super) fn finish_monotone(&mut self, forced: bool) -> Result<bool, Stuck> {
         let pending = self.pending().len();
-        if (pending > self.finish_at && !forced) || self.surely_not_monotone() {
+        let due = forced
+            || (pending <= self.finish_at
+                && (pending <= FINISH_MAX_PENDING || self.moves.is_empty()));
+        if !due || self.surely_not_monotone() {
             return Ok(false);
         }
         self.finish_at = (pending as f64 * FINISH_BACKOFF) as usize;
@@ -79,12 +84,19 @@ impl Run<'_> {
                 Ok(true)
             }
             Status::Timeout => Err(Stuck::Limit),
+            Status::Exhausted => {
+                // Its states ran out, which costs a precedence analysis over
+                // every pending object per state: the next waits longer.
+                self.finish_at = (pending as f64 * EXHAUSTED_FINISH_BACKOFF) as usize;
+                Ok(false)
+            }
             _ => Ok(false),
         }
     }
 
     /// The objects worth moving to their goals next, cheapest first (at most
-    /// [`Lazy::clear_tries`]; see [`Ways::step_cost`]). With a lookahead of
+    /// [`Lazy::clear_tries`]; see [`Ways::step_cost`]), the
+    /// [urgent](Run::urgent) ones before the others. With a lookahead of
     /// `k`, the `k` cheapest that succeed are each made, judged by the actions
     /// they took plus the cost of every way left, taken back, and put first in
     /// the order of that judgement.
@@ -102,7 +114,12 @@ impl Run<'_> {
             let cost = cost + self.jitter();
             scored.push((cost, o));
         }
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let later = |o: usize| !self.urgent.contains(o);
+        scored.sort_by(|a, b| {
+            (later(a.1).cmp(&later(b.1)))
+                .then(a.0.total_cmp(&b.0))
+                .then(a.1.cmp(&b.1))
+        });
         let mut order: Vec<usize> = scored
             .into_iter()
             .take(self.cfg.clear_tries)
@@ -157,6 +174,8 @@ impl Run<'_> {
     fn clear_and_place(&mut self, o: usize, mut blockers: Vec<usize>) -> bool {
         let goal = self.goals[o];
         let mut rounds = ROUNDS_PER_BLOCKER * blockers.len() + SPARE_ROUNDS;
+        // Where objects stand that could neither be parked nor leave the way.
+        let mut fixed = PosSet::new();
         while !blockers.is_empty() {
             if rounds == 0 || self.limits.expired() {
                 return false;
@@ -209,9 +228,19 @@ impl Run<'_> {
             }
             // Some object cannot leave the path: park one where `o` may go around.
             if !left.iter().any(|&b| self.park_off_way(b, o)) {
-                return false;
+                // None of them can leave: a way round them all.
+                for &b in &left {
+                    fixed.insert(self.at[b]);
+                }
+                match find_way_avoiding(&self.w.graph, &self.at, &self.goals, o, &fixed) {
+                    Some(w) => {
+                        blockers = w.blockers;
+                        continue;
+                    }
+                    None => return false,
+                }
             }
-            match find_way(&self.w.graph, &self.at, &self.goals, o) {
+            match find_way_avoiding(&self.w.graph, &self.at, &self.goals, o, &fixed) {
                 Some(w) => blockers = w.blockers,
                 None => return false,
             }

@@ -131,3 +131,67 @@ fn a_run_stops_at_its_node_budget() {
     // The first finishing attempt already counts its states.
     assert_eq!(run.run(), Err(Stuck::Budget));
 }
+
+#[test]
+fn a_stuck_run_names_the_objects_left_and_a_later_run_tries_them_first() {
+    // The corridor where neither can pass the other: both are left.
+    let (inst, mut w) = world(serde_json::json!({
+        "radius": 1.0, "workspace": {"width": 12.0, "height": 2.2},
+        "starts": [[1.1, 1.1], [10.9, 1.1]], "goals": [[10.9, 1.1], [1.1, 1.1]]}));
+    let (cfg, limits) = (Lazy::default(), no_limits());
+    let goals: Vec<_> = inst.goal_ids().collect();
+    let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals, greedy(), &limits);
+    assert!(run.run().is_err());
+    assert_eq!(run.stuck_with, Some(vec![0, 1]));
+    // In an open room both ways are free: the cheaper (here the lower id)
+    // comes first, unless the other is urgent.
+    let (inst, mut w) = world(serde_json::json!({
+        "radius": 1.0, "workspace": {"width": 12.0, "height": 12.0},
+        "starts": [[2.0, 2.0], [6.0, 6.0]], "goals": [[10.0, 10.0], [2.0, 10.0]]}));
+    let goals: Vec<_> = inst.goal_ids().collect();
+    let mut run = Run::new(&mut w, &cfg, vec![0, 1], goals, greedy(), &limits);
+    assert_eq!(run.options().unwrap(), vec![0, 1]);
+    run.urgent.insert(1);
+    assert_eq!(run.options().unwrap(), vec![1, 0]);
+    assert_eq!(run.stuck_with, None);
+}
+
+#[test]
+fn a_graph_grown_past_its_cap_is_grown_again_with_the_spots_in_use() {
+    let (g, start, goals) = generated(8, 0.2, 1);
+    let base_len = g.len();
+    let mut w = World::new(&g);
+    w.max_regions = (base_len as f64 / REGROWN_SHARE).ceil() as usize;
+    // Spots no object uses, until the graph is past its cap.
+    let first = g.space().num_positions();
+    let mut rng = <ChaCha8Rng as SeedableRng>::seed_from_u64(4);
+    let centres = &g.space().centres;
+    let (xs, ys) = (centres.iter().map(|c| c.x), centres.iter().map(|c| c.y));
+    let (x0, x1) = (
+        xs.clone().fold(f64::MAX, f64::min),
+        xs.fold(f64::MIN, f64::max),
+    );
+    let (y0, y1) = (
+        ys.clone().fold(f64::MAX, f64::min),
+        ys.fold(f64::MIN, f64::max),
+    );
+    while w.graph.len() <= w.max_regions {
+        let p = crate::geometry::Point::new(rng.random_range(x0..x1), rng.random_range(y0..y1));
+        if w.graph.space().in_free_space(p) {
+            w.graph.add_position(p);
+        }
+    }
+    let positions = w.graph.space().num_positions();
+    let (cfg, limits) = (Lazy::default(), no_limits());
+    let mut run = greedy_run(&mut w, &cfg, &start, &goals, &limits);
+    assert_eq!(run.check_limits(), Ok(()));
+    assert_eq!(
+        run.w.graph.len(),
+        base_len,
+        "only the instance's positions cut it"
+    );
+    assert_eq!(run.w.graph.space().num_positions(), positions);
+    assert!((first..positions).all(|p| run.w.graph.position_region[p].is_none()));
+    // The run goes on to the goals on the graph grown again.
+    assert_eq!(run.run(), Ok(()));
+}
