@@ -296,14 +296,25 @@ fn on_small_tables_lazy_reaches_the_optimum() {
 }
 
 #[test]
-fn a_table_packed_near_its_limit_is_solved_through_the_lattice() {
+fn a_table_packed_near_its_limit_is_solved_by_runs_that_bring_the_walled_in_first() {
     // TRLB D = 0.5, n = 10, pair (0, 1): ten discs where a staggered lattice
-    // holds twelve. No run of lazy and no exhaustive search over the
-    // candidate spots reaches the goals; the lattice plan does.
+    // holds twelve. The greedy run walls objects in behind others at their
+    // goals; later runs bring those home first and reach the goals, in far
+    // fewer actions than the lattice plan (55), once the only one here.
     let Some(inst) = common::trlb_pair("0.5", 10, 0, 1) else {
         return;
     };
     let plan = run(&inst, "lazy", budget(3_000_000));
     assert_eq!(plan.status, Status::Solved, "{:?}", plan.stats);
-    assert!(plan.actions.len() >= lower_bound(&inst).actions);
+    let bound = lower_bound(&inst).actions;
+    assert!(plan.actions.len() >= bound);
+    assert_eq!(
+        plan.stats.extra.get("lattice_plan"),
+        Some(&serde_json::json!(false))
+    );
+    assert!(
+        plan.actions.len() <= 2 * bound,
+        "{} actions, bound {bound}",
+        plan.actions.len()
+    );
 }

@@ -67,8 +67,9 @@ const SPARE_REGIONS: usize = 1_000;
 /// object walled in by others at their goals, came 300 steps after the step
 /// that could have spared it, while each step taken back tried spots for
 /// seconds. The next run brings those objects home first
-/// ([`Run::stuck_with`]).
-const BACKTRACK_OBJECT_STEPS: usize = 2_000;
+/// ([`Run::stuck_with`]). On TRLB tables of density 0.4 (50 to 150 objects)
+/// and 0.5 (20), 400 solved all that 2,000 did, one of 100 objects more.
+const BACKTRACK_OBJECT_STEPS: usize = 400;
 const MIN_BACKTRACKS: usize = 4;
 /// When the graph passes that size, it is grown again from the instance's
 /// positions with only the spots the run's moves use ([`Run::regrow`]): the
@@ -177,6 +178,9 @@ pub(super) struct Run<'w> {
     /// The next monotone finish is tried once at most this many objects are
     /// away from their goals (see [`FINISH_BACKOFF`]).
     finish_at: usize,
+    /// Objects at their goals when the graph was last grown again, if it
+    /// was: it is grown again only after more have come home since.
+    regrown_home: Option<usize>,
     /// Objects brought home before any other whose way is known (see
     /// [`Run::stuck_with`]).
     pub urgent: ObjSet,
@@ -210,6 +214,7 @@ impl<'w> Run<'w> {
             limits,
             nodes: 0,
             finish_at: usize::MAX,
+            regrown_home: None,
             urgent: ObjSet::new(),
             stuck_with: None,
         }
@@ -316,8 +321,15 @@ impl<'w> Run<'w> {
     /// [`RegionGraph::regrown`]; every position keeps its id, the others get
     /// no region), and forgets what was known of the walks and ways of the
     /// old one. Whether the graph is then well within its cap (at most
-    /// [`REGROWN_SHARE`] of it).
+    /// [`REGROWN_SHARE`] of it). Not again (`false`) until more objects are
+    /// at their goals than at the last time: a run that only tries spots
+    /// and makes no progress would grow its graph past the cap for ever.
     fn regrow(&mut self) -> bool {
+        let home = self.n() - self.pending().len();
+        if self.regrown_home.is_some_and(|last| home <= last) {
+            return false;
+        }
+        self.regrown_home = Some(home);
         let mut used = PosSet::new();
         for &p in &self.at {
             used.insert(p);
