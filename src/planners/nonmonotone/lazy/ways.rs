@@ -144,17 +144,24 @@ pub(super) struct Ways {
     /// at least as much as any other walk (the walks that do not cross it
     /// cost what they did), and stays; its blockers and cost are found again.
     freed: PosSet,
+    /// Whether left positions go to `freed` (discs) or, as taken ones, to
+    /// `dirty` (tables of shapes: there the ways kept led the runs astray,
+    /// `thin_sticks` `0_20` had no plan within 400 nodes, 52 actions with
+    /// every way found again).
+    keep_cheaper: bool,
     /// Regions a new spot covers since the ways were brought up to date.
     covered: Vec<RegionId>,
 }
 
 impl Ways {
-    /// No way known yet for any of `n` objects.
-    pub fn new(n: usize) -> Self {
+    /// No way known yet for any of `n` objects; `keep_cheaper`: whether a
+    /// way through a position left since stays (see [`Ways::moved`]).
+    pub fn new(n: usize, keep_cheaper: bool) -> Self {
         Ways {
             ways: vec![None; n],
             dirty: PosSet::new(),
             freed: PosSet::new(),
+            keep_cheaper,
             covered: Vec::new(),
         }
     }
@@ -166,7 +173,7 @@ impl Ways {
 
     /// Notes that `o` moved from `from` to `to`.
     pub fn moved(&mut self, o: usize, from: PositionId, to: PositionId) {
-        self.freed.insert(from);
+        self.free(from);
         self.dirty.insert(to);
         self.ways[o] = None;
     }
@@ -183,7 +190,11 @@ impl Ways {
 
     /// Notes that position `p` was left.
     pub fn free(&mut self, p: PositionId) {
-        self.freed.insert(p);
+        if self.keep_cheaper {
+            self.freed.insert(p);
+        } else {
+            self.dirty.insert(p);
+        }
     }
 
     /// Notes that a new position covers these regions.
@@ -317,7 +328,7 @@ mod tests {
     #[test]
     fn a_way_is_found_again_only_when_a_position_on_it_changes() {
         let (g, at, goals) = corridor(false);
-        let mut ways = Ways::new(2);
+        let mut ways = Ways::new(2, true);
         ways.refresh(&g, &at, &goals, &[0, 1], &Limits::default());
         assert!(ways.get(0).is_some());
         // A position no way crosses: both ways stay.
@@ -360,7 +371,7 @@ mod tests {
             "starts": [[1.1, 1.1], [6.0, 1.1]], "goals": [[10.9, 1.1], [18.9, 1.1]]}));
         let goals = vec![2, 3];
         let mut at = vec![0, 1];
-        let mut ways = Ways::new(2);
+        let mut ways = Ways::new(2, true);
         ways.refresh(&g, &at, &goals, &[0, 1], &Limits::default());
         let before = ways.get(0).unwrap().clone();
         assert_eq!((before.blockers.clone(), before.cost), (vec![1], 1.0));

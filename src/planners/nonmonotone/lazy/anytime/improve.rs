@@ -102,6 +102,12 @@ impl Anytime<'_> {
                 .collect();
             let mut rebuilt = true;
             for k in 0..removed.len() {
+                // Each insertion passes over the whole plan: seconds on a
+                // table of 500 objects, so the deadline is looked at before each.
+                if self.limits.expired() {
+                    rebuilt = false;
+                    break;
+                }
                 let mut work = 0;
                 self.nodes += (plan.len() + 1) as u64;
                 match plan_around(
@@ -128,6 +134,9 @@ impl Anytime<'_> {
             if !rebuilt {
                 fails += 1;
                 continue;
+            }
+            if self.limits.expired() {
+                break;
             }
             let plan = shorten(&world.graph, &mut world.dict, &self.start, plan);
             if plan.len() > moves.len()

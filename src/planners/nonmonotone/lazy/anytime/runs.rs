@@ -84,16 +84,16 @@ impl Anytime<'_> {
             Ok(made) => made,
             Err(why) => return self.failures.push(why),
         };
-        let mut offered = None;
+        let mut offered = false;
         if self.best.is_none()
             && let Ok(found) = self.realize(&mut world, &moves)
         {
-            self.offer(found);
-            offered = Some(moves.clone());
+            offered = self.offer(found);
         }
         let moves = self.improve(&mut world, moves);
-        if self.limits.expired() && offered.as_ref() == Some(&moves) {
-            // Past the deadline with the plan just offered: nothing to add.
+        if self.limits.expired() && (offered || self.best.is_some()) {
+            // Past the deadline with a plan in hand: exact paths for the
+            // improved moves would cost seconds on a table of 500 objects.
             return;
         }
         match self.realize(&mut world, &moves) {

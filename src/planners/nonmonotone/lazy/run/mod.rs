@@ -201,13 +201,15 @@ impl<'w> Run<'w> {
         limits: &'w Limits,
     ) -> Self {
         let n = start.len();
+        // Ways through positions just left stay on discs only (see `Ways`).
+        let keep_cheaper = world.graph.space().shaped.is_none();
         Run {
             w: world,
             cfg,
             goals,
             at: start,
             moves: Vec::new(),
-            ways: Ways::new(n),
+            ways: Ways::new(n, keep_cheaper),
             rng: ChaCha8Rng::seed_from_u64(style.seed),
             noise: style.noise,
             lookahead: style.lookahead,
@@ -341,7 +343,7 @@ impl<'w> Run<'w> {
         self.w.graph = self.w.graph.regrown(&self.w.base, |p| used.contains(p));
         self.w.dict = PathDictionary::default();
         self.w.spots = SpotCache::default();
-        self.ways = Ways::new(self.n());
+        self.ways = Ways::new(self.n(), self.w.graph.space().shaped.is_none());
         self.w.graph.len() as f64 <= REGROWN_SHARE * self.w.max_regions as f64
     }
 

@@ -228,7 +228,12 @@ impl Run<'_> {
             }
             // Some object cannot leave the path: park one where `o` may go around.
             if !left.iter().any(|&b| self.park_off_way(b, o)) {
-                // None of them can leave: a way round them all.
+                // None of them can leave: a way round them all (on discs;
+                // on tables of shapes that sent the runs on thin sticks
+                // after spots for ever: none solved `thin_sticks` `0_20`).
+                if self.w.graph.space().shaped.is_some() {
+                    return false;
+                }
                 for &b in &left {
                     fixed.insert(self.at[b]);
                 }
