@@ -160,7 +160,10 @@ def test_a_move_through_another_disc_is_reported_with_its_action_and_pair(demo, 
     assert not report.ok
     assert report.first_failure == k
     bad = report.actions[k]
-    assert bad.contacts > 0 and bad.deepest > 0.1
+    # The struck disc is shoved aside, so how deep the two meet depends on
+    # the plan (0.03 to over 0.1 here); deeper than the tolerance a clean run
+    # keeps within, and the push, are what the report must show.
+    assert bad.contacts > 0 and bad.deepest > report.contact_tolerance
     assert f"object {mover}" in bad.pair, bad.pair
     assert f"object {hit}" in bad.pair, (bad.pair, hit)
     assert bad.pushed > report.goal_tolerance and bad.pushed_object is not None
