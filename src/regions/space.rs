@@ -309,6 +309,16 @@ impl Space {
     /// every position that does not touch them, and a new position meant to be
     /// occupied is placed clear of those it does not touch).
     pub(crate) fn push_position(&mut self, centre: Point, radius: f64) -> PositionId {
+        self.place_disc(centre, radius);
+        let p = self.centres.len() - 1;
+        let anchor = self.anchor(p, 0..p);
+        self.anchors.push(anchor);
+        p
+    }
+
+    /// Pushes the centre, radius and polygon of a disc position (not its
+    /// anchor).
+    fn place_disc(&mut self, centre: Point, radius: f64) {
         debug_assert!(radius <= self.largest);
         debug_assert!(self.shaped.is_none(), "a position of a body: push_body");
         let k = self.sides();
@@ -318,10 +328,6 @@ impl Space {
         self.disc_radii.push(d);
         self.discs
             .push(self.grid.ring(&disc_polygon(self.bound, centre, d, k)));
-        let p = self.centres.len() - 1;
-        let anchor = self.anchor(p, 0..p);
-        self.anchors.push(anchor);
-        p
     }
 
     /// Adds a position holding `kind` at `at` that no object will stand on
@@ -333,15 +339,7 @@ impl Space {
     /// [`RegionGraph::regrown`]: super::RegionGraph::regrown
     pub(crate) fn push_unused(&mut self, at: Point, kind: super::Kind) -> PositionId {
         match kind {
-            super::Kind::Disc(r) => {
-                let k = self.sides();
-                self.centres.push(at);
-                self.radii.push(r);
-                let d = (self.radius + r) + self.pad;
-                self.disc_radii.push(d);
-                self.discs
-                    .push(self.grid.ring(&disc_polygon(self.bound, at, d, k)));
-            }
+            super::Kind::Disc(r) => self.place_disc(at, r),
             super::Kind::Body { family, angle } => {
                 self.place_body(family, crate::geometry::shape::Pose::new(at, angle));
             }
