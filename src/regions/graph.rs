@@ -351,17 +351,10 @@ impl RegionGraph {
         let mut out = base.clone();
         let space = self.space();
         for p in base.space().num_positions()..space.num_positions() {
-            let at = space.centres[p];
-            let push = |l: &mut Space| match space.kind_of(p) {
-                super::Kind::Disc(r) => l.push_position(at, r),
-                super::Kind::Body { family, angle } => {
-                    l.push_body(family, crate::geometry::shape::Pose::new(at, angle))
-                }
-            };
+            let (at, kind) = (space.centres[p], space.kind_of(p));
             if keep(p) {
-                out.add_with(push);
+                out.add_kind_touching(at, kind);
             } else {
-                let kind = space.kind_of(p);
                 let q = out.push_everywhere(|l| l.push_unused(at, kind));
                 debug_assert_eq!(q, p);
                 out.position_region.push(None);

@@ -67,62 +67,64 @@ pub(super) fn find_way_avoiding(
     o: usize,
     forbidden: &PosSet,
 ) -> Option<Way> {
-    let weights = Weights::new(graph, at, goals, o);
-    let w = graph.min_weight_walk(at[o], goals[o], forbidden, &|q| weights.of(q))?;
-    Some(weights.way(w.regions, w.interference))
+    Weights::new(graph, at, goals).find(graph, o, forbidden)
 }
 
-/// What clearing each position costs one object `o` (see the module doc).
+/// What clearing each position costs each object (see the module doc), for
+/// one arrangement.
 struct Weights<'a> {
     at: &'a [PositionId],
     goals: &'a [PositionId],
-    o: usize,
     /// The object standing on each position (`usize::MAX`: none).
     holder: Vec<usize>,
 }
 
 impl<'a> Weights<'a> {
-    fn new(graph: &RegionGraph, at: &'a [PositionId], goals: &'a [PositionId], o: usize) -> Self {
+    fn new(graph: &RegionGraph, at: &'a [PositionId], goals: &'a [PositionId]) -> Self {
         let mut holder = vec![usize::MAX; graph.space().num_positions()];
         for (j, &p) in at.iter().enumerate() {
             holder[p] = j;
         }
-        Weights {
-            at,
-            goals,
-            o,
-            holder,
-        }
+        Weights { at, goals, holder }
     }
 
     fn held_by(&self, q: PositionId) -> Option<usize> {
         Some(self.holder[q]).filter(|&j| j != usize::MAX)
     }
 
-    fn of(&self, q: PositionId) -> u64 {
+    /// What position `q` weighs in object `o`'s way.
+    fn of(&self, o: usize, q: PositionId) -> u64 {
         let n = self.at.len();
         match self.held_by(q) {
-            Some(j) if j == self.o => 0,
+            Some(j) if j == o => 0,
             Some(j) if self.at[j] == self.goals[j] => AT_GOAL_WEIGHT,
             Some(_) => PENDING_WEIGHT,
-            None if goal_object(n, q).is_some_and(|j| j != self.o && self.at[j] != q) => {
+            None if goal_object(n, q).is_some_and(|j| j != o && self.at[j] != q) => {
                 FREE_GOAL_WEIGHT
             }
             None => 0,
         }
     }
 
-    /// The way along `regions`, whose interference set is `interference`:
-    /// the objects standing on it and what parking them costs.
-    fn way(&self, regions: Vec<RegionId>, interference: PosSet) -> Way {
+    /// Object `o`'s way avoiding `forbidden` (see [`find_way_avoiding`]).
+    fn find(&self, graph: &RegionGraph, o: usize, forbidden: &PosSet) -> Option<Way> {
+        let (from, to) = (self.at[o], self.goals[o]);
+        let w = graph.min_weight_walk(from, to, forbidden, &|q| self.of(o, q))?;
+        Some(self.way(o, w.regions, w.interference))
+    }
+
+    /// Object `o`'s way along `regions`, whose interference set is
+    /// `interference`: the objects standing on it and what parking them
+    /// costs.
+    fn way(&self, o: usize, regions: Vec<RegionId>, interference: PosSet) -> Way {
         let blockers: Vec<usize> = interference
             .iter()
             .filter_map(|q| self.held_by(q))
-            .filter(|&j| j != self.o)
+            .filter(|&j| j != o)
             .collect();
         let cost = blockers
             .iter()
-            .map(|&j| self.of(self.at[j]) as f64 / WEIGHT_PER_ACTION as f64)
+            .map(|&j| self.of(o, self.at[j]) as f64 / WEIGHT_PER_ACTION as f64)
             .sum();
         Way {
             regions,
@@ -183,6 +185,12 @@ impl Ways {
         self.ways[o] = None;
     }
 
+    /// Forgets every way and every change noted (the graph they were found
+    /// on was replaced).
+    pub fn forget_all(&mut self) {
+        *self = Ways::new(self.ways.len(), self.keep_cheaper);
+    }
+
     /// Notes that position `p` changed hands.
     pub fn touch(&mut self, p: PositionId) {
         self.dirty.insert(p);
@@ -229,16 +237,21 @@ impl Ways {
         }
         self.dirty = PosSet::new();
         self.freed = PosSet::new();
+        let missing = pending.iter().any(|&o| self.ways[o].is_none());
+        if cheaper.is_empty() && !missing {
+            return;
+        }
+        let weights = Weights::new(graph, at, goals);
         for o in cheaper {
             let w = self.ways[o].take().expect("a way kept above");
-            self.ways[o] = Some(Weights::new(graph, at, goals, o).way(w.regions, w.interference));
+            self.ways[o] = Some(weights.way(o, w.regions, w.interference));
         }
         for &o in pending {
             if self.ways[o].is_none() {
                 if limits.expired() {
                     return;
                 }
-                self.ways[o] = find_way(graph, at, goals, o);
+                self.ways[o] = weights.find(graph, o, &PosSet::new());
             }
         }
     }

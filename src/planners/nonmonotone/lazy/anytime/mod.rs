@@ -146,7 +146,9 @@ struct Round {
 pub(super) struct Anytime<'c> {
     cfg: &'c Lazy,
     ctx: &'c Context<'c>,
-    base: &'c RegionGraph,
+    /// The graph of the instance's positions, which every run's world starts
+    /// from.
+    base: Rc<RegionGraph>,
     limits: &'c Limits,
     goals: Vec<PositionId>,
     start: Vec<PositionId>,
@@ -193,7 +195,7 @@ impl<'c> Anytime<'c> {
         Some(Anytime {
             cfg,
             ctx,
-            base,
+            base: Rc::new(base.clone()),
             limits,
             goals: ctx.instance.goal_ids().collect(),
             start: start_arrangement(base.space()),

@@ -44,7 +44,7 @@ impl Anytime<'_> {
     /// One run from a fresh copy of the graph of the instance's positions: its
     /// shortened plan and the world it was made in, or why there is none.
     fn one_run(&mut self, limits: &Limits) -> Result<(Moves, World), Failure> {
-        let mut world = World::new(self.base);
+        let mut world = World::on(std::rc::Rc::clone(&self.base));
         let mut run = Run::new(
             &mut world,
             self.cfg,
@@ -84,14 +84,13 @@ impl Anytime<'_> {
             Ok(made) => made,
             Err(why) => return self.failures.push(why),
         };
-        let mut offered = false;
         if self.best.is_none()
             && let Ok(found) = self.realize(&mut world, &moves)
         {
-            offered = self.offer(found);
+            self.offer(found);
         }
         let moves = self.improve(&mut world, moves);
-        if self.limits.expired() && (offered || self.best.is_some()) {
+        if self.limits.expired() && self.best.is_some() {
             // Past the deadline with a plan in hand: exact paths for the
             // improved moves would cost seconds on a table of 500 objects.
             return;

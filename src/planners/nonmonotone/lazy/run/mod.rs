@@ -97,13 +97,19 @@ pub(super) struct World {
 impl World {
     /// A world over a copy of `base`.
     pub fn new(base: &RegionGraph) -> Self {
+        World::on(Rc::new(base.clone()))
+    }
+
+    /// A world over a copy of `base`, which it shares (for
+    /// [`Run::regrow`]) with the other worlds made on it.
+    pub fn on(base: Rc<RegionGraph>) -> Self {
         World {
-            graph: base.clone(),
-            base: Rc::new(base.clone()),
+            graph: (*base).clone(),
             dict: PathDictionary::default(),
             spots: SpotCache::default(),
             max_regions: MAX_GRAPH_GROWTH * base.len() + SPARE_REGIONS,
             paths: PathCache::default(),
+            base,
         }
     }
 }
@@ -343,7 +349,7 @@ impl<'w> Run<'w> {
         self.w.graph = self.w.graph.regrown(&self.w.base, |p| used.contains(p));
         self.w.dict = PathDictionary::default();
         self.w.spots = SpotCache::default();
-        self.ways = Ways::new(self.n(), self.w.graph.space().shaped.is_none());
+        self.ways.forget_all();
         self.w.graph.len() as f64 <= REGROWN_SHARE * self.w.max_regions as f64
     }
 

@@ -237,13 +237,6 @@ impl Run<'_> {
                 for &b in &left {
                     fixed.insert(self.at[b]);
                 }
-                match find_way_avoiding(&self.w.graph, &self.at, &self.goals, o, &fixed) {
-                    Some(w) => {
-                        blockers = w.blockers;
-                        continue;
-                    }
-                    None => return false,
-                }
             }
             match find_way_avoiding(&self.w.graph, &self.at, &self.goals, o, &fixed) {
                 Some(w) => blockers = w.blockers,
