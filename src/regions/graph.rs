@@ -345,7 +345,9 @@ impl RegionGraph {
     /// been cut into it: `base` with each later position pushed again, cut
     /// into every layer when kept and otherwise given no region (as a spot
     /// given up), so that every position keeps its id. The regions that the
-    /// other spots cut, and the empty ones their cuts left, are gone.
+    /// other spots cut, and the empty ones their cuts left, are gone; the
+    /// turns about the anchors of the spots left out stay (a move made on
+    /// this graph may turn there: without them, its walk would be gone).
     pub(crate) fn regrown(&self, base: &RegionGraph, keep: impl Fn(PositionId) -> bool) -> Self {
         debug_assert!(self.is_whole() && base.is_whole());
         let mut out = base.clone();
@@ -359,6 +361,29 @@ impl RegionGraph {
                 debug_assert_eq!(q, p);
                 out.position_region.push(None);
             }
+        }
+        let turns = |g: &RegionGraph| -> Vec<(u64, u64, usize, usize)> {
+            g.regions
+                .iter()
+                .filter_map(|r| r.turn.as_ref())
+                .map(|t| (t.at.x.to_bits(), t.at.y.to_bits(), t.layers[0], t.layers[1]))
+                .collect()
+        };
+        let had: FxHashSet<_> = turns(&out).into_iter().collect();
+        let lost: Vec<(Point, usize, usize)> = turns(self)
+            .into_iter()
+            .filter(|t| !had.contains(t))
+            .map(|(x, y, la, lb)| (Point::new(f64::from_bits(x), f64::from_bits(y)), la, lb))
+            .collect();
+        for t in out.add_turns_about(&lost) {
+            // The spots left out never hold an object.
+            let t = t as usize;
+            let kept: PosSet = out.regions[t]
+                .interference
+                .iter()
+                .filter(|&p| out.position_region[p].is_some())
+                .collect();
+            out.regions[t].interference = kept;
         }
         out
     }

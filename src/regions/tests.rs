@@ -367,6 +367,12 @@ type Signature = (
 );
 
 fn signature(g: &RegionGraph) -> Signature {
+    signature_of(g, true)
+}
+
+/// [`signature`], with the adjacency to turn nodes left out when not
+/// `with_turns`.
+fn signature_of(g: &RegionGraph, with_turns: bool) -> Signature {
     let set = |r: usize| g.regions[r].interference.iter().collect::<Vec<_>>();
     let live: Vec<usize> = (0..g.len())
         .filter(|&r| !g.regions[r].shape.is_empty())
@@ -376,6 +382,9 @@ fn signature(g: &RegionGraph) -> Signature {
     let mut pairs: Vec<(Vec<usize>, Vec<usize>)> = Vec::new();
     for &a in &live {
         for &b in &g.adjacency[a] {
+            if !with_turns && g.regions[b as usize].turn.is_some() {
+                continue;
+            }
             let (sa, sb) = (set(a), set(b as usize));
             if (sa.clone(), a) < (sb.clone(), b as usize) {
                 pairs.push((sa, sb));
@@ -755,7 +764,7 @@ fn families_table(seed: u64) -> (Instance, RegionGraph, Vec<TrialSpot>) {
     let n = inst.n();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut spots = Vec::new();
-    for _ in 0..200 {
+    for _ in 0..1000 {
         if spots.len() == 5 {
             break;
         }
@@ -841,7 +850,7 @@ fn a_spot_given_up_holds_no_object_and_leaves_the_other_layers_alone() {
 /// `g`'s signature with its positions renumbered by `map` (`None`: a
 /// position left out, which must have no region).
 fn signature_renumbered(g: &RegionGraph, map: &[Option<usize>]) -> Signature {
-    let (sets, pairs, located) = signature(g);
+    let (sets, pairs, located) = signature_of(g, false);
     let renumber = |set: Vec<usize>| {
         let mut out: Vec<usize> = set.into_iter().map(|q| map[q].unwrap()).collect();
         out.sort_unstable();
@@ -908,24 +917,93 @@ fn a_graph_grown_again_with_some_spots_is_the_graph_that_only_ever_had_them() {
             grown.space().num_positions()
         );
         assert!(regrown.len() < grown.len(), "{}", inst.to_json());
-        // The same regions, positions in them and pairs of adjacent regions.
-        // (A body's anchor keeps off the polygons of the positions before
-        // it, left-out ones included, so a turn at a kept spot may be joined
-        // to its regions by a different count of edges.)
-        let (mut a, mut b) = (signature_renumbered(&regrown, &map), signature(&only));
-        a.1.dedup();
-        b.1.dedup();
+        // The same regions, positions in them and pairs of adjacent regions
+        // (turn nodes aside: the regrown graph keeps the turns about the
+        // spots left out).
+        let (a, b) = (
+            signature_renumbered(&regrown, &map),
+            signature_of(&only, false),
+        );
         assert_eq!(a, b, "{}", inst.to_json());
-        // Walks among the kept positions agree.
+        // Every turn of the graph grown (and so of the one that only had the
+        // kept spots, but for anchors placed differently) is a turn of the
+        // regrown one.
+        let pivots = |g: &RegionGraph| -> Vec<(u64, u64, [usize; 2])> {
+            g.regions
+                .iter()
+                .filter_map(|r| r.turn.as_ref())
+                .map(|t| (t.at.x.to_bits(), t.at.y.to_bits(), t.layers))
+                .collect()
+        };
+        let regrown_pivots = pivots(&regrown);
+        for t in pivots(&grown) {
+            assert!(regrown_pivots.contains(&t), "turn {t:?} lost");
+        }
+        // Walks among the instance's positions: what either graph walks,
+        // the regrown one walks.
         let n = inst.n();
         for o in 0..n {
             let forbidden: PosSet = (0..first)
                 .filter(|&q| q != o && q != n + o && rng.random_bool(0.3))
                 .collect();
-            assert_eq!(
-                regrown.walk(o, n + o, &forbidden).is_some(),
-                only.walk(o, n + o, &forbidden).is_some()
-            );
+            let walks = |g: &RegionGraph| g.walk(o, n + o, &forbidden).is_some();
+            if walks(&only) || walks(&grown) {
+                assert!(walks(&regrown), "{}", inst.to_json());
+            }
         }
     }
+}
+
+#[test]
+fn a_graph_grown_again_keeps_the_turns_about_the_spots_it_leaves_out() {
+    // A run tries spots for two objects (cut into their layers only) and
+    // gives most up; an object of the same family may turn about a given-up
+    // spot's anchor meanwhile. Regrown without those spots, the graph must
+    // keep those turns: a move made on the old graph walked through one,
+    // and without it the run's plan had no walk left (the thin-stick tables
+    // then ended every run without a plan).
+    let mut carried = 0;
+    for seed in [1, 2, 3] {
+        let (_, base, spots) = families_table(seed);
+        let mut grown = base.clone();
+        for &(at, kind, movers) in &spots {
+            let (p, _) = grown.add_kind_in(at, kind, &movers);
+            grown.retire(p);
+        }
+        let regrown = grown.regrown(&base, |_| false);
+        let turn_at = |g: &RegionGraph, at: Point, layers: [usize; 2]| {
+            g.regions.iter().any(|r| {
+                r.turn
+                    .as_ref()
+                    .is_some_and(|t| t.at == at && t.layers == layers)
+            })
+        };
+        for p in base.space().num_positions()..grown.space().num_positions() {
+            for r in &grown.regions {
+                let Some(t) = &r.turn else { continue };
+                if t.at != grown.layers[t.layers[0]].anchors[p] {
+                    continue;
+                }
+                assert!(turn_at(&regrown, t.at, t.layers), "seed {seed}: turn {t:?}");
+                // (A spot at an open spot's point turns where the base did.)
+                carried += usize::from(!turn_at(&base, t.at, t.layers));
+                // What it meets are positions that may hold an object.
+                let node = regrown
+                    .regions
+                    .iter()
+                    .find(|r| {
+                        r.turn
+                            .as_ref()
+                            .is_some_and(|u| u.at == t.at && u.layers == t.layers)
+                    })
+                    .unwrap();
+                assert!(
+                    node.interference
+                        .iter()
+                        .all(|q| regrown.position_region[q].is_some())
+                );
+            }
+        }
+    }
+    assert!(carried > 0, "the spots add turns at their anchors");
 }

@@ -10,8 +10,11 @@
 //! walk from a start of one class to a goal of another passes through one.
 //!
 //! Turns are tried at the anchors of the family's positions (turning where
-//! it stands, at its goal or on a parking spot) and at a few open spots of
-//! each layer (regions that no position covers, largest first).
+//! it stands, at its goal or on a parking spot), at a few open spots of
+//! each layer (regions that no position covers, largest first) and at the
+//! roomiest points of a grid over the workspace: those where the turn meets
+//! the fewest positions (a large body rarely turns clear of its neighbours
+//! where it stands, and a region's interior point may lie by its edge).
 
 use super::adjacency::RegionIndex;
 use super::decompose::{Interrupt, Region};
@@ -23,6 +26,14 @@ use rustc_hash::FxHashSet;
 
 /// Open spots (points of regions no position covers) tried per layer.
 const OPEN_SPOTS: usize = 6;
+
+/// Roomy pivots kept per pair of layers: the grid's points whose turns meet
+/// the fewest positions, none meeting a superset of another's.
+const ROOMY_PIVOTS: usize = 4;
+
+/// At most this many points of the roomy pivots' grid along the longer side
+/// of the workspace (the grid's step is otherwise half the mover's reach).
+const ROOMY_GRID: f64 = 16.0;
 
 /// A turn in place.
 #[derive(Clone, Debug, PartialEq)]
@@ -103,11 +114,11 @@ impl RegionGraph {
                     if interrupt.should_stop() {
                         return None;
                     }
-                    for &q in &spots {
-                        let ip = self.space().grid.to_int(q);
-                        let holder =
-                            |l: usize| index.candidates(ip).find(|&i| self.region_holds(i, l, ip));
-                        if let (Some(ra), Some(rb)) = (holder(la), holder(lb)) {
+                    let roomy = self.roomy_pivots(la, lb, &index);
+                    for &q in spots.iter().chain(&roomy) {
+                        if let (Some(ra), Some(rb)) =
+                            (self.holder(&index, la, q), self.holder(&index, lb, q))
+                        {
                             self.add_turn_between(q, (la, ra), (lb, rb));
                         }
                     }
@@ -115,6 +126,77 @@ impl RegionGraph {
             }
         }
         Some(())
+    }
+
+    /// The region of layer `l` (not a turn node) holding `q`, through
+    /// `index`.
+    fn holder(&self, index: &RegionIndex, l: usize, q: Point) -> Option<RegionId> {
+        let ip = self.space().grid.to_int(q);
+        index.candidates(ip).find(|&i| self.region_holds(i, l, ip))
+    }
+
+    /// Up to [`ROOMY_PIVOTS`] points of a grid over the workspace about which
+    /// the object turns from layer `la`'s class to `lb`'s meeting the fewest
+    /// positions (fewest first, then in the grid's order); a point whose turn
+    /// meets a superset of what a kept one's meets is left out.
+    fn roomy_pivots(&self, la: usize, lb: usize, index: &RegionIndex) -> Vec<Point> {
+        let space = &self.layers[la];
+        let Some(sh) = space.shaped.as_ref() else {
+            return Vec::new();
+        };
+        let Some(to) = self.layers[lb].shaped.as_ref().map(|s| s.angle) else {
+            return Vec::new();
+        };
+        let Some(ring) = space.walls.rings.first() else {
+            return Vec::new();
+        };
+        let (lo, hi) = crate::geometry::bbox(ring);
+        let extent = (hi.x - lo.x).max(hi.y - lo.y);
+        let step = (0.5 * sh.reach).max(extent / ROOMY_GRID);
+        if step.is_nan() || step <= 0.0 {
+            return Vec::new();
+        }
+        let [short, long] = sh.families.shapes[sh.family]
+            .turn_targets(sh.angle, to)
+            .map(|t| t - sh.angle);
+        let reach = sh.reach + space.disc_radius;
+        let mut found: Vec<(Vec<PositionId>, Point)> = Vec::new();
+        let columns = ((hi.x - lo.x) / step).floor() as usize;
+        let rows = ((hi.y - lo.y) / step).floor() as usize;
+        for j in 0..rows {
+            for i in 0..columns {
+                let q = Point::new(
+                    lo.x + (i as f64 + 0.5) * step,
+                    lo.y + (j as f64 + 0.5) * step,
+                );
+                if self.holder(index, la, q).is_none() || self.holder(index, lb, q).is_none() {
+                    continue;
+                }
+                let near =
+                    (0..space.num_positions()).filter(|&p| space.centres[p].dist(q) <= reach);
+                let near: Vec<PositionId> = near.collect();
+                let meets = [short, long]
+                    .into_iter()
+                    .find_map(|d| sh.turn_meets(q, (sh.angle, sh.angle + d), near.iter().copied()));
+                if let Some(mut meets) = meets {
+                    meets.sort_unstable();
+                    found.push((meets, q));
+                }
+            }
+        }
+        // Stable: fewest first, ties in the grid's order.
+        found.sort_by_key(|(m, _)| m.len());
+        let mut kept: Vec<(Vec<PositionId>, Point)> = Vec::new();
+        for (m, q) in found {
+            if kept.len() == ROOMY_PIVOTS {
+                break;
+            }
+            let covers = |k: &[PositionId]| k.iter().all(|p| m.binary_search(p).is_ok());
+            if !kept.iter().any(|(k, _)| covers(k)) {
+                kept.push((m, q));
+            }
+        }
+        kept.into_iter().map(|(_, q)| q).collect()
     }
 
     /// Up to [`OPEN_SPOTS`] points of layer `k`'s largest regions that no
@@ -143,6 +225,20 @@ impl RegionGraph {
         let ra = self.locate_in(la, q)?;
         let rb = self.locate_in(lb, q)?;
         self.add_turn_between(q, (la, ra), (lb, rb))
+    }
+
+    /// [`RegionGraph::add_turn`] for each `(q, la, lb)` of `turns`, the
+    /// regions holding the pivots found through an index; returns the turn
+    /// nodes added.
+    pub(super) fn add_turns_about(&mut self, turns: &[(Point, usize, usize)]) -> Vec<RegionId> {
+        let index = RegionIndex::new(&self.regions);
+        let mut out = Vec::new();
+        for &(q, la, lb) in turns {
+            if let (Some(ra), Some(rb)) = (self.holder(&index, la, q), self.holder(&index, lb, q)) {
+                out.extend(self.add_turn_between(q, (la, ra), (lb, rb)));
+            }
+        }
+        out
     }
 
     /// [`RegionGraph::add_turn`] with the regions `ra` of layer `la` and `rb`
@@ -334,5 +430,114 @@ mod tests {
             built.regions.iter().filter(|r| r.turn.is_some()).count(),
             turns
         );
+    }
+
+    /// What the turn about `q` from layer `la`'s class to `lb`'s meets (the
+    /// shorter way when the walls allow it), `None` when the walls do not
+    /// let it turn.
+    fn meets(g: &RegionGraph, q: Point, la: usize, lb: usize) -> Option<Vec<usize>> {
+        let sh = g.layers[la].shaped.as_ref().unwrap();
+        let to = g.layers[lb].shaped.as_ref().unwrap().angle;
+        let everyone = 0..g.layers[la].num_positions();
+        sh.families.shapes[sh.family]
+            .turn_targets(sh.angle, to)
+            .into_iter()
+            .find_map(|t| sh.turn_meets(q, (sh.angle, t), everyone.clone()))
+    }
+
+    #[test]
+    fn roomy_pivots_lie_in_both_layers_turn_there_and_none_meets_more_than_another() {
+        // Sticks packed at density 0.35: most places where one turns meet
+        // its neighbours.
+        for seed in [1, 2, 3] {
+            let inst = generate(&GenerateSpec {
+                objects: 10,
+                density: 0.35,
+                seed,
+                workspace_width: None,
+                sizes: Vec::new(),
+                shapes: vec![(Shape::Rectangle([3.0, 0.6]), 1.0)],
+            })
+            .unwrap();
+            let g = RegionGraph::build(&inst, RegionSettings::default());
+            let index = RegionIndex::new(&g.regions);
+            let mut pairs = 0;
+            for (_, layers) in g.family_layers() {
+                for (a, &la) in layers.iter().enumerate() {
+                    for &lb in &layers[a + 1..] {
+                        let pivots = g.roomy_pivots(la, lb, &index);
+                        assert!(pivots.len() <= ROOMY_PIVOTS);
+                        let sets: Vec<Vec<usize>> = pivots
+                            .iter()
+                            .map(|&q| {
+                                assert!(
+                                    g.locate_in(la, q).is_some() && g.locate_in(lb, q).is_some()
+                                );
+                                meets(&g, q, la, lb).expect("the walls let it turn")
+                            })
+                            .collect();
+                        // Fewest first; none a superset of one before it.
+                        for (i, later) in sets.iter().enumerate() {
+                            for earlier in &sets[..i] {
+                                assert!(earlier.len() <= later.len());
+                                assert!(!earlier.iter().all(|p| later.contains(p)), "seed {seed}");
+                            }
+                        }
+                        // Each is a turn node of the graph.
+                        for &q in &pivots {
+                            assert!(g.regions.iter().any(|r| {
+                                r.turn
+                                    .as_ref()
+                                    .is_some_and(|t| t.at == q && t.layers == [la, lb])
+                            }));
+                        }
+                        pairs += usize::from(!pivots.is_empty());
+                    }
+                }
+            }
+            assert!(pairs > 0, "seed {seed}: some pair has roomy pivots");
+        }
+    }
+
+    #[test]
+    fn every_tetromino_of_a_public_table_turns_somewhere_meeting_at_most_two_positions() {
+        // The first eight-tetromino table of HeteTORO: turning where a
+        // tetromino stands, at its goal or at an open region's point met
+        // three or four others for two of them; among the roomy pivots each
+        // finds a place that meets at most two.
+        let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/datasets/hetetoro-objects");
+        let file = dir.join("Tetris0/Density=0.00/numObjs=8/0_8_0.00.json");
+        if !file.is_file() {
+            assert!(
+                std::env::var_os("REARRANGE_REQUIRE_HETETORO").is_none(),
+                "REARRANGE_REQUIRE_HETETORO is set but there are no HeteTORO tables at {}",
+                dir.display()
+            );
+            eprintln!("SKIPPED: no HeteTORO tables at {}", dir.display());
+            return;
+        }
+        let inst = crate::instance::Instance::load_hetetoro(&file, None).unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let n = inst.n();
+        for o in 0..n {
+            let (ls, lt) = (g.layer_index(o), g.layer_index(n + o));
+            let fewest = g
+                .regions
+                .iter()
+                .filter(|r| {
+                    r.turn
+                        .as_ref()
+                        .is_some_and(|t| t.layers == [ls, lt] || t.layers == [lt, ls])
+                })
+                .map(|r| {
+                    r.interference
+                        .iter()
+                        .filter(|&p| p != o && p != n + o)
+                        .count()
+                })
+                .min();
+            assert!(fewest.is_some_and(|k| k <= 2), "object {o}: {fewest:?}");
+        }
     }
 }

@@ -76,6 +76,12 @@ const MIN_BACKTRACKS: usize = 4;
 /// spots tried and given up, or used by moves taken back since, only cut
 /// regions. The run goes on when that leaves at most this share of the cap.
 const REGROWN_SHARE: f64 = 0.75;
+/// Times the graph may be grown again with no more objects at their goals
+/// than at the last time: on tables of large bodies (eight tetrominoes) a
+/// run tries a hundred spots for one object, each cutting every layer, and
+/// passed the cap before the object was home; without a bound, a run that
+/// only tries spots would grow its graph again for ever.
+const IDLE_REGROWS: usize = 4;
 
 /// One run's world: the region graph with the spots chosen so far, and what
 /// is known about its walks.
@@ -185,8 +191,8 @@ pub(super) struct Run<'w> {
     /// away from their goals (see [`FINISH_BACKOFF`]).
     finish_at: usize,
     /// Objects at their goals when the graph was last grown again, if it
-    /// was: it is grown again only after more have come home since.
-    regrown_home: Option<usize>,
+    /// was, and how many times it was grown again since more came home.
+    regrown_home: Option<(usize, usize)>,
     /// Objects brought home before any other whose way is known (see
     /// [`Run::stuck_with`]).
     pub urgent: ObjSet,
@@ -329,15 +335,20 @@ impl<'w> Run<'w> {
     /// [`RegionGraph::regrown`]; every position keeps its id, the others get
     /// no region), and forgets what was known of the walks and ways of the
     /// old one. Whether the graph is then well within its cap (at most
-    /// [`REGROWN_SHARE`] of it). Not again (`false`) until more objects are
-    /// at their goals than at the last time: a run that only tries spots
-    /// and makes no progress would grow its graph past the cap for ever.
+    /// [`REGROWN_SHARE`] of it). Not (`false`) when it was grown again
+    /// [`IDLE_REGROWS`] times since more objects came home: a run that only
+    /// tries spots and makes no progress would grow its graph past the cap
+    /// for ever.
     fn regrow(&mut self) -> bool {
         let home = self.n() - self.pending().len();
-        if self.regrown_home.is_some_and(|last| home <= last) {
+        let (most, idle) = match self.regrown_home {
+            Some((last, idle)) if home <= last => (last, idle + 1),
+            _ => (home, 0),
+        };
+        if idle > IDLE_REGROWS {
             return false;
         }
-        self.regrown_home = Some(home);
+        self.regrown_home = Some((most, idle));
         let mut used = PosSet::new();
         for &p in &self.at {
             used.insert(p);
