@@ -348,13 +348,23 @@ impl RegionGraph {
     /// other spots cut, and the empty ones their cuts left, are gone; the
     /// turns about the anchors of the spots left out stay (a move made on
     /// this graph may turn there: without them, its walk would be gone).
-    pub(crate) fn regrown(&self, base: &RegionGraph, keep: impl Fn(PositionId) -> bool) -> Self {
+    /// `None` when `interrupt` says stop (re-cutting the spots kept may take
+    /// seconds on a table of shapes).
+    pub(crate) fn regrown(
+        &self,
+        base: &RegionGraph,
+        keep: impl Fn(PositionId) -> bool,
+        interrupt: &dyn Interrupt,
+    ) -> Option<Self> {
         debug_assert!(self.is_whole() && base.is_whole());
         let mut out = base.clone();
         let space = self.space();
         for p in base.space().num_positions()..space.num_positions() {
             let (at, kind) = (space.centres[p], space.kind_of(p));
             if keep(p) {
+                if interrupt.should_stop() {
+                    return None;
+                }
                 out.add_kind_touching(at, kind);
             } else {
                 let q = out.push_everywhere(|l| l.push_unused(at, kind));
@@ -385,7 +395,7 @@ impl RegionGraph {
                 .collect();
             out.regions[t].interference = kept;
         }
-        out
+        Some(out)
     }
 
     /// Cuts the partly added position `p` into the layers it has yet to cut

@@ -911,7 +911,7 @@ fn a_graph_grown_again_with_some_spots_is_the_graph_that_only_ever_had_them() {
                 map.push(None);
             }
         }
-        let regrown = grown.regrown(base, |p| map[p].is_some());
+        let regrown = grown.regrown(base, |p| map[p].is_some(), &()).unwrap();
         assert_eq!(
             regrown.space().num_positions(),
             grown.space().num_positions()
@@ -970,7 +970,7 @@ fn a_graph_grown_again_keeps_the_turns_about_the_spots_it_leaves_out() {
             let (p, _) = grown.add_kind_in(at, kind, &movers);
             grown.retire(p);
         }
-        let regrown = grown.regrown(&base, |_| false);
+        let regrown = grown.regrown(&base, |_| false, &()).unwrap();
         let turn_at = |g: &RegionGraph, at: Point, layers: [usize; 2]| {
             g.regions.iter().any(|r| {
                 r.turn

@@ -114,8 +114,16 @@ impl RegionGraph {
                     if interrupt.should_stop() {
                         return None;
                     }
-                    let roomy = self.roomy_pivots(la, lb, &index);
-                    for &q in spots.iter().chain(&roomy) {
+                    let mut known: Vec<Vec<PositionId>> = Vec::new();
+                    for &q in &spots {
+                        if let (Some(ra), Some(rb)) =
+                            (self.holder(&index, la, q), self.holder(&index, lb, q))
+                            && let Some(t) = self.add_turn_between(q, (la, ra), (lb, rb))
+                        {
+                            known.push(self.regions[t as usize].interference.iter().collect());
+                        }
+                    }
+                    for q in self.roomy_pivots(la, lb, &index, &known) {
                         if let (Some(ra), Some(rb)) =
                             (self.holder(&index, la, q), self.holder(&index, lb, q))
                         {
@@ -138,8 +146,17 @@ impl RegionGraph {
     /// Up to [`ROOMY_PIVOTS`] points of a grid over the workspace about which
     /// the object turns from layer `la`'s class to `lb`'s meeting the fewest
     /// positions (fewest first, then in the grid's order); a point whose turn
-    /// meets a superset of what a kept one's meets is left out.
-    fn roomy_pivots(&self, la: usize, lb: usize, index: &RegionIndex) -> Vec<Point> {
+    /// meets a superset of what a kept one's or one of `known` (sorted sets,
+    /// the turns the pair has already) meets is left out: where the objects
+    /// turn clear of the others where they stand, none is added, and every
+    /// turn node costs each later spot's cut a test.
+    fn roomy_pivots(
+        &self,
+        la: usize,
+        lb: usize,
+        index: &RegionIndex,
+        known: &[Vec<PositionId>],
+    ) -> Vec<Point> {
         let space = &self.layers[la];
         let Some(sh) = space.shaped.as_ref() else {
             return Vec::new();
@@ -192,7 +209,7 @@ impl RegionGraph {
                 break;
             }
             let covers = |k: &[PositionId]| k.iter().all(|p| m.binary_search(p).is_ok());
-            if !kept.iter().any(|(k, _)| covers(k)) {
+            if !kept.iter().any(|(k, _)| covers(k)) && !known.iter().any(|k| covers(k)) {
                 kept.push((m, q));
             }
         }
@@ -465,7 +482,7 @@ mod tests {
             for (_, layers) in g.family_layers() {
                 for (a, &la) in layers.iter().enumerate() {
                     for &lb in &layers[a + 1..] {
-                        let pivots = g.roomy_pivots(la, lb, &index);
+                        let pivots = g.roomy_pivots(la, lb, &index, &[]);
                         assert!(pivots.len() <= ROOMY_PIVOTS);
                         let sets: Vec<Vec<usize>> = pivots
                             .iter()
@@ -483,13 +500,19 @@ mod tests {
                                 assert!(!earlier.iter().all(|p| later.contains(p)), "seed {seed}");
                             }
                         }
-                        // Each is a turn node of the graph.
-                        for &q in &pivots {
-                            assert!(g.regions.iter().any(|r| {
-                                r.turn
-                                    .as_ref()
-                                    .is_some_and(|t| t.at == q && t.layers == [la, lb])
-                            }));
+                        // Each is a turn node of the graph, unless the pair
+                        // turned elsewhere meeting no more than it would.
+                        for (&q, set) in pivots.iter().zip(&sets) {
+                            let pair: Vec<&Region> = g
+                                .regions
+                                .iter()
+                                .filter(|r| r.turn.as_ref().is_some_and(|t| t.layers == [la, lb]))
+                                .collect();
+                            let here = pair.iter().any(|r| r.turn.as_ref().unwrap().at == q);
+                            let as_good = pair
+                                .iter()
+                                .any(|r| r.interference.iter().all(|p| set.contains(&p)));
+                            assert!(here || as_good, "seed {seed}: pivot {q:?}");
                         }
                         pairs += usize::from(!pivots.is_empty());
                     }

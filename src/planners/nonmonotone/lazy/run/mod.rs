@@ -323,7 +323,7 @@ impl<'w> Run<'w> {
             Err(Stuck::Limit)
         } else if self.limits.over_budget(self.nodes as usize) {
             Err(Stuck::Budget)
-        } else if self.w.graph.len() > self.w.max_regions && !self.regrow() {
+        } else if self.w.graph.len() > self.w.max_regions && !self.regrow()? {
             Err(Stuck::GraphTooLarge)
         } else {
             Ok(())
@@ -339,14 +339,18 @@ impl<'w> Run<'w> {
     /// [`IDLE_REGROWS`] times since more objects came home: a run that only
     /// tries spots and makes no progress would grow its graph past the cap
     /// for ever.
-    fn regrow(&mut self) -> bool {
+    ///
+    /// # Errors
+    /// [`Stuck::Limit`] when the deadline passes while the spots are cut
+    /// again (the graph is then left as it was).
+    fn regrow(&mut self) -> Result<bool, Stuck> {
         let home = self.n() - self.pending().len();
         let (most, idle) = match self.regrown_home {
             Some((last, idle)) if home <= last => (last, idle + 1),
             _ => (home, 0),
         };
         if idle > IDLE_REGROWS {
-            return false;
+            return Ok(false);
         }
         self.regrown_home = Some((most, idle));
         let mut used = PosSet::new();
@@ -357,11 +361,15 @@ impl<'w> Run<'w> {
             used.insert(m.from);
             used.insert(m.to);
         }
-        self.w.graph = self.w.graph.regrown(&self.w.base, |p| used.contains(p));
+        self.w.graph = self
+            .w
+            .graph
+            .regrown(&self.w.base, |p| used.contains(p), self.limits)
+            .ok_or(Stuck::Limit)?;
         self.w.dict = PathDictionary::default();
         self.w.spots = SpotCache::default();
         self.ways.forget_all();
-        self.w.graph.len() as f64 <= REGROWN_SHARE * self.w.max_regions as f64
+        Ok(self.w.graph.len() as f64 <= REGROWN_SHARE * self.w.max_regions as f64)
     }
 
     /// The run: the moves from the start arrangement to the goals, as a
