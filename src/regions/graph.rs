@@ -360,11 +360,13 @@ impl RegionGraph {
         let mut out = base.clone();
         let space = self.space();
         for p in base.space().num_positions()..space.num_positions() {
+            // A spot left out still gets its polygon in every layer (a
+            // Minkowski sum of two outlines each), so both ask.
+            if interrupt.should_stop() {
+                return None;
+            }
             let (at, kind) = (space.centres[p], space.kind_of(p));
             if keep(p) {
-                if interrupt.should_stop() {
-                    return None;
-                }
                 out.add_kind_touching(at, kind);
             } else {
                 let q = out.push_everywhere(|l| l.push_unused(at, kind));
