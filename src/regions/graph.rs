@@ -387,7 +387,7 @@ impl RegionGraph {
             .filter(|t| !had.contains(t))
             .map(|(x, y, la, lb)| (Point::new(f64::from_bits(x), f64::from_bits(y)), la, lb))
             .collect();
-        for t in out.add_turns_about(&lost) {
+        for t in out.add_turns_about(&lost, interrupt)? {
             // The spots left out never hold an object.
             let t = t as usize;
             let kept: PosSet = out.regions[t]

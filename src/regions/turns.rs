@@ -246,16 +246,24 @@ impl RegionGraph {
 
     /// [`RegionGraph::add_turn`] for each `(q, la, lb)` of `turns`, the
     /// regions holding the pivots found through an index; returns the turn
-    /// nodes added.
-    pub(super) fn add_turns_about(&mut self, turns: &[(Point, usize, usize)]) -> Vec<RegionId> {
+    /// nodes added, `None` when `interrupt` says stop (each turn's exact
+    /// test of outlines of many pieces may take milliseconds).
+    pub(super) fn add_turns_about(
+        &mut self,
+        turns: &[(Point, usize, usize)],
+        interrupt: &dyn Interrupt,
+    ) -> Option<Vec<RegionId>> {
         let index = RegionIndex::new(&self.regions);
         let mut out = Vec::new();
         for &(q, la, lb) in turns {
+            if interrupt.should_stop() {
+                return None;
+            }
             if let (Some(ra), Some(rb)) = (self.holder(&index, la, q), self.holder(&index, lb, q)) {
                 out.extend(self.add_turn_between(q, (la, ra), (lb, rb)));
             }
         }
-        out
+        Some(out)
     }
 
     /// [`RegionGraph::add_turn`] with the regions `ra` of layer `la` and `rb`
