@@ -116,19 +116,12 @@ impl RegionGraph {
                     }
                     let mut known: Vec<Vec<PositionId>> = Vec::new();
                     for &q in &spots {
-                        if let (Some(ra), Some(rb)) =
-                            (self.holder(&index, la, q), self.holder(&index, lb, q))
-                            && let Some(t) = self.add_turn_between(q, (la, ra), (lb, rb))
-                        {
+                        if let Some(t) = self.add_turn_indexed(&index, q, la, lb) {
                             known.push(self.regions[t as usize].interference.iter().collect());
                         }
                     }
                     for q in self.roomy_pivots(la, lb, &index, &known) {
-                        if let (Some(ra), Some(rb)) =
-                            (self.holder(&index, la, q), self.holder(&index, lb, q))
-                        {
-                            self.add_turn_between(q, (la, ra), (lb, rb));
-                        }
+                        self.add_turn_indexed(&index, q, la, lb);
                     }
                 }
             }
@@ -259,11 +252,23 @@ impl RegionGraph {
             if interrupt.should_stop() {
                 return None;
             }
-            if let (Some(ra), Some(rb)) = (self.holder(&index, la, q), self.holder(&index, lb, q)) {
-                out.extend(self.add_turn_between(q, (la, ra), (lb, rb)));
-            }
+            out.extend(self.add_turn_indexed(&index, q, la, lb));
         }
         Some(out)
+    }
+
+    /// [`RegionGraph::add_turn`], the regions holding `q` found through
+    /// `index`.
+    fn add_turn_indexed(
+        &mut self,
+        index: &RegionIndex,
+        q: Point,
+        la: usize,
+        lb: usize,
+    ) -> Option<RegionId> {
+        let ra = self.holder(index, la, q)?;
+        let rb = self.holder(index, lb, q)?;
+        self.add_turn_between(q, (la, ra), (lb, rb))
     }
 
     /// [`RegionGraph::add_turn`] with the regions `ra` of layer `la` and `rb`
