@@ -158,12 +158,34 @@ impl BitSet {
         s
     }
 
-    /// The elements of `self` not in `other`, in increasing order, without
-    /// building the set.
-    pub(crate) fn iter_minus<'a>(&'a self, other: &'a Self) -> impl Iterator<Item = usize> + 'a {
-        self.0.iter().enumerate().flat_map(move |(w, &word)| {
-            word_elements(w, word & !other.0.get(w).copied().unwrap_or(0))
-        })
+    /// The sum of `weight` over the elements of `self` not in `other`, as a
+    /// plain loop over the words (the weighted walks make this sum for every region they
+    /// reach, and most words of a wide set are zero).
+    #[inline]
+    pub(crate) fn sum_minus(&self, other: &Self, weight: impl Fn(usize) -> u64) -> u64 {
+        let mut sum = 0;
+        for (w, &word) in self.0.iter().enumerate() {
+            let mut bits = word & !other.0.get(w).copied().unwrap_or(0);
+            while bits != 0 {
+                sum += weight(w * 64 + bits.trailing_zeros() as usize);
+                bits &= bits - 1;
+            }
+        }
+        sum
+    }
+
+    /// The sum of `weight` over the elements (see [`BitSet::sum_minus`]).
+    #[inline]
+    pub(crate) fn sum(&self, weight: impl Fn(usize) -> u64) -> u64 {
+        let mut sum = 0;
+        for (w, &word) in self.0.iter().enumerate() {
+            let mut bits = word;
+            while bits != 0 {
+                sum += weight(w * 64 + bits.trailing_zeros() as usize);
+                bits &= bits - 1;
+            }
+        }
+        sum
     }
 
     /// The elements in increasing order.
@@ -224,6 +246,18 @@ mod tests {
         assert_eq!(PosSet::new().last(), None);
         assert!(!a.contains(512));
         assert!(a.with(100_000).contains(100_000));
+    }
+
+    #[test]
+    fn weighted_sums_are_those_of_the_elements() {
+        let a: PosSet = [1, 5, 64, 300, 511, 2000].into_iter().collect();
+        let b: PosSet = [5, 6, 300, 4000].into_iter().collect();
+        let weight = |q: usize| (q as u64) * 3 + 1;
+        let sum = |s: &PosSet| s.iter().map(weight).sum::<u64>();
+        assert_eq!(a.sum(weight), sum(&a));
+        assert_eq!(a.sum_minus(&b, weight), sum(&a.difference(&b)));
+        assert_eq!(b.sum_minus(&a, weight), sum(&b.difference(&a)));
+        assert_eq!(PosSet::new().sum_minus(&a, weight), 0);
     }
 
     #[test]

@@ -189,13 +189,26 @@ pub(crate) fn segment_wall_hit(
 /// The first of `others` (index, centre, radius) that a disc of radius `r`
 /// moving from `a` to `b` collides with, in the exact form, and the least
 /// distance between their centres.
+///
+/// A centre farther than `r + rj` from the segment's box along an axis is
+/// passed over before the distance is taken: it is farther than that from the
+/// segment, and [`contact`] is less, so the answer is the same (a replay of a
+/// thousand moves among five hundred discs makes millions of these tests).
 pub(crate) fn segment_disc_hit(
     a: Point,
     b: Point,
     r: f64,
     others: impl IntoIterator<Item = (usize, Point, f64)>,
 ) -> Option<(usize, f64)> {
+    let (lo, hi) = (
+        Point::new(a.x.min(b.x), a.y.min(b.y)),
+        Point::new(a.x.max(b.x), a.y.max(b.y)),
+    );
     others.into_iter().find_map(|(j, q, rj)| {
+        let reach = r + rj;
+        if q.x + reach < lo.x || q.x - reach > hi.x || q.y + reach < lo.y || q.y - reach > hi.y {
+            return None;
+        }
         let d = point_segment_distance(q, a, b);
         (d < contact(r, rj)).then_some((j, d))
     })
@@ -516,6 +529,34 @@ mod tests {
             .filter(|&(i, j)| discs_overlap(points[i], radii[i], points[j], radii[j]))
             .min();
         assert_eq!(first_colliding_pair(&points, &radii), first);
+    }
+
+    /// The box test before the distance changes no answer: random segments
+    /// among random discs, many of them just at or just inside contact.
+    #[test]
+    fn a_segment_hits_the_disc_the_distance_says_it_hits() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut hits = 0;
+        for _ in 0..20_000 {
+            let a = Point::new(rng.random_range(0.0..10.0), rng.random_range(0.0..10.0));
+            let b = Point::new(rng.random_range(0.0..10.0), rng.random_range(0.0..10.0));
+            let (r, rj) = (rng.random_range(0.2..1.5), rng.random_range(0.2..1.5));
+            // A centre at a distance about r + rj from a point of the segment,
+            // in any direction: near the box's edge as often as not.
+            let t = rng.random_range(0.0..=1.0);
+            let angle = rng.random_range(0.0..std::f64::consts::TAU);
+            let d = (r + rj) * rng.random_range(0.999_999_999..1.000_000_001);
+            let q = Point::new(
+                a.x + t * (b.x - a.x) + d * angle.cos(),
+                a.y + t * (b.y - a.y) + d * angle.sin(),
+            );
+            let expected = point_segment_distance(q, a, b) < contact(r, rj);
+            let got = segment_disc_hit(a, b, r, [(0, q, rj)]).is_some();
+            assert_eq!(got, expected, "{a:?} {b:?} {q:?} {r} {rj}");
+            hits += usize::from(got);
+        }
+        assert!(hits > 1_000, "{hits}");
     }
 
     #[test]

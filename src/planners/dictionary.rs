@@ -113,6 +113,19 @@ impl PathDictionary {
         !forbidden.contains(to) && self.reachable(graph, at[o], to, &forbidden)
     }
 
+    /// [`PathDictionary::can_move`] in an arrangement that keeps the set of
+    /// positions it holds.
+    pub fn can_move_held(
+        &mut self,
+        graph: &RegionGraph,
+        held: &crate::planners::Held,
+        o: usize,
+        to: PositionId,
+    ) -> bool {
+        let forbidden = held.by_others(o);
+        !forbidden.contains(to) && self.reachable(graph, held.at()[o], to, &forbidden)
+    }
+
     /// Whether some walk joins `from` and `to` avoiding every `forbidden` position.
     pub fn reachable(
         &mut self,

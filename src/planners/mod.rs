@@ -30,7 +30,8 @@ mod solve;
 pub use context::Context;
 pub use limits::{Limits, StopGuard, stop_when};
 pub(crate) use moves::{
-    PathCache, held_by_others, realize_moves, realize_moves_with, slide_is_clear, straight_plan,
+    Held, PathCache, held_by_others, realize_moves, realize_moves_with, slide_is_clear,
+    straight_plan,
 };
 pub use progress::Progress;
 pub use solve::{monotone_decision, solve};

@@ -6,7 +6,7 @@ use crate::geometry::Point;
 use crate::geometry::clearance;
 use crate::instance::{Instance, PositionId};
 use crate::plan::Action;
-use crate::regions::{RealizeError, RegionGraph, Route, realize_bodies, realize_trying};
+use crate::regions::{Interrupt, RealizeError, RegionGraph, Route, realize_bodies, realize_trying};
 use rustc_hash::FxHashMap;
 
 /// The positions held in arrangement `at` by every object but `o`: what `o`'s
@@ -17,6 +17,45 @@ pub(crate) fn held_by_others(at: &[PositionId], o: usize) -> PosSet {
         .filter(|&(j, _)| j != o)
         .map(|(_, &p)| p)
         .collect()
+}
+
+/// An arrangement with the set of positions it holds, kept up to date as its
+/// objects move, so that what a mover must avoid costs a copy of the set
+/// instead of a pass over every object (plans of hundreds of objects replay
+/// thousands of moves).
+///
+/// No two objects hold one position, as in every arrangement a valid plan
+/// goes through.
+#[derive(Clone)]
+pub(crate) struct Held {
+    at: Vec<PositionId>,
+    set: PosSet,
+}
+
+impl Held {
+    /// Arrangement `at` (no position held twice).
+    pub fn new(at: Vec<PositionId>) -> Self {
+        let set: PosSet = at.iter().copied().collect();
+        debug_assert_eq!(set.len(), at.len(), "a position held twice");
+        Held { at, set }
+    }
+
+    /// Where each object stands.
+    pub fn at(&self) -> &[PositionId] {
+        &self.at
+    }
+
+    /// The positions held by every object but `o`: [`held_by_others`].
+    pub fn by_others(&self, o: usize) -> PosSet {
+        self.set.without(self.at[o])
+    }
+
+    /// Object `o` moves to `to`, which no other object holds.
+    pub fn apply(&mut self, o: usize, to: PositionId) {
+        self.set.remove(self.at[o]);
+        self.set.insert(to);
+        self.at[o] = to;
+    }
 }
 
 /// Turns a sequence of `(object, target position)` decisions into exact actions.
@@ -31,7 +70,7 @@ pub(crate) fn realize_moves(
     at: Vec<PositionId>,
     moves: &[(usize, PositionId)],
 ) -> Result<Vec<Action>, RealizeError> {
-    realize_moves_with(graph, at, moves, &mut PathCache::default())
+    realize_moves_with(graph, at, moves, &mut PathCache::default(), &())
 }
 
 /// Exact paths found for moves, by (from, to) position, for
@@ -45,13 +84,18 @@ pub(crate) struct PathCache(FxHashMap<(PositionId, PositionId), Route>);
 /// moves), and found afresh otherwise. Plans that differ in a few moves, as an
 /// improving search makes them, then pay for those moves only.
 ///
+/// `interrupt` is asked before each move: a plan of a thousand moves among
+/// five hundred discs takes seconds.
+///
 /// # Errors
-/// The first move for which no exact path is found.
+/// The first move for which no exact path is found, or
+/// [`RealizeError::Interrupted`].
 pub(crate) fn realize_moves_with(
     graph: &RegionGraph,
-    mut at: Vec<PositionId>,
+    at: Vec<PositionId>,
     moves: &[(usize, PositionId)],
     cache: &mut PathCache,
+    interrupt: &impl Interrupt,
 ) -> Result<Vec<Action>, RealizeError> {
     let mut actions = Vec::with_capacity(moves.len());
     let bodies = graph.space().shaped.is_some();
@@ -61,10 +105,14 @@ pub(crate) fn realize_moves_with(
         Some(sh) => at.iter().map(|&p| sh.angle_of[p]).collect(),
         None => Vec::new(),
     };
+    let mut held = Held::new(at);
     for &(o, to) in moves {
-        let from = at[o];
+        if interrupt.should_stop() {
+            return Err(RealizeError::Interrupted);
+        }
+        let from = held.at()[o];
         let kept = cache.0.get(&(from, to));
-        let occupied = held_by_others(&at, o);
+        let occupied = held.by_others(o);
         let route = if bodies {
             let mut route = realize_bodies(graph, from, to, &occupied, kept)?;
             let shift = angle[o] - route.angles[0];
@@ -89,7 +137,7 @@ pub(crate) fn realize_moves_with(
             path: route.points,
             angles: route.angles,
         });
-        at[o] = to;
+        held.apply(o, to);
     }
     Ok(actions)
 }
@@ -300,7 +348,7 @@ mod tests {
         let g = RegionGraph::build(&inst, RegionSettings::default());
         let (start, goal, above, below) = (vec![0, 1, 2], 3, 6, 7);
         let mut cache = PathCache::default();
-        let round = realize_moves_with(&g, start.clone(), &[(0, goal)], &mut cache).unwrap();
+        let round = realize_moves_with(&g, start.clone(), &[(0, goal)], &mut cache, &()).unwrap();
         assert!(exact(&inst, &round));
         let path = round[0].path.clone();
         assert!(path.len() > 2, "no straight path: {path:?}");
@@ -313,12 +361,30 @@ mod tests {
             (above, below)
         };
         let kept =
-            realize_moves_with(&g, start.clone(), &[(2, off), (0, goal)], &mut cache).unwrap();
+            realize_moves_with(&g, start.clone(), &[(2, off), (0, goal)], &mut cache, &()).unwrap();
         assert_eq!(kept[1].path, path);
         assert!(exact(&inst, &kept));
         // Object 2 parked on that side: a new path, exact too.
-        let moved = realize_moves_with(&g, start, &[(2, on), (0, goal)], &mut cache).unwrap();
+        let moved = realize_moves_with(&g, start, &[(2, on), (0, goal)], &mut cache, &()).unwrap();
         assert_ne!(moved[1].path, path);
         assert!(exact(&inst, &moved));
+    }
+
+    /// A deadline that has passed stops the paths before the first move.
+    #[test]
+    fn paths_stop_at_the_deadline() {
+        let inst = Instance::from_json(
+            r#"{"radius": 1, "workspace": {"width": 10, "height": 7},
+                "starts": [[2, 3.5]], "goals": [[8, 3.5]]}"#,
+        )
+        .unwrap();
+        let g = RegionGraph::build(&inst, RegionSettings::default());
+        let passed = crate::planners::Limits::with_time(Some(0.0));
+        let mut cache = PathCache::default();
+        assert_eq!(
+            realize_moves_with(&g, vec![0], &[(0, 1)], &mut cache, &passed),
+            Err(RealizeError::Interrupted)
+        );
+        assert!(realize_moves_with(&g, vec![0], &[(0, 1)], &mut cache, &()).is_ok());
     }
 }

@@ -36,6 +36,9 @@ pub(crate) enum RealizeError {
     /// A polyline was found but failed the exact check (a rounding defect).
     #[error("the path found from {0} to {1} fails the exact clearance check")]
     Unverified(PositionId, PositionId),
+    /// The caller's deadline passed before every move had its path.
+    #[error("the time limit passed before every move had an exact path")]
+    Interrupted,
 }
 
 /// A polyline for a disc moving from position `from` to position `to` of

@@ -157,12 +157,7 @@ impl RegionGraph {
         // entered, and weighed, on the way from there.
         let goal = self.position_region[to].map(|t| &self.regions[t as usize].interference);
         let estimate = |r: RegionId| match goal {
-            Some(g) => {
-                g.iter_minus(&self.regions[r as usize].interference)
-                    .map(weight)
-                    .sum::<u64>()
-                    * UNIT
-            }
+            Some(g) => g.sum_minus(&self.regions[r as usize].interference, weight) * UNIT,
             None => 0,
         };
         self.cheapest_walk_towards(
@@ -172,10 +167,10 @@ impl RegionGraph {
             |r, nb| {
                 let entered = &self.regions[nb as usize].interference;
                 match r {
-                    None => entered.iter().map(weight).sum::<u64>() * UNIT,
+                    None => entered.sum(weight) * UNIT,
                     Some(r) => {
                         let left = &self.regions[r as usize].interference;
-                        STEP + entered.iter_minus(left).map(weight).sum::<u64>() * UNIT
+                        STEP + entered.sum_minus(left, weight) * UNIT
                     }
                 }
             },

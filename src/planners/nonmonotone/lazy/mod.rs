@@ -172,7 +172,7 @@ pub(crate) fn parking_spots(
             continue;
         }
         let moves = run.decisions();
-        let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves);
+        let moves = shorten::shorten(&world.graph, &mut world.dict, &start, moves, &limits);
         let space = world.graph.space();
         let mut used: Vec<PositionId> = moves.iter().map(|&(_, p)| p).collect();
         if space.shaped.is_some() {

@@ -44,7 +44,13 @@ impl Anytime<'_> {
                 self.nodes += (moves.len() + 1) as u64;
                 self.ctx.progress.set_nodes(self.nodes);
                 if let Some(better) = better {
-                    moves = shorten(&world.graph, &mut world.dict, &self.start, better);
+                    moves = shorten(
+                        &world.graph,
+                        &mut world.dict,
+                        &self.start,
+                        better,
+                        self.limits,
+                    );
                     gained = true;
                 }
             }
@@ -138,7 +144,13 @@ impl Anytime<'_> {
             if self.limits.expired() {
                 break;
             }
-            let plan = shorten(&world.graph, &mut world.dict, &self.start, plan);
+            let plan = shorten(
+                &world.graph,
+                &mut world.dict,
+                &self.start,
+                plan,
+                self.limits,
+            );
             if plan.len() > moves.len()
                 || !replay_ok(&world.graph, &mut world.dict, &self.start, &plan)
             {

@@ -222,9 +222,15 @@ impl<'c> Anytime<'c> {
 
     /// The plan `moves` of `world` with exact paths, or why there is none.
     fn realize(&self, world: &mut World, moves: &Moves) -> Result<Found, Failure> {
-        realize_moves_with(&world.graph, self.start.clone(), moves, &mut world.paths)
-            .map(|actions| Found { actions })
-            .map_err(Failure::NoExactPath)
+        realize_moves_with(
+            &world.graph,
+            self.start.clone(),
+            moves,
+            &mut world.paths,
+            self.limits,
+        )
+        .map(|actions| Found { actions })
+        .map_err(Failure::NoExactPath)
     }
 
     /// Keeps `found` when it is the best so far; whether it was.

@@ -68,7 +68,13 @@ impl Anytime<'_> {
         self.first_run_nodes.get_or_insert(nodes);
         self.ctx.progress.set_nodes(self.nodes);
         result.map_err(Failure::Stuck)?;
-        let moves = shorten(&world.graph, &mut world.dict, &self.start, moves);
+        let moves = shorten(
+            &world.graph,
+            &mut world.dict,
+            &self.start,
+            moves,
+            self.limits,
+        );
         Ok((moves, world))
     }
 
