@@ -224,6 +224,18 @@ impl ShapedLayer {
         self.placed.push(self.families.bodies[f].placed(&pose));
     }
 
+    /// Adds position `p` of `from` (this layer in a graph grown further) as
+    /// it is there (see [`Space::push_copy`]).
+    ///
+    /// [`Space::push_copy`]: super::Space::push_copy
+    pub(crate) fn copy_position(&mut self, from: &ShapedLayer, p: usize) {
+        self.family_of.push(from.family_of[p]);
+        self.angle_of.push(from.angle_of[p]);
+        self.placed.push(from.placed[p].clone());
+        self.spans.push(from.spans[p]);
+        self.convex.push(from.convex[p]);
+    }
+
     /// The polygons (containing the pieces) of position `p`'s body.
     pub(crate) fn polygons_at(&self, p: usize, at: Point) -> Vec<Vec<Point>> {
         let theta = self.angle_of[p];

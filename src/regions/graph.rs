@@ -360,8 +360,6 @@ impl RegionGraph {
         let mut out = base.clone();
         let space = self.space();
         for p in base.space().num_positions()..space.num_positions() {
-            // A spot left out still gets its polygon in every layer (a
-            // Minkowski sum of two outlines each), so both ask.
             if interrupt.should_stop() {
                 return None;
             }
@@ -369,8 +367,11 @@ impl RegionGraph {
             if keep(p) {
                 out.add_kind_touching(at, kind);
             } else {
-                let q = out.push_everywhere(|l| l.push_unused(at, kind));
-                debug_assert_eq!(q, p);
+                // A spot left out keeps its polygons, copied from this graph.
+                debug_assert_eq!(out.layers.len(), self.layers.len());
+                for (l, from) in out.layers.iter_mut().zip(&self.layers) {
+                    l.push_copy(from, p);
+                }
                 out.position_region.push(None);
             }
         }

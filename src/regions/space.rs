@@ -330,22 +330,27 @@ impl Space {
             .push(self.grid.ring(&disc_polygon(self.bound, centre, d, k)));
     }
 
-    /// Adds a position holding `kind` at `at` that no object will stand on
-    /// (a spot given up, see [`RegionGraph::regrown`]): its polygon as for
-    /// any position, its anchor the point itself, not moved off the
-    /// polygons of the positions before it (which costs a test against
-    /// each). Returns its id.
+    /// Adds position `p` of `from`, this layer's space in a graph grown
+    /// further from the same one, as a position no object will stand on (a
+    /// spot given up, see [`RegionGraph::regrown`]): its polygon copied from
+    /// there (on a table of shapes, a Minkowski sum per layer that would
+    /// otherwise be made again for every spot a run gave up), its anchor its
+    /// centre, not moved off the polygons of the positions before it (which
+    /// costs a test against each). Returns its id.
     ///
     /// [`RegionGraph::regrown`]: super::RegionGraph::regrown
-    pub(crate) fn push_unused(&mut self, at: Point, kind: super::Kind) -> PositionId {
-        match kind {
-            super::Kind::Disc(r) => self.place_disc(at, r),
-            super::Kind::Body { family, angle } => {
-                self.place_body(family, crate::geometry::shape::Pose::new(at, angle));
-            }
+    pub(crate) fn push_copy(&mut self, from: &Space, p: PositionId) -> PositionId {
+        debug_assert_eq!(self.centres.len(), p, "positions pushed in order");
+        self.centres.push(from.centres[p]);
+        self.radii.push(from.radii[p]);
+        self.disc_radii.push(from.disc_radii[p]);
+        self.discs.push(from.discs[p].clone());
+        self.anchors.push(from.centres[p]);
+        if let (Some(sh), Some(src)) = (self.shaped.as_mut(), from.shaped.as_ref()) {
+            sh.copy_position(src, p);
+            self.disc_radius = self.disc_radius.max(from.disc_radii[p]);
         }
-        self.anchors.push(at);
-        self.centres.len() - 1
+        p
     }
 
     /// Whether a disc centred at `p` is strictly outside the polygon `D(q)`, with a

@@ -38,7 +38,7 @@ The plan goes to stdout unless -o is given; messages go to stderr.";
 #[command(
     name = "rearrange",
     version,
-    about = "Plan the rearrangement of uniform discs, one transfer at a time",
+    about = "Plan the rearrangement of objects on a plane (discs, ellipses, rectangles, polygons), one transfer at a time",
     after_help = "Formats of instance and plan files: docs/FORMAT.md in the repository."
 )]
 pub struct Cli {

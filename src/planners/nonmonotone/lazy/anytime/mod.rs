@@ -245,6 +245,12 @@ impl<'c> Anytime<'c> {
         let elapsed = self.started.elapsed().as_secs_f64();
         self.from_lattice = false;
         self.ctx.progress.offer_plan(found.actions.len());
+        if self.first_plan_s.is_none() {
+            // The overhand bound costs milliseconds: taken with the first
+            // plan, it is reported even when improving that plan takes the
+            // rest of the time (tables of a thousand objects).
+            self.overhand();
+        }
         self.first_plan_s.get_or_insert(elapsed);
         self.final_plan_s = Some(elapsed);
         self.best = Some(found);
