@@ -29,3 +29,4 @@ pub(crate) use path::{RealizeError, realize, realize_in, realize_trying};
 pub(crate) use route::{Route, realize_bodies, route_sweep};
 pub(crate) use shaped::{Kind, body_positions, graph_of_bodies};
 pub(crate) use space::{Bound, Space, layers, position_radii};
+pub(crate) use walks::SparseInterference;

@@ -8,6 +8,41 @@ use crate::instance::PositionId;
 use crate::search::{Bfs, best_first};
 use std::collections::VecDeque;
 
+/// In [`RegionGraph::min_weight_walk`], a region step weighs far less than
+/// any position: no walk has this many regions.
+const REGION_STEP: u64 = 1;
+/// The cost of one unit of a position's weight there.
+const WEIGHT_UNIT: u64 = 1 << 24;
+
+/// The interference set of every region of a graph as a list of its
+/// positions, one list after another (for
+/// [`RegionGraph::min_weight_walk_sparse`]); it speaks of the graph as it
+/// was made from, and is made again after the graph changes.
+pub(crate) struct SparseInterference {
+    /// Where each region's list starts in `items`, and where the last ends.
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl SparseInterference {
+    /// The lists of `graph`'s regions.
+    pub(crate) fn of_graph(graph: &RegionGraph) -> Self {
+        let mut start = Vec::with_capacity(graph.regions.len() + 1);
+        let mut items = Vec::new();
+        start.push(0);
+        for r in &graph.regions {
+            items.extend(r.interference.iter().map(|q| q as u32));
+            start.push(items.len() as u32);
+        }
+        SparseInterference { start, items }
+    }
+
+    fn of(&self, r: RegionId) -> &[u32] {
+        let r = r as usize;
+        &self.items[self.start[r] as usize..self.start[r + 1] as usize]
+    }
+}
+
 impl RegionGraph {
     /// A walk from the region of position `from` to the region of position `to`
     /// through regions that overlap no `forbidden` position; among such walks, one
@@ -74,7 +109,11 @@ impl RegionGraph {
     ) -> Option<Walk> {
         let s = self.position_region[from]?;
         let t = self.position_region[to]?;
-        let allowed = |r: RegionId| !self.regions[r as usize].interference.intersects(forbidden);
+        // With nothing forbidden (a way's search) no region is read for the
+        // test: a cache miss per step on a table of a thousand objects.
+        let open = forbidden.is_empty();
+        let allowed =
+            |r: RegionId| open || !self.regions[r as usize].interference.intersects(forbidden);
         if !allowed(s) || !allowed(t) {
             return None;
         }
@@ -149,15 +188,11 @@ impl RegionGraph {
         forbidden: &PosSet,
         weight: &dyn Fn(PositionId) -> u64,
     ) -> Option<Walk> {
-        // One region step weighs far less than any position: no walk has this
-        // many regions.
-        const STEP: u64 = 1;
-        const UNIT: u64 = 1 << 24;
         // Every position around the goal that a region does not overlap is
         // entered, and weighed, on the way from there.
         let goal = self.position_region[to].map(|t| &self.regions[t as usize].interference);
         let estimate = |r: RegionId| match goal {
-            Some(g) => g.sum_minus(&self.regions[r as usize].interference, weight) * UNIT,
+            Some(g) => g.sum_minus(&self.regions[r as usize].interference, weight) * WEIGHT_UNIT,
             None => 0,
         };
         self.cheapest_walk_towards(
@@ -167,12 +202,48 @@ impl RegionGraph {
             |r, nb| {
                 let entered = &self.regions[nb as usize].interference;
                 match r {
-                    None => entered.sum(weight) * UNIT,
+                    None => entered.sum(weight) * WEIGHT_UNIT,
                     Some(r) => {
                         let left = &self.regions[r as usize].interference;
-                        STEP + entered.sum_minus(left, weight) * UNIT
+                        REGION_STEP + entered.sum_minus(left, weight) * WEIGHT_UNIT
                     }
                 }
+            },
+            estimate,
+        )
+    }
+
+    /// [`RegionGraph::min_weight_walk`] reading the interference sets from
+    /// `sparse` (made from this graph as it is now): the same walk. On a
+    /// table of a thousand objects a set spans tens of words, most of them
+    /// zero, and a list of its few positions is read in one cache line.
+    pub(crate) fn min_weight_walk_sparse(
+        &self,
+        sparse: &SparseInterference,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        weight: &dyn Fn(PositionId) -> u64,
+    ) -> Option<Walk> {
+        debug_assert_eq!(sparse.start.len(), self.regions.len() + 1);
+        let minus = |a: &[u32], b: &[u32]| -> u64 {
+            a.iter()
+                .filter(|q| !b.contains(q))
+                .map(|&q| weight(q as PositionId))
+                .sum()
+        };
+        let goal = self.position_region[to].map(|t| sparse.of(t));
+        let estimate = |r: RegionId| match goal {
+            Some(g) => minus(g, sparse.of(r)) * WEIGHT_UNIT,
+            None => 0,
+        };
+        self.cheapest_walk_towards(
+            from,
+            to,
+            forbidden,
+            |r, nb| match r {
+                None => minus(sparse.of(nb), &[]) * WEIGHT_UNIT,
+                Some(r) => REGION_STEP + minus(sparse.of(nb), sparse.of(r)) * WEIGHT_UNIT,
             },
             estimate,
         )

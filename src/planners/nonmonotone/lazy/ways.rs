@@ -12,7 +12,7 @@
 use crate::bitset::PosSet;
 use crate::instance::{PositionId, goal_object};
 use crate::planners::Limits;
-use crate::regions::{RegionGraph, RegionId};
+use crate::regions::{RegionGraph, RegionId, SparseInterference};
 use rustc_hash::FxHashSet;
 
 /// Weight of one action in a way's position weights: a finer unit than the
@@ -30,6 +30,10 @@ const FREE_GOAL_WEIGHT: u64 = 1;
 const CONFLICT_COST: f64 = 1.5;
 /// ... and gain per other way crossing where the mover stands now (it frees it).
 const FREEING_GAIN: f64 = 0.5;
+/// Ways found in one refresh from which their walks read the interference
+/// sets as lists made for it ([`SparseInterference`]: the same walks; making
+/// the lists costs about what one walk search does).
+const SPARSE_FINDS: usize = 4;
 
 /// An object's preferred way to its goal from where it stands, and the
 /// objects on it.
@@ -108,8 +112,24 @@ impl<'a> Weights<'a> {
 
     /// Object `o`'s way avoiding `forbidden` (see [`find_way_avoiding`]).
     fn find(&self, graph: &RegionGraph, o: usize, forbidden: &PosSet) -> Option<Way> {
+        self.find_with(graph, None, o, forbidden)
+    }
+
+    /// [`Weights::find`], the walk reading `sparse` when given (made from
+    /// `graph` as it is).
+    fn find_with(
+        &self,
+        graph: &RegionGraph,
+        sparse: Option<&SparseInterference>,
+        o: usize,
+        forbidden: &PosSet,
+    ) -> Option<Way> {
         let (from, to) = (self.at[o], self.goals[o]);
-        let w = graph.min_weight_walk(from, to, forbidden, &|q| self.of(o, q))?;
+        let weight = |q| self.of(o, q);
+        let w = match sparse {
+            Some(s) => graph.min_weight_walk_sparse(s, from, to, forbidden, &weight),
+            None => graph.min_weight_walk(from, to, forbidden, &weight),
+        }?;
         Some(self.way(o, w.regions, w.interference))
     }
 
@@ -246,12 +266,14 @@ impl Ways {
             let w = self.ways[o].take().expect("a way kept above");
             self.ways[o] = Some(weights.way(o, w.regions, w.interference));
         }
+        let finds = pending.iter().filter(|&&o| self.ways[o].is_none()).count();
+        let sparse = (finds >= SPARSE_FINDS).then(|| SparseInterference::of_graph(graph));
         for &o in pending {
             if self.ways[o].is_none() {
                 if limits.expired() {
                     return;
                 }
-                self.ways[o] = weights.find(graph, o, &PosSet::new());
+                self.ways[o] = weights.find_with(graph, sparse.as_ref(), o, &PosSet::new());
             }
         }
     }
@@ -325,6 +347,27 @@ mod tests {
             let way = find_way(&g, &at, &goals, 0).unwrap();
             assert_eq!(way.blockers, vec![1]);
             assert_eq!(way.cost, cost, "middle at its goal: {at_goal}");
+        }
+    }
+
+    /// The walks that read the interference sets as lists are the walks
+    /// that read the sets: every object's way on generated tables.
+    #[test]
+    fn ways_read_from_lists_are_the_ways_read_from_sets() {
+        use crate::planners::nonmonotone::lazy::run::tests::generated;
+        for seed in 0..3 {
+            let (g, at, goals) = generated(40, 0.35, seed);
+            let weights = Weights::new(&g, &at, &goals);
+            let sparse = SparseInterference::of_graph(&g);
+            let mut blocked = 0;
+            for o in 0..at.len() {
+                let sets = weights.find(&g, o, &PosSet::new());
+                let lists = weights.find_with(&g, Some(&sparse), o, &PosSet::new());
+                let key = |w: &Option<Way>| w.as_ref().map(|w| (w.regions.clone(), w.cost));
+                assert_eq!(key(&sets), key(&lists), "seed {seed}, object {o}");
+                blocked += sets.is_some_and(|w| !w.blockers.is_empty()) as usize;
+            }
+            assert!(blocked > 0, "seed {seed}: every way open");
         }
     }
 
