@@ -17,19 +17,23 @@
 use crate::bitset::PosSet;
 use crate::instance::PositionId;
 use crate::planners::dictionary::PathDictionary;
-use crate::regions::{Parts, RegionGraph};
+use crate::regions::{Interrupt, Parts, RegionGraph};
 
 /// An object's moves in a plan: (object, target position), in order.
 pub(super) type Moves = Vec<(usize, PositionId)>;
 
 const UNREACHED: u32 = u32::MAX;
+/// The others' moves between two questions to [`plan_around`]'s interrupt.
+const INTERRUPT_TIMES: usize = 64;
 /// How a position was reached at one time: by waiting from the time before,
 /// or from the start.
 const WAITED: u32 = u32::MAX - 1;
 
 /// `moves` (a valid plan from `start`) with object `b`'s moves planned again
 /// around the others' (see the module doc), when that takes `b` fewer moves
-/// than now; `work` grows by the states looked at.
+/// than now; `work` grows by the states looked at. `None` too when
+/// `interrupt` says stop (see [`plan_around`]).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn reinsert(
     graph: &RegionGraph,
     dict: &mut PathDictionary,
@@ -38,13 +42,25 @@ pub(super) fn reinsert(
     moves: &[(usize, PositionId)],
     b: usize,
     work: &mut u64,
+    interrupt: &dyn Interrupt,
 ) -> Option<Moves> {
     let others: Moves = moves.iter().copied().filter(|m| m.0 != b).collect();
     let now = moves.len() - others.len();
     if now == 0 {
         return None;
     }
-    plan_around(graph, dict, start, goals, &others, b, &[], now, work)
+    plan_around(
+        graph,
+        dict,
+        start,
+        goals,
+        &others,
+        b,
+        &[],
+        now,
+        work,
+        interrupt,
+    )
 }
 
 /// The plan `others` (valid from `start` without object `b`) with the fewest
@@ -52,7 +68,10 @@ pub(super) fn reinsert(
 /// getting in the others' way, when that is fewer than `fewer_than`. The
 /// objects of `absent` are left out altogether (they are planned later);
 /// every other object stands at its start until its first move. `work` grows
-/// by the states looked at.
+/// by the states looked at. `None` when `interrupt` says stop, which it is
+/// asked every [`INTERRUPT_TIMES`] of the others' moves (one insertion into a
+/// plan of two thousand moves among a thousand objects takes about a
+/// second).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn plan_around(
     graph: &RegionGraph,
@@ -64,6 +83,7 @@ pub(super) fn plan_around(
     absent: &[usize],
     fewer_than: usize,
     work: &mut u64,
+    interrupt: &dyn Interrupt,
 ) -> Option<Moves> {
     let mut sweep = Sweep::new(graph, start, others, b, absent, goals[b], fewer_than);
     let first = start[b];
@@ -73,6 +93,9 @@ pub(super) fn plan_around(
     sweep.cost[0][first] = 0;
     sweep.how[0][first] = WAITED;
     for t in 0..=others.len() {
+        if t % INTERRUPT_TIMES == 0 && interrupt.should_stop() {
+            return None;
+        }
         if t > 0 {
             sweep.hold(t);
             sweep.wait_through(dict, t, work);
@@ -414,14 +437,14 @@ mod tests {
         let plan = vec![(1, buffer_a), (1, buffer_b), (0, 2), (1, 3)];
         assert!(replay_ok(&g, &mut dict, &start, &plan));
         let mut work = 0;
-        let better = reinsert(&g, &mut dict, &start, &goals, &plan, 1, &mut work).unwrap();
+        let better = reinsert(&g, &mut dict, &start, &goals, &plan, 1, &mut work, &()).unwrap();
         assert!(replay_ok(&g, &mut dict, &start, &better), "{better:?}");
         assert_eq!(better.iter().filter(|m| m.0 == 1).count(), 2, "{better:?}");
         assert_eq!(better.iter().filter(|m| m.0 == 0).count(), 1);
         assert!(work > 0);
         // Nothing to gain for object 0, which moves once.
         assert_eq!(
-            reinsert(&g, &mut dict, &start, &goals, &better, 0, &mut work),
+            reinsert(&g, &mut dict, &start, &goals, &better, 0, &mut work, &()),
             None
         );
     }
@@ -508,6 +531,7 @@ mod tests {
                     &[],
                     10,
                     &mut work,
+                    &(),
                 );
                 let moves = swept
                     .as_ref()
@@ -531,7 +555,7 @@ mod tests {
         let plan = vec![(1, 4), (0, 2), (1, 3)];
         let mut work = 0;
         assert_eq!(
-            reinsert(&g, &mut dict, &[0, 1], &[2, 3], &plan, 1, &mut work),
+            reinsert(&g, &mut dict, &[0, 1], &[2, 3], &plan, 1, &mut work, &()),
             None
         );
     }

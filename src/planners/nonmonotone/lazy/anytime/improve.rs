@@ -40,6 +40,7 @@ impl Anytime<'_> {
                     &moves,
                     b,
                     &mut work,
+                    self.limits,
                 );
                 self.nodes += (moves.len() + 1) as u64;
                 self.ctx.progress.set_nodes(self.nodes);
@@ -109,7 +110,8 @@ impl Anytime<'_> {
             let mut rebuilt = true;
             for k in 0..removed.len() {
                 // Each insertion passes over the whole plan: seconds on a
-                // table of 500 objects, so the deadline is looked at before each.
+                // table of 500 objects, so the deadline is looked at before
+                // each (and during it).
                 if self.limits.expired() {
                     rebuilt = false;
                     break;
@@ -128,6 +130,7 @@ impl Anytime<'_> {
                     // needs more is not kept anyway.
                     count[removed[k]] + 2,
                     &mut work,
+                    self.limits,
                 ) {
                     Some(p) => plan = p,
                     None => {
