@@ -17,7 +17,7 @@
 //! ([`RegionGraph::add_kind_in`]).
 
 use super::run::Run;
-use crate::geometry::stand::Stand;
+use crate::geometry::stand::{Stand, StandGrid};
 use crate::geometry::{Point, point_polyline_distance};
 use crate::instance::PositionId;
 use crate::planners::held_by_others;
@@ -219,12 +219,14 @@ impl Run<'_> {
         let r = layer.radius;
         let here = layer.centres[self.at[b]];
         let occupied: Vec<Stand> = others.iter().map(|q| layer.stand(q)).collect();
+        let occupied = StandGrid::new(&occupied);
         let pending = self.pending();
         let remaining: Vec<Stand> = pending
             .iter()
             .filter(|&&j| j != b && j != o)
             .map(|&j| layer.stand(self.goals[j]))
             .collect();
+        let remaining = StandGrid::new(&remaining);
         // Which other objects' ways pass through each region.
         let mut through: FxHashMap<RegionId, Vec<u32>> = FxHashMap::default();
         for &j in &pending {
@@ -260,12 +262,12 @@ impl Run<'_> {
                 sweep.iter().any(|s| s.overlaps(&standing))
             };
             if on_path
-                || occupied.iter().any(|c| c.overlaps(&standing))
+                || occupied.any_overlaps(&standing)
                 || !self.w.graph.layers[spot_layer].in_free_space(x)
             {
                 continue;
             }
-            let goals_hit = remaining.iter().filter(|g| g.overlaps(&standing)).count();
+            let goals_hit = remaining.count_overlaps(&standing);
             // Ways through the spot's region or the regions around it (a disc
             // reaches about two regions away in a cluttered decomposition).
             let adj = &self.w.graph.adjacency;
