@@ -174,20 +174,6 @@ impl BitSet {
         sum
     }
 
-    /// The sum of `weight` over the elements (see [`BitSet::sum_minus`]).
-    #[inline]
-    pub(crate) fn sum(&self, weight: impl Fn(usize) -> u64) -> u64 {
-        let mut sum = 0;
-        for (w, &word) in self.0.iter().enumerate() {
-            let mut bits = word;
-            while bits != 0 {
-                sum += weight(w * 64 + bits.trailing_zeros() as usize);
-                bits &= bits - 1;
-            }
-        }
-        sum
-    }
-
     /// The elements in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
         self.0
@@ -254,7 +240,7 @@ mod tests {
         let b: PosSet = [5, 6, 300, 4000].into_iter().collect();
         let weight = |q: usize| (q as u64) * 3 + 1;
         let sum = |s: &PosSet| s.iter().map(weight).sum::<u64>();
-        assert_eq!(a.sum(weight), sum(&a));
+        assert_eq!(a.sum_minus(&PosSet::new(), weight), sum(&a));
         assert_eq!(a.sum_minus(&b, weight), sum(&a.difference(&b)));
         assert_eq!(b.sum_minus(&a, weight), sum(&b.difference(&a)));
         assert_eq!(PosSet::new().sum_minus(&a, weight), 0);

@@ -109,8 +109,7 @@ impl PathDictionary {
         o: usize,
         to: PositionId,
     ) -> bool {
-        let forbidden = crate::planners::held_by_others(at, o);
-        !forbidden.contains(to) && self.reachable(graph, at[o], to, &forbidden)
+        self.can_move_avoiding(graph, at[o], to, &crate::planners::held_by_others(at, o))
     }
 
     /// [`PathDictionary::can_move`] in an arrangement that keeps the set of
@@ -122,8 +121,19 @@ impl PathDictionary {
         o: usize,
         to: PositionId,
     ) -> bool {
-        let forbidden = held.by_others(o);
-        !forbidden.contains(to) && self.reachable(graph, held.at()[o], to, &forbidden)
+        self.can_move_avoiding(graph, held.at()[o], to, &held.by_others(o))
+    }
+
+    /// The rule of [`PathDictionary::can_move`] for an object at `from`, the
+    /// others holding `others`.
+    fn can_move_avoiding(
+        &mut self,
+        graph: &RegionGraph,
+        from: PositionId,
+        to: PositionId,
+        others: &PosSet,
+    ) -> bool {
+        !others.contains(to) && self.reachable(graph, from, to, others)
     }
 
     /// Whether some walk joins `from` and `to` avoiding every `forbidden` position.

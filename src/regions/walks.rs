@@ -188,29 +188,11 @@ impl RegionGraph {
         forbidden: &PosSet,
         weight: &dyn Fn(PositionId) -> u64,
     ) -> Option<Walk> {
-        // Every position around the goal that a region does not overlap is
-        // entered, and weighed, on the way from there.
-        let goal = self.position_region[to].map(|t| &self.regions[t as usize].interference);
-        let estimate = |r: RegionId| match goal {
-            Some(g) => g.sum_minus(&self.regions[r as usize].interference, weight) * WEIGHT_UNIT,
-            None => 0,
-        };
-        self.cheapest_walk_towards(
-            from,
-            to,
-            forbidden,
-            |r, nb| {
-                let entered = &self.regions[nb as usize].interference;
-                match r {
-                    None => entered.sum(weight) * WEIGHT_UNIT,
-                    Some(r) => {
-                        let left = &self.regions[r as usize].interference;
-                        REGION_STEP + entered.sum_minus(left, weight) * WEIGHT_UNIT
-                    }
-                }
-            },
-            estimate,
-        )
+        let set = |r: RegionId| &self.regions[r as usize].interference;
+        let none = PosSet::new();
+        self.weighted_walk(from, to, forbidden, |a, b| {
+            set(a).sum_minus(b.map_or(&none, set), weight)
+        })
     }
 
     /// [`RegionGraph::min_weight_walk`] reading the interference sets from
@@ -226,24 +208,38 @@ impl RegionGraph {
         weight: &dyn Fn(PositionId) -> u64,
     ) -> Option<Walk> {
         debug_assert_eq!(sparse.start.len(), self.regions.len() + 1);
-        let minus = |a: &[u32], b: &[u32]| -> u64 {
-            a.iter()
-                .filter(|q| !b.contains(q))
+        self.weighted_walk(from, to, forbidden, |a, b| {
+            let minus = b.map_or(&[][..], |b| sparse.of(b));
+            sparse
+                .of(a)
+                .iter()
+                .filter(|q| !minus.contains(q))
                 .map(|&q| weight(q as PositionId))
                 .sum()
-        };
-        let goal = self.position_region[to].map(|t| sparse.of(t));
-        let estimate = |r: RegionId| match goal {
-            Some(g) => minus(g, sparse.of(r)) * WEIGHT_UNIT,
-            None => 0,
-        };
+        })
+    }
+
+    /// The search of [`RegionGraph::min_weight_walk`], `added(a, b)` being
+    /// the summed weight of the positions of region `a`'s interference set
+    /// not in region `b`'s (all of them for `None`).
+    fn weighted_walk(
+        &self,
+        from: PositionId,
+        to: PositionId,
+        forbidden: &PosSet,
+        added: impl Fn(RegionId, Option<RegionId>) -> u64,
+    ) -> Option<Walk> {
+        // Every position around the goal that a region does not overlap is
+        // entered, and weighed, on the way from there.
+        let goal = self.position_region[to];
+        let estimate = |r: RegionId| goal.map_or(0, |t| added(t, Some(r)) * WEIGHT_UNIT);
         self.cheapest_walk_towards(
             from,
             to,
             forbidden,
             |r, nb| match r {
-                None => minus(sparse.of(nb), &[]) * WEIGHT_UNIT,
-                Some(r) => REGION_STEP + minus(sparse.of(nb), sparse.of(r)) * WEIGHT_UNIT,
+                None => added(nb, None) * WEIGHT_UNIT,
+                Some(r) => REGION_STEP + added(nb, Some(r)) * WEIGHT_UNIT,
             },
             estimate,
         )
