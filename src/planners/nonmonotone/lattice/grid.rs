@@ -83,6 +83,11 @@ impl<'i> Grid<'i> {
         grid
     }
 
+    /// The instance whose table the grid covers.
+    pub fn instance(&self) -> &'i Instance {
+        self.inst
+    }
+
     /// The work done so far: grid cells tested in floods, and segments
     /// tested, since the grid was made.
     pub fn work(&self) -> u64 {

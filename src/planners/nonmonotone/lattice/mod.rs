@@ -1,32 +1,40 @@
-//! Plans for packed tables through a lattice of slots: every disc is first
-//! slid onto a slot of a staggered lattice that fills the table, the discs
-//! then move from slot to slot like the pieces of a sliding puzzle until each
-//! stands on the slot it took from its goal, and the last part replays, in
-//! reverse, the moves that bring the goal arrangement onto the lattice.
+//! Plans for packed tables through a lattice of slots.
 //!
 //! On a table packed near its limit (public TRLB tables of density 0.5: ten
 //! discs where a staggered lattice holds twelve), each disc moves only within
 //! a small pocket, and the planners that choose spots on the region graph find
-//! no plan. The lattice turns the table into a graph of slots with a few holes:
-//! a disc slides from its slot along empty slots, and a slide between two
-//! slots is blocked only by discs on the slots next to its segment. On that
-//! graph a best-first search over which disc stands on which slot finds the
-//! puzzle's moves.
+//! no plan. A graph of points turns the table into a sliding puzzle with a few
+//! holes: a disc slides from its point along empty ones, and a slide between
+//! two points is blocked only by discs on the points near its segment. On
+//! that graph a best-first search over which disc stands on which point finds
+//! the puzzle's moves. Two such plans are made ([`plan`], [`direct_plan`]):
 //!
-//! *Entry* (arrangement to lattice) is greedy: of the discs not on a slot, the
-//! one with a free slot its pocket reaches (see [`grid`]) nearest to it goes
-//! there, until all are on slots; when that gets stuck, a few seeded tries draw
-//! the disc that moves at random. Moves are reversible (the same path, the
-//! others where they were), so the goal arrangement's entry, reversed, is the
-//! plan's exit. The lattices tried are staggered rows and columns of every
-//! shape that holds the discs with at least [`HOLES`] slots to spare, roomiest
-//! first.
+//! - *Direct*: the points are the starts, the goals and the slots of the
+//!   roomiest lattice together (overlapping: a disc on one blocks the points
+//!   its disc touches), and the puzzle takes each disc from its start to its
+//!   goal, counting moves (a move may pass many points).
+//! - *Through the lattice*: every disc is first slid onto a slot of a
+//!   staggered lattice that fills the table, the discs then move from slot to
+//!   slot until each stands on the slot it took from its goal, and the last
+//!   part replays, in reverse, the moves that bring the goal arrangement onto
+//!   the lattice. *Entry* (arrangement to lattice) is greedy: of the discs not
+//!   on a slot, the one with a free slot its pocket reaches (see [`grid`])
+//!   nearest to it goes there, until all are on slots; when that gets stuck, a
+//!   few seeded tries draw the disc that moves at random. Moves are reversible
+//!   (the same path, the others where they were), so the goal arrangement's
+//!   entry, reversed, is the plan's exit. The lattices tried are staggered rows
+//!   and columns of every shape that holds the discs with at least [`HOLES`]
+//!   slots to spare, roomiest first. The direct search fails more often (its
+//!   straight slides between points miss the pocket's curved paths), this one
+//!   less, at the price of every disc's entry and exit.
 //!
-//! The plans are long (entry and exit move every disc) and not minimal: this is
-//! for tables where no other planner finds one. Every plan is replayed by the
-//! checker before it is returned; uniform discs only.
+//! Each plan is then polished ([`polish`]: a disc that moves twice where once
+//! would do waits or hurries). The plans are long still and not minimal: this
+//! is for tables where no other planner finds one. Every plan is replayed by
+//! the checker before it is returned; uniform discs only.
 
 mod grid;
+mod polish;
 
 use crate::geometry::{Point, point_segment_distance};
 use crate::instance::Instance;
@@ -63,6 +71,14 @@ const ENTRY_TRIES: u32 = 8;
 /// about 400 000; where the table has room but the runs failed (density 0.4,
 /// 50 objects) the entries can test millions and still get stuck.
 const ENTRY_WORK: u64 = 1_000_000;
+/// Neighbours of the direct plan's graph: points at most this many disc
+/// diameters apart (farther slides are blocked by more points, and the
+/// search then takes longer for the same plans).
+const DIRECT_REACH: f64 = 2.0;
+/// Weight of the direct plan's estimate (moves and slides left) against the
+/// moves made: two finds plans on the public density-0.5 tables of ten and
+/// twenty discs that three does not, and shorter ones.
+const DIRECT_WEIGHT: u32 = 2;
 /// Mixed into the entry's seeds.
 const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
 /// Seed of the puzzle's Zobrist keys.
@@ -73,26 +89,102 @@ type Small = u16;
 /// Empty marker of a slot.
 const EMPTY: Small = Small::MAX;
 
-/// The lattice plan of `inst`, if one is found within `limits` and `nodes`
-/// puzzle states in all (`None` as well for instances with discs of
-/// different sizes or objects of other shapes), and the states expanded.
+/// Why the lattice's plans do not apply to `inst`, if they do not: a lattice
+/// holds discs of one size (its slots are spaced for them).
+pub(crate) fn not_for(inst: &Instance) -> Option<&'static str> {
+    if inst.is_shaped() {
+        Some("the lattice of slots takes discs only")
+    } else if !inst.radii.iter().all(|&r| r == inst.radius) {
+        Some("the lattice of slots takes discs of one size only")
+    } else if inst.n() >= EMPTY as usize {
+        Some("the lattice of slots takes fewer objects")
+    } else {
+        None
+    }
+}
+
+/// The plan through the lattice of `inst`, polished ([`polish`]), if one is
+/// found within `limits` and `nodes` puzzle states in all (`None` as well
+/// where [`not_for`] says the lattice does not apply), and the states
+/// expanded.
 pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<Action>>, u64) {
-    if inst.is_shaped()
-        || !inst.radii.iter().all(|&r| r == inst.radius)
-        || inst.n() >= EMPTY as usize
-    {
+    if not_for(inst).is_some() {
         return (None, 0);
     }
     let mut grid = Grid::new(inst);
+    let (actions, spent) = through_lattice(inst, &mut grid, lattices(inst), nodes, limits);
+    (
+        actions.and_then(|a| finished(inst, &mut grid, a, limits)),
+        spent,
+    )
+}
+
+/// The direct plan of `inst` on the roomiest lattice ([`direct`]),
+/// polished, if one is found within `limits` and `nodes` puzzle states
+/// (`None` as well where [`not_for`] says the lattice does not apply), and
+/// the states expanded.
+pub(crate) fn direct_plan(
+    inst: &Instance,
+    limits: &Limits,
+    nodes: u64,
+) -> (Option<Vec<Action>>, u64) {
+    if not_for(inst).is_some() {
+        return (None, 0);
+    }
+    let Some(slots) = lattices(inst).into_iter().next() else {
+        return (None, 0);
+    };
+    let reach = DIRECT_REACH * 2.0 * inst.radius;
+    let (actions, spent) = direct(inst, &slots, reach, DIRECT_WEIGHT, nodes, limits);
+    let mut grid = Grid::new(inst);
+    (
+        actions.and_then(|a| finished(inst, &mut grid, a, limits)),
+        spent,
+    )
+}
+
+/// A puzzle's plan merged ([`merged`]), checked and polished: `None` if the
+/// checker refuses it. The polishing tests every segment as the checker does;
+/// the check after it is the contract's, and the plan stands unpolished if
+/// it fails.
+fn finished(
+    inst: &Instance,
+    grid: &mut Grid,
+    actions: Vec<Action>,
+    limits: &Limits,
+) -> Option<Vec<Action>> {
+    let actions = merged(actions);
+    if !valid(inst, &actions) {
+        return None;
+    }
+    let polished = merged(polish::polish(grid, actions.clone(), limits));
+    Some(if valid(inst, &polished) {
+        polished
+    } else {
+        actions
+    })
+}
+
+/// The plan through the lattice: entry onto the first of `all` (at most
+/// [`LATTICES`]) whose entries and puzzle succeed within `nodes` states in
+/// all, the puzzle, and the goal's entry reversed; checked. The states
+/// expanded.
+fn through_lattice(
+    inst: &Instance,
+    grid: &mut Grid,
+    all: Vec<Vec<Point>>,
+    nodes: u64,
+    limits: &Limits,
+) -> (Option<Vec<Action>>, u64) {
     let mut spent = 0;
-    for slots in lattices(inst).into_iter().take(LATTICES) {
+    for slots in all.into_iter().take(LATTICES) {
         if limits.expired() || spent >= nodes || grid.work() > ENTRY_WORK {
             break;
         }
-        let Some((enter, from)) = entry(&mut grid, &inst.starts, &slots, limits) else {
+        let Some((enter, from)) = entry(grid, &inst.starts, &slots, limits) else {
             continue;
         };
-        let Some((leave, to)) = entry(&mut grid, &inst.goals, &slots, limits) else {
+        let Some((leave, to)) = entry(grid, &inst.goals, &slots, limits) else {
             continue;
         };
         let Some(lattice) = Lattice::new(inst, slots, limits) else {
@@ -107,18 +199,61 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
             a.path.reverse();
             a
         }));
-        let actions = merged(actions);
-        let plan = Plan {
-            status: Status::Solved,
-            planner: String::new(),
-            actions,
-            stats: Default::default(),
-        };
-        if check(inst, &plan).is_ok() {
-            return (Some(plan.actions), spent);
+        if valid(inst, &actions) {
+            return (Some(actions), spent);
         }
     }
     (None, spent)
+}
+
+/// The direct plan: the puzzle played on the starts, the goals and the slots
+/// of a lattice at once (they overlap: a disc on one blocks those its disc
+/// touches), each disc from its start to its goal, the search counting moves
+/// rather than slides. No disc needs to go onto the lattice and off it again,
+/// so the plan is far shorter than [`plan`]'s when the starts and goals have
+/// the room to move among them; `None` when the search fails within `nodes`
+/// states (and the states expanded).
+fn direct(
+    inst: &Instance,
+    slots: &[Point],
+    reach: f64,
+    weight: u32,
+    nodes: u64,
+    limits: &Limits,
+) -> (Option<Vec<Action>>, u64) {
+    let mut points: Vec<Point> = Vec::with_capacity(2 * inst.n() + slots.len());
+    let index = |p: Point, points: &mut Vec<Point>| match points.iter().position(|&q| q == p) {
+        Some(k) => k,
+        None => {
+            points.push(p);
+            points.len() - 1
+        }
+    };
+    let from: Vec<usize> = inst.starts.iter().map(|&p| index(p, &mut points)).collect();
+    let to: Vec<usize> = inst.goals.iter().map(|&p| index(p, &mut points)).collect();
+    for &p in slots {
+        index(p, &mut points);
+    }
+    if points.len() >= EMPTY as usize {
+        return (None, 0);
+    }
+    let Some(mut graph) = Lattice::with_reach(inst, points, reach, limits) else {
+        return (None, 0);
+    };
+    graph.count_moves = true;
+    graph.weight = weight;
+    graph.puzzle(&from, &to, nodes, limits)
+}
+
+/// Whether `actions` is a valid plan of `inst` (the checker's replay).
+fn valid(inst: &Instance, actions: &[Action]) -> bool {
+    let plan = Plan {
+        status: Status::Solved,
+        planner: String::new(),
+        actions: actions.to_vec(),
+        stats: Default::default(),
+    };
+    check(inst, &plan).is_ok()
 }
 
 /// The actions with those of one object in a row joined into one, and those
@@ -269,18 +404,42 @@ struct Lattice {
     next: Vec<Vec<(usize, Vec<usize>)>>,
     /// Fewest slides between two slots, ignoring what blocks them.
     hops: Vec<Vec<u32>>,
+    /// What the estimate counts per disc: the slides to its target slot
+    /// (`false`), or whether it must move at all (`true`: the moves, each of
+    /// which may pass many slots).
+    count_moves: bool,
+    /// Weight of the estimate against the moves made (above one: a plan
+    /// found sooner rather than a shorter one).
+    weight: u32,
 }
 
 impl Lattice {
-    /// The slot graph, `None` when the deadline passes meanwhile.
+    /// The slot graph of a lattice (neighbours: slots at most
+    /// [`NEIGHBOUR_REACH`] times the smallest slot distance apart), `None`
+    /// when the deadline passes meanwhile.
     fn new(inst: &Instance, slots: Vec<Point>, limits: &Limits) -> Option<Lattice> {
         let m = slots.len();
-        let ring = inst.workspace.ring();
-        let r = inst.radius;
         let nearest = (0..m)
             .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
             .map(|(a, b)| slots[a].dist(slots[b]))
             .fold(f64::INFINITY, f64::min);
+        Lattice::with_reach(inst, slots, NEIGHBOUR_REACH * nearest, limits)
+    }
+
+    /// The graph of `slots` (any points where a disc fits, overlapping or
+    /// not), neighbours at most `reach` apart; a slide is blocked by every
+    /// slot whose disc would touch the moving one on its segment (the end
+    /// slot among them, and those that overlap it). `None` when the
+    /// deadline passes meanwhile.
+    fn with_reach(
+        inst: &Instance,
+        slots: Vec<Point>,
+        reach: f64,
+        limits: &Limits,
+    ) -> Option<Lattice> {
+        let m = slots.len();
+        let ring = inst.workspace.ring();
+        let r = inst.radius;
         let mut next = vec![Vec::new(); m];
         for a in 0..m {
             if limits.expired() {
@@ -288,7 +447,7 @@ impl Lattice {
             }
             for b in 0..m {
                 if a == b
-                    || slots[a].dist(slots[b]) > NEIGHBOUR_REACH * nearest
+                    || slots[a].dist(slots[b]) > reach
                     || !slide_is_clear(inst, &ring, &[], 0, slots[a], slots[b])
                 {
                     continue;
@@ -296,7 +455,6 @@ impl Lattice {
                 let block: Vec<usize> = (0..m)
                     .filter(|&w| {
                         w != a
-                            && w != b
                             && point_segment_distance(slots[w], slots[a], slots[b])
                                 < 2.0 * r * (1.0 + BLOCK_MARGIN)
                     })
@@ -320,7 +478,13 @@ impl Lattice {
                 d
             })
             .collect();
-        Some(Lattice { slots, next, hops })
+        Some(Lattice {
+            slots,
+            next,
+            hops,
+            count_moves: false,
+            weight: WEIGHT,
+        })
     }
 
     /// The estimate of a state (`state[s]`: the disc on slot `s`): the slides
@@ -329,14 +493,22 @@ impl Lattice {
         let mut h = 0u32;
         for (s, &d) in state.iter().enumerate() {
             if d != EMPTY {
-                let k = self.hops[s][target[d as usize]];
-                if k == u32::MAX {
+                if self.hops[s][target[d as usize]] == u32::MAX {
                     return None;
                 }
-                h += k;
+                h += self.cost(s, target[d as usize]);
             }
         }
         Some(h)
+    }
+
+    /// A disc's share of the estimate on slot `s` with target `t` (reached:
+    /// `t` is reachable from `s`).
+    fn cost(&self, s: usize, t: usize) -> u32 {
+        match self.count_moves {
+            false => self.hops[s][t],
+            true => u32::from(s != t) + self.hops[s][t],
+        }
     }
 
     /// The slots disc `d` on slot `u` of `state` reaches along empty slots,
@@ -345,10 +517,7 @@ impl Lattice {
     fn reach(&self, state: &[Small], u: usize, bfs: &mut Bfs) -> Vec<usize> {
         bfs.run([u], |a, frontier| {
             for (b, block) in &self.next[a] {
-                if !frontier.reached(*b)
-                    && state[*b] == EMPTY
-                    && block.iter().all(|&w| w == u || state[w] == EMPTY)
-                {
+                if !frontier.reached(*b) && block.iter().all(|&w| w == u || state[w] == EMPTY) {
                     frontier.reach(*b);
                 }
             }
@@ -403,7 +572,7 @@ impl Lattice {
         let mut seen: FxHashSet<u64> = FxHashSet::default();
         seen.insert(print(&start));
         let mut open = MinQueue::new();
-        open.push((WEIGHT * h0, h0), 0u32);
+        open.push((self.weight * h0, h0), 0u32);
         let mut spent = 0u64;
         let mut bfs = Bfs::new(m);
         let mut state = vec![EMPTY; m];
@@ -440,10 +609,13 @@ impl Lattice {
                     if !seen.insert(next_fp) {
                         continue;
                     }
-                    let h2 = h + self.hops[v][t] - self.hops[u][t];
+                    if self.hops[v][t] == u32::MAX {
+                        continue;
+                    }
+                    let h2 = h + self.cost(v, t) - self.cost(u, t);
                     made.push((here, d, u as Small, v as Small, g + 1));
                     let id = (made.len() - 1) as u32;
-                    open.push((g + 1 + WEIGHT * h2, h2), id);
+                    open.push((g + 1 + self.weight * h2, h2), id);
                 }
             }
         }

@@ -122,3 +122,125 @@ fn discs_of_different_sizes_are_left_to_the_other_planners() {
     inst.radii[0] *= 0.5;
     assert_eq!(plan(&inst, &Limits::with_time(None), 1_000).0, None);
 }
+
+/// `actions` as a solved plan, for the checker.
+fn solved(actions: Vec<Action>) -> Plan {
+    Plan {
+        status: Status::Solved,
+        planner: String::new(),
+        actions,
+        stats: Default::default(),
+    }
+}
+
+#[test]
+fn polishing_lets_a_disc_wait_or_hurry_instead_of_moving_twice() {
+    // Radius 1 on a 20 x 6 table. Disc 0 steps aside to (10, 3) and later
+    // goes on to (16, 3); disc 1 moves in between, far from both of 0's
+    // places: 0 can wait (one move from (4, 3) to (16, 3) at the end).
+    let inst = Instance::from_json(
+        &serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
+            "starts": [[4.0, 3.0], [2.0, 1.5]], "goals": [[16.0, 3.0], [2.0, 4.5]]})
+        .to_string(),
+    )
+    .unwrap();
+    let p = Point::new;
+    let plan = vec![
+        Action::sliding(0, vec![p(4.0, 3.0), p(10.0, 3.0)]),
+        Action::sliding(1, vec![p(2.0, 1.5), p(2.0, 4.5)]),
+        Action::sliding(0, vec![p(10.0, 3.0), p(16.0, 3.0)]),
+    ];
+    check(&inst, &solved(plan.clone())).unwrap();
+    let mut grid = Grid::new(&inst);
+    let limits = Limits::with_time(None);
+    let out = polish::polish(&mut grid, plan, &limits);
+    assert_eq!(out.len(), 2);
+    check(&inst, &solved(out)).unwrap();
+
+    // Now disc 1 passes over 0's start after 0 left it, and 0's goal is
+    // clear: 0 must hurry (go on to its goal at once), not wait.
+    let inst = Instance::from_json(
+        &serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
+            "starts": [[4.0, 3.0], [1.5, 3.0]], "goals": [[16.0, 3.0], [6.5, 3.0]]})
+        .to_string(),
+    )
+    .unwrap();
+    let plan = vec![
+        Action::sliding(0, vec![p(4.0, 3.0), p(10.0, 3.0)]),
+        Action::sliding(1, vec![p(1.5, 3.0), p(6.5, 3.0)]),
+        Action::sliding(0, vec![p(10.0, 3.0), p(16.0, 3.0)]),
+    ];
+    check(&inst, &solved(plan.clone())).unwrap();
+    let mut grid = Grid::new(&inst);
+    let out = polish::polish(&mut grid, plan, &limits);
+    assert_eq!(out.len(), 2);
+    assert_eq!(out[0].object, 0, "0 goes first, all the way");
+    check(&inst, &solved(out)).unwrap();
+}
+
+#[test]
+fn polishing_keeps_the_moves_that_are_needed() {
+    // Two discs trade places in a corridor with a bay: one must step into
+    // the bay and out again; three moves, none of which can go.
+    let inst = Instance::from_json(
+        &serde_json::json!({
+            "radius": 1.0,
+            "workspace": {"polygon": [[0, 0], [12, 0], [12, 2], [7, 2], [7, 4], [5, 4], [5, 2], [0, 2]]},
+            "starts": [[1.0, 1.0], [11.0, 1.0]], "goals": [[11.0, 1.0], [1.0, 1.0]]})
+        .to_string(),
+    )
+    .unwrap();
+    let p = Point::new;
+    let plan = vec![
+        Action::sliding(0, vec![p(1.0, 1.0), p(6.0, 1.0), p(6.0, 3.0)]),
+        Action::sliding(1, vec![p(11.0, 1.0), p(1.0, 1.0)]),
+        Action::sliding(0, vec![p(6.0, 3.0), p(6.0, 1.0), p(11.0, 1.0)]),
+    ];
+    check(&inst, &solved(plan.clone())).unwrap();
+    let mut grid = Grid::new(&inst);
+    let out = polish::polish(&mut grid, plan.clone(), &Limits::with_time(None));
+    assert_eq!(out, plan);
+}
+
+#[test]
+fn the_direct_plan_and_the_polished_plans_replay_in_the_checker() {
+    // Packed generated tables: the direct search's plan, when it finds one,
+    // replays in the checker, and so do both plans once polished, which are
+    // never longer than before.
+    let limits = Limits::with_time(None);
+    let mut direct_found = 0;
+    for seed in 0..4 {
+        let inst = table(8, 0.45, seed);
+        let slots = lattices(&inst).into_iter().next().expect("a lattice");
+        let reach = DIRECT_REACH * 2.0 * inst.radius;
+        let (raw, _) = direct(&inst, &slots, reach, DIRECT_WEIGHT, 100_000, &limits);
+        let (polished, _) = direct_plan(&inst, &limits, 100_000);
+        assert_eq!(raw.is_some(), polished.is_some());
+        if let (Some(raw), Some(polished)) = (raw, polished) {
+            direct_found += 1;
+            check(&inst, &solved(raw.clone())).unwrap();
+            check(&inst, &solved(polished.clone())).unwrap();
+            assert!(polished.len() <= merged(raw).len());
+        }
+        let mut grid = Grid::new(&inst);
+        let (raw, _) = through_lattice(&inst, &mut grid, lattices(&inst), 100_000, &limits);
+        let (polished, _) = plan(&inst, &limits, 100_000);
+        assert_eq!(raw.is_some(), polished.is_some());
+        if let (Some(raw), Some(polished)) = (raw, polished) {
+            check(&inst, &solved(polished.clone())).unwrap();
+            assert!(polished.len() <= merged(raw).len());
+        }
+    }
+    assert!(direct_found > 0);
+}
+
+#[test]
+fn the_lattice_says_why_it_does_not_apply() {
+    let mut inst = table(6, 0.2, 3);
+    assert_eq!(not_for(&inst), None);
+    inst.radii = vec![inst.radius; inst.n()];
+    inst.radii[0] *= 0.5;
+    assert!(not_for(&inst).is_some_and(|why| why.contains("one size")));
+}

@@ -104,8 +104,9 @@ pub struct Lazy {
     pub recreate_patience: u32,
     /// The candidate positions of the exhaustive search (those of `optimal`).
     pub buffers: BufferSettings,
-    /// States the lattice plan's puzzle search may expand, tried once when
-    /// no run and no exhaustive search has reached the goals (0: never).
+    /// States each of the lattice's two puzzle searches (the direct plan's
+    /// and the one through the lattice) may expand, tried once when no run
+    /// and no exhaustive search has reached the goals (0: never).
     pub lattice_nodes: u64,
 }
 

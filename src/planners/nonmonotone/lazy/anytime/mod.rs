@@ -371,7 +371,8 @@ impl<'c> Anytime<'c> {
     }
 
     /// No run reached the goals yet. On a table packed near its limit, the
-    /// lattice plan (once): a first plan, kept only for want of a better one
+    /// lattice's plans (once, the shorter kept): a first plan, kept only for
+    /// want of a better one
     /// (the loop goes on as before it). On instances small enough, the
     /// exhaustive search over the candidates may (once, with its first
     /// budget), as for fewer actions in [`Anytime::with_plan`]; a proof that
@@ -380,6 +381,8 @@ impl<'c> Anytime<'c> {
     fn without_plan(&mut self, round: &mut Round) -> Option<Stop> {
         if !round.lattice_tried && self.runs >= FIRST_RUNS && self.cfg.lattice_nodes > 0 {
             round.lattice_tried = true;
+            // Through the lattice first (it fails less often and sooner),
+            // then the direct plan, kept when shorter.
             let limits = self.limits.after(self.nodes);
             let (actions, spent) =
                 lattice::plan(self.ctx.instance, &limits, self.cfg.lattice_nodes);
@@ -387,6 +390,16 @@ impl<'c> Anytime<'c> {
             self.ctx.progress.set_nodes(self.nodes);
             if let Some(actions) = actions {
                 self.from_lattice = self.offer(Found { actions });
+            }
+            let limits = self.limits.after(self.nodes);
+            let (actions, spent) =
+                lattice::direct_plan(self.ctx.instance, &limits, self.cfg.lattice_nodes);
+            self.nodes += spent;
+            self.ctx.progress.set_nodes(self.nodes);
+            if let Some(actions) = actions
+                && self.offer(Found { actions })
+            {
+                self.from_lattice = true;
             }
         }
         if self.exhaustive_due(round) {
@@ -500,10 +513,12 @@ impl<'c> Anytime<'c> {
                 Outcome::unsolved(Status::Exhausted).reason("node budget")
             }
             None => Outcome::unsolved(Status::Exhausted).reason(format!(
-                "no run reached the goals ({})",
+                "no run reached the goals ({}){}",
                 self.failures
                     .first()
-                    .map_or_else(String::new, |f| f.to_string())
+                    .map_or_else(String::new, |f| f.to_string()),
+                lattice::not_for(self.ctx.instance)
+                    .map_or_else(String::new, |why| format!("; {why}"))
             )),
         };
         if let Some(bg) = &self.buffered {
