@@ -35,6 +35,7 @@
 
 mod grid;
 mod polish;
+mod windows;
 
 use crate::geometry::{Point, point_segment_distance};
 use crate::instance::Instance;
@@ -75,10 +76,15 @@ const ENTRY_WORK: u64 = 1_000_000;
 /// diameters apart (farther slides are blocked by more points, and the
 /// search then takes longer for the same plans).
 const DIRECT_REACH: f64 = 2.0;
+/// The direct plan's searches: on the slots of the roomiest lattice, then of
+/// the two roomiest.
+const DIRECT_LATTICES: usize = 2;
 /// Weight of the direct plan's estimate (moves and slides left) against the
 /// moves made: two finds plans on the public density-0.5 tables of ten and
 /// twenty discs that three does not, and shorter ones.
 const DIRECT_WEIGHT: u32 = 2;
+/// States the windows of one plan may expand in all ([`windows`]).
+const WINDOWS_NODES: u64 = 2_000_000;
 /// Mixed into the entry's seeds.
 const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
 /// Seed of the puzzle's Zobrist keys.
@@ -112,17 +118,21 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
         return (None, 0);
     }
     let mut grid = Grid::new(inst);
-    let (actions, spent) = through_lattice(inst, &mut grid, lattices(inst), nodes, limits);
+    let all = lattices(inst);
+    let roomiest = all.first().cloned().unwrap_or_default();
+    let (actions, spent) = through_lattice(inst, &mut grid, all, nodes, limits);
     (
-        actions.and_then(|a| finished(inst, &mut grid, a, limits)),
+        actions.and_then(|a| finished(inst, &mut grid, &roomiest, a, limits)),
         spent,
     )
 }
 
-/// The direct plan of `inst` on the roomiest lattice ([`direct`]),
-/// polished, if one is found within `limits` and `nodes` puzzle states
-/// (`None` as well where [`not_for`] says the lattice does not apply), and
-/// the states expanded.
+/// The direct plan of `inst` ([`direct`]), polished, if one is found within
+/// `limits` and `nodes` puzzle states per search (`None` as well where
+/// [`not_for`] says the lattice does not apply), and the states expanded.
+/// The searches take the slots of the roomiest lattice, then of the two
+/// roomiest (more points: shorter plans on some tables, none on others), and
+/// the shorter plan is kept.
 pub(crate) fn direct_plan(
     inst: &Instance,
     limits: &Limits,
@@ -131,25 +141,34 @@ pub(crate) fn direct_plan(
     if not_for(inst).is_some() {
         return (None, 0);
     }
-    let Some(slots) = lattices(inst).into_iter().next() else {
-        return (None, 0);
-    };
+    let all = lattices(inst);
     let reach = DIRECT_REACH * 2.0 * inst.radius;
-    let (actions, spent) = direct(inst, &slots, reach, DIRECT_WEIGHT, nodes, limits);
     let mut grid = Grid::new(inst);
-    (
-        actions.and_then(|a| finished(inst, &mut grid, a, limits)),
-        spent,
-    )
+    let mut best: Option<Vec<Action>> = None;
+    let mut spent = 0;
+    for k in 1..=DIRECT_LATTICES.min(all.len()) {
+        let slots: Vec<Point> = all[..k].iter().flatten().copied().collect();
+        let (actions, used) = direct(inst, &slots, reach, DIRECT_WEIGHT, nodes, limits);
+        spent += used;
+        let actions = actions.and_then(|a| finished(inst, &mut grid, &slots, a, limits));
+        if let Some(a) = actions
+            && best.as_ref().is_none_or(|b| a.len() < b.len())
+        {
+            best = Some(a);
+        }
+    }
+    (best, spent)
 }
 
-/// A puzzle's plan merged ([`merged`]), checked and polished: `None` if the
-/// checker refuses it. The polishing tests every segment as the checker does;
-/// the check after it is the contract's, and the plan stands unpolished if
-/// it fails.
+/// A puzzle's plan merged ([`merged`]), checked, its windows solved again
+/// on the graph of its points and `slots` ([`windows`]) and polished: `None`
+/// if the checker refuses it. Both steps test every segment as the checker
+/// does; the check after each is the contract's, and the plan stands as it
+/// was before a step that fails it.
 fn finished(
     inst: &Instance,
     grid: &mut Grid,
+    slots: &[Point],
     actions: Vec<Action>,
     limits: &Limits,
 ) -> Option<Vec<Action>> {
@@ -157,6 +176,14 @@ fn finished(
     if !valid(inst, &actions) {
         return None;
     }
+    let reach = DIRECT_REACH * 2.0 * inst.radius;
+    let (shorter, _) =
+        windows::shortened(inst, slots, reach, actions.clone(), WINDOWS_NODES, limits);
+    let actions = if valid(inst, &shorter) {
+        shorter
+    } else {
+        actions
+    };
     let polished = merged(polish::polish(grid, actions.clone(), limits));
     Some(if valid(inst, &polished) {
         polished
@@ -240,7 +267,7 @@ fn direct(
     let Some(mut graph) = Lattice::with_reach(inst, points, reach, limits) else {
         return (None, 0);
     };
-    graph.count_moves = true;
+    graph.estimate = Estimate::MovesAndSlides;
     graph.weight = weight;
     graph.puzzle(&from, &to, nodes, limits)
 }
@@ -396,6 +423,19 @@ fn entry_try(
     ))
 }
 
+/// What the puzzle's estimate counts per disc not on its target.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Estimate {
+    /// The slides to its target slot (each move counts once in the cost,
+    /// however many slides it makes: a plan found soon rather than short).
+    Slides,
+    /// One for the move it needs, plus those slides.
+    MovesAndSlides,
+    /// One for the move it needs: never more than the moves left, so that
+    /// with weight one the search finds the fewest moves on its graph.
+    Moves,
+}
+
 /// The slot graph of one lattice.
 struct Lattice {
     slots: Vec<Point>,
@@ -404,10 +444,8 @@ struct Lattice {
     next: Vec<Vec<(usize, Vec<usize>)>>,
     /// Fewest slides between two slots, ignoring what blocks them.
     hops: Vec<Vec<u32>>,
-    /// What the estimate counts per disc: the slides to its target slot
-    /// (`false`), or whether it must move at all (`true`: the moves, each of
-    /// which may pass many slots).
-    count_moves: bool,
+    /// What the estimate counts per disc.
+    estimate: Estimate,
     /// Weight of the estimate against the moves made (above one: a plan
     /// found sooner rather than a shorter one).
     weight: u32,
@@ -482,7 +520,7 @@ impl Lattice {
             slots,
             next,
             hops,
-            count_moves: false,
+            estimate: Estimate::Slides,
             weight: WEIGHT,
         })
     }
@@ -505,9 +543,10 @@ impl Lattice {
     /// A disc's share of the estimate on slot `s` with target `t` (reached:
     /// `t` is reachable from `s`).
     fn cost(&self, s: usize, t: usize) -> u32 {
-        match self.count_moves {
-            false => self.hops[s][t],
-            true => u32::from(s != t) + self.hops[s][t],
+        match self.estimate {
+            Estimate::Slides => self.hops[s][t],
+            Estimate::MovesAndSlides => u32::from(s != t) + self.hops[s][t],
+            Estimate::Moves => u32::from(s != t),
         }
     }
 

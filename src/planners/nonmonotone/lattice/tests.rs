@@ -244,3 +244,32 @@ fn the_lattice_says_why_it_does_not_apply() {
     inst.radii[0] *= 0.5;
     assert!(not_for(&inst).is_some_and(|why| why.contains("one size")));
 }
+
+#[test]
+fn a_window_of_wasted_moves_is_solved_again_in_fewer() {
+    // Two discs cross a 20 x 6 table side by side in three steps each, their
+    // moves interleaved: one window holds them all, and on the graph of the
+    // plan's points (three apart: neighbours) two moves do it, each disc
+    // sliding through its three points at once.
+    let inst = Instance::from_json(
+        &serde_json::json!({
+            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
+            "starts": [[3.0, 4.0], [3.0, 1.5]], "goals": [[12.0, 4.0], [12.0, 1.5]]})
+        .to_string(),
+    )
+    .unwrap();
+    let p = Point::new;
+    let mut plan = Vec::new();
+    for (a, b) in [(3.0, 6.0), (6.0, 9.0), (9.0, 12.0)] {
+        plan.push(Action::sliding(0, vec![p(a, 4.0), p(b, 4.0)]));
+        plan.push(Action::sliding(1, vec![p(a, 1.5), p(b, 1.5)]));
+    }
+    check(&inst, &solved(plan.clone())).unwrap();
+    let slots = lattices(&inst).into_iter().next().expect("a lattice");
+    let limits = Limits::with_time(None);
+    let reach = DIRECT_REACH * 2.0 * inst.radius;
+    let (out, spent) = windows::shortened(&inst, &slots, reach, plan, 100_000, &limits);
+    assert!(spent > 0);
+    assert_eq!(out.len(), 2, "{out:?}");
+    check(&inst, &solved(out)).unwrap();
+}
