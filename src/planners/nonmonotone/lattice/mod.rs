@@ -28,8 +28,9 @@
 //!   straight slides between points miss the pocket's curved paths), this one
 //!   less, at the price of every disc's entry and exit.
 //!
-//! Each plan is then polished ([`polish`]: a disc that moves twice where once
-//! would do waits or hurries). The plans are long still and not minimal: this
+//! Each plan is then shortened: its windows are solved again on the graph of
+//! its own points ([`windows`]), and it is polished ([`polish`]: a disc that
+//! moves twice where once would do waits or hurries). The plans are long still and not minimal: this
 //! is for tables where no other planner finds one. Every plan is replayed by
 //! the checker before it is returned; uniform discs only.
 
@@ -76,15 +77,30 @@ const ENTRY_WORK: u64 = 1_000_000;
 /// diameters apart (farther slides are blocked by more points, and the
 /// search then takes longer for the same plans).
 const DIRECT_REACH: f64 = 2.0;
+/// Most discs the direct plan is tried on: on the public tables it finds
+/// plans with ten and twenty discs, none on the five tables of thirty
+/// (density 0.5) tried nor at fifty, where its searches only take the time
+/// of the runs (density 0.4, 50 discs: the first plan came 17 s later).
+const DIRECT_MAX_OBJECTS: usize = 24;
 /// The direct plan's searches: on the slots of the roomiest lattice, then of
 /// the two roomiest.
 const DIRECT_LATTICES: usize = 2;
+/// Slides the direct plan's search may examine: a failed search of 400 000
+/// states examines about 5 x 10^8 on the public density-0.5 tables of twenty
+/// discs (some five seconds), and each state costs more as the discs and the
+/// points grow (50 discs: a minute for 40 000 states without this bound).
+const DIRECT_WORK: u64 = 600_000_000;
 /// Weight of the direct plan's estimate (moves and slides left) against the
 /// moves made: two finds plans on the public density-0.5 tables of ten and
 /// twenty discs that three does not, and shorter ones.
 const DIRECT_WEIGHT: u32 = 2;
 /// States the windows of one plan may expand in all ([`windows`]).
 const WINDOWS_NODES: u64 = 2_000_000;
+/// States one puzzle search may generate: each costs about 30 bytes (its
+/// move and its fingerprint), so that a search stays within half a gigabyte
+/// where many moves open from every state (the direct plan's graph of 50
+/// discs has some 200 points).
+const MAX_GENERATED: usize = 16_000_000;
 /// Mixed into the entry's seeds.
 const ENTRY_STREAM: u64 = 0x1A77_1CE0_E27E_0000;
 /// Seed of the puzzle's Zobrist keys.
@@ -129,7 +145,8 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
 
 /// The direct plan of `inst` ([`direct`]), polished, if one is found within
 /// `limits` and `nodes` puzzle states per search (`None` as well where
-/// [`not_for`] says the lattice does not apply), and the states expanded.
+/// [`not_for`] says the lattice does not apply, and past
+/// [`DIRECT_MAX_OBJECTS`] discs), and the states expanded.
 /// The searches take the slots of the roomiest lattice, then of the two
 /// roomiest (more points: shorter plans on some tables, none on others), and
 /// the shorter plan is kept.
@@ -138,7 +155,7 @@ pub(crate) fn direct_plan(
     limits: &Limits,
     nodes: u64,
 ) -> (Option<Vec<Action>>, u64) {
-    if not_for(inst).is_some() {
+    if not_for(inst).is_some() || inst.n() > DIRECT_MAX_OBJECTS {
         return (None, 0);
     }
     let all = lattices(inst);
@@ -269,6 +286,7 @@ fn direct(
     };
     graph.estimate = Estimate::MovesAndSlides;
     graph.weight = weight;
+    graph.max_work = DIRECT_WORK;
     graph.puzzle(&from, &to, nodes, limits)
 }
 
@@ -449,6 +467,11 @@ struct Lattice {
     /// Weight of the estimate against the moves made (above one: a plan
     /// found sooner rather than a shorter one).
     weight: u32,
+    /// Slides examined by the searches so far (a work count: the cost of an
+    /// expansion grows with the discs and the points).
+    work: std::cell::Cell<u64>,
+    /// Slides one search may examine.
+    max_work: u64,
 }
 
 impl Lattice {
@@ -522,6 +545,8 @@ impl Lattice {
             hops,
             estimate: Estimate::Slides,
             weight: WEIGHT,
+            work: std::cell::Cell::new(0),
+            max_work: u64::MAX,
         })
     }
 
@@ -555,6 +580,7 @@ impl Lattice {
     /// `u` first, then in the order reached; `bfs` keeps the way to each.
     fn reach(&self, state: &[Small], u: usize, bfs: &mut Bfs) -> Vec<usize> {
         bfs.run([u], |a, frontier| {
+            self.work.set(self.work.get() + self.next[a].len() as u64);
             for (b, block) in &self.next[a] {
                 if !frontier.reached(*b) && block.iter().all(|&w| w == u || state[w] == EMPTY) {
                     frontier.reach(*b);
@@ -568,8 +594,9 @@ impl Lattice {
     }
 
     /// The puzzle's moves from slots `from` to slots `to` (per disc), by a
-    /// weighted best-first search (`f = g + WEIGHT h`) that expands at most
-    /// `nodes` states; the states expanded. Compact: each state generated
+    /// weighted best-first search (`f = g + weight h`) that expands at most
+    /// `nodes` states and generates at most [`MAX_GENERATED`]; the states
+    /// expanded. Compact: each state generated
     /// keeps only its move and the expanded state it came from, and states
     /// are told apart by Zobrist fingerprints (a collision could only hide a
     /// state, never yield a wrong move: the plan is checked).
@@ -610,6 +637,7 @@ impl Lattice {
         let mut was: Vec<u32> = Vec::new();
         let mut seen: FxHashSet<u64> = FxHashSet::default();
         seen.insert(print(&start));
+        let work0 = self.work.get();
         let mut open = MinQueue::new();
         open.push((self.weight * h0, h0), 0u32);
         let mut spent = 0u64;
@@ -629,7 +657,11 @@ impl Lattice {
                 return (Some(self.replay(&made, &arena, &was, k)), spent);
             }
             spent += 1;
-            if spent >= nodes || (spent.is_multiple_of(256) && limits.expired()) {
+            if spent >= nodes
+                || made.len() > MAX_GENERATED
+                || self.work.get() - work0 > self.max_work
+                || (spent.is_multiple_of(256) && limits.expired())
+            {
                 return (None, spent);
             }
             let here = (arena.len() / m) as u32;
