@@ -13,15 +13,20 @@ fn table(objects: usize, density: f64, seed: u64) -> Instance {
     .unwrap()
 }
 
-/// Discs on the slots `starts` of a 9 x 9 table of radius 1, going to `goals`.
-fn on_slots(starts: &[[f64; 2]], goals: &[[f64; 2]]) -> Instance {
+/// Discs of radius 1 on a `width` x `height` table, from `starts` to `goals`.
+fn on_table(width: f64, height: f64, starts: &[[f64; 2]], goals: &[[f64; 2]]) -> Instance {
     Instance::from_json(
         &serde_json::json!({
-            "radius": 1.0, "workspace": {"width": 9.0, "height": 9.0},
+            "radius": 1.0, "workspace": {"width": width, "height": height},
             "starts": starts, "goals": goals})
         .to_string(),
     )
     .unwrap()
+}
+
+/// Discs on the slots `starts` of a 9 x 9 table of radius 1, going to `goals`.
+fn on_slots(starts: &[[f64; 2]], goals: &[[f64; 2]]) -> Instance {
+    on_table(9.0, 9.0, starts, goals)
 }
 
 #[test]
@@ -123,6 +128,11 @@ fn discs_of_different_sizes_are_left_to_the_other_planners() {
     assert_eq!(plan(&inst, &Limits::with_time(None), 1_000).0, None);
 }
 
+/// Discs of radius 1 on a 20 x 6 table, from `starts` to `goals`.
+fn strip(starts: &[[f64; 2]], goals: &[[f64; 2]]) -> Instance {
+    on_table(20.0, 6.0, starts, goals)
+}
+
 /// `actions` as a solved plan, for the checker.
 fn solved(actions: Vec<Action>) -> Plan {
     Plan {
@@ -138,13 +148,7 @@ fn polishing_lets_a_disc_wait_or_hurry_instead_of_moving_twice() {
     // Radius 1 on a 20 x 6 table. Disc 0 steps aside to (10, 3) and later
     // goes on to (16, 3); disc 1 moves in between, far from both of 0's
     // places: 0 can wait (one move from (4, 3) to (16, 3) at the end).
-    let inst = Instance::from_json(
-        &serde_json::json!({
-            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
-            "starts": [[4.0, 3.0], [2.0, 1.5]], "goals": [[16.0, 3.0], [2.0, 4.5]]})
-        .to_string(),
-    )
-    .unwrap();
+    let inst = strip(&[[4.0, 3.0], [2.0, 1.5]], &[[16.0, 3.0], [2.0, 4.5]]);
     let p = Point::new;
     let plan = vec![
         Action::sliding(0, vec![p(4.0, 3.0), p(10.0, 3.0)]),
@@ -160,13 +164,7 @@ fn polishing_lets_a_disc_wait_or_hurry_instead_of_moving_twice() {
 
     // Now disc 1 passes over 0's start after 0 left it, and 0's goal is
     // clear: 0 must hurry (go on to its goal at once), not wait.
-    let inst = Instance::from_json(
-        &serde_json::json!({
-            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
-            "starts": [[4.0, 3.0], [1.5, 3.0]], "goals": [[16.0, 3.0], [6.5, 3.0]]})
-        .to_string(),
-    )
-    .unwrap();
+    let inst = strip(&[[4.0, 3.0], [1.5, 3.0]], &[[16.0, 3.0], [6.5, 3.0]]);
     let plan = vec![
         Action::sliding(0, vec![p(4.0, 3.0), p(10.0, 3.0)]),
         Action::sliding(1, vec![p(1.5, 3.0), p(6.5, 3.0)]),
@@ -251,13 +249,7 @@ fn a_window_of_wasted_moves_is_solved_again_in_fewer() {
     // moves interleaved: one window holds them all, and on the graph of the
     // plan's points (three apart: neighbours) two moves do it, each disc
     // sliding through its three points at once.
-    let inst = Instance::from_json(
-        &serde_json::json!({
-            "radius": 1.0, "workspace": {"width": 20.0, "height": 6.0},
-            "starts": [[3.0, 4.0], [3.0, 1.5]], "goals": [[12.0, 4.0], [12.0, 1.5]]})
-        .to_string(),
-    )
-    .unwrap();
+    let inst = strip(&[[3.0, 4.0], [3.0, 1.5]], &[[12.0, 4.0], [12.0, 1.5]]);
     let p = Point::new;
     let mut plan = Vec::new();
     for (a, b) in [(3.0, 6.0), (6.0, 9.0), (9.0, 12.0)] {
