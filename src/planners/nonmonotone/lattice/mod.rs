@@ -125,11 +125,18 @@ pub(crate) fn not_for(inst: &Instance) -> Option<&'static str> {
     }
 }
 
-/// The plan through the lattice of `inst`, polished ([`polish`]), if one is
-/// found within `limits` and `nodes` puzzle states in all (`None` as well
-/// where [`not_for`] says the lattice does not apply), and the states
-/// expanded.
-pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<Action>>, u64) {
+/// The plan through the lattice of `inst`, shortened ([`windows`],
+/// [`polish`]), if one is found within `limits` and `nodes` puzzle states in
+/// all (`None` as well where [`not_for`] says the lattice does not apply),
+/// and the states expanded. `early` gets the plan as soon as it is found and
+/// checked, before the shortening (which takes seconds on tables of twenty
+/// discs), so that a caller can keep it meanwhile.
+pub(crate) fn plan(
+    inst: &Instance,
+    limits: &Limits,
+    nodes: u64,
+    early: &mut dyn FnMut(Vec<Action>),
+) -> (Option<Vec<Action>>, u64) {
     if not_for(inst).is_some() {
         return (None, 0);
     }
@@ -137,10 +144,11 @@ pub(crate) fn plan(inst: &Instance, limits: &Limits, nodes: u64) -> (Option<Vec<
     let all = lattices(inst);
     let roomiest = all.first().cloned().unwrap_or_default();
     let (actions, spent) = through_lattice(inst, &mut grid, all, nodes, limits);
-    (
-        actions.and_then(|a| finished(inst, &mut grid, &roomiest, a, limits)),
-        spent,
-    )
+    let Some(actions) = actions.map(merged).filter(|a| valid(inst, a)) else {
+        return (None, spent);
+    };
+    early(actions.clone());
+    (finished(inst, &mut grid, &roomiest, actions, limits), spent)
 }
 
 /// The direct plan of `inst` ([`direct`]), polished, if one is found within

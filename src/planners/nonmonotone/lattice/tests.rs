@@ -108,7 +108,7 @@ fn a_lattice_plan_replays_in_the_checker() {
     // plan the checker accepts (`plan` checks it, and so does this test).
     let inst = table(8, 0.3, 11);
     let limits = Limits::with_time(None);
-    let (actions, spent) = plan(&inst, &limits, 200_000);
+    let (actions, spent) = plan(&inst, &limits, 200_000, &mut |_| {});
     let actions = actions.expect("a lattice plan");
     assert!(spent <= 200_000);
     let plan = Plan {
@@ -125,7 +125,10 @@ fn discs_of_different_sizes_are_left_to_the_other_planners() {
     let mut inst = table(6, 0.2, 3);
     inst.radii = vec![inst.radius; inst.n()];
     inst.radii[0] *= 0.5;
-    assert_eq!(plan(&inst, &Limits::with_time(None), 1_000).0, None);
+    assert_eq!(
+        plan(&inst, &Limits::with_time(None), 1_000, &mut |_| {}).0,
+        None
+    );
 }
 
 /// Discs of radius 1 on a 20 x 6 table, from `starts` to `goals`.
@@ -224,11 +227,16 @@ fn the_direct_plan_and_the_polished_plans_replay_in_the_checker() {
         }
         let mut grid = Grid::new(&inst);
         let (raw, _) = through_lattice(&inst, &mut grid, lattices(&inst), 100_000, &limits);
-        let (polished, _) = plan(&inst, &limits, 100_000);
+        let mut early = None;
+        let (polished, _) = plan(&inst, &limits, 100_000, &mut |a| early = Some(a));
         assert_eq!(raw.is_some(), polished.is_some());
-        if let (Some(raw), Some(polished)) = (raw, polished) {
+        assert_eq!(raw.is_some(), early.is_some());
+        if let (Some(raw), Some(polished), Some(early)) = (raw, polished, early) {
+            // The plan given early is the one found, before shortening.
+            assert_eq!(early, merged(raw));
+            check(&inst, &solved(early.clone())).unwrap();
             check(&inst, &solved(polished.clone())).unwrap();
-            assert!(polished.len() <= merged(raw).len());
+            assert!(polished.len() <= early.len());
         }
     }
     assert!(direct_found > 0);

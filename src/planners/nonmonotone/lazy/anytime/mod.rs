@@ -383,13 +383,19 @@ impl<'c> Anytime<'c> {
             round.lattice_tried = true;
             // Through the lattice first (it fails less often and sooner),
             // then the direct plan, kept when shorter.
+            // The plan through the lattice is offered as soon as it is
+            // found, then again once shortened.
             let limits = self.limits.after(self.nodes);
-            let (actions, spent) =
-                lattice::plan(self.ctx.instance, &limits, self.cfg.lattice_nodes);
+            let (inst, nodes) = (self.ctx.instance, self.cfg.lattice_nodes);
+            let (actions, spent) = lattice::plan(inst, &limits, nodes, &mut |actions| {
+                self.from_lattice = self.offer(Found { actions });
+            });
             self.nodes += spent;
             self.ctx.progress.set_nodes(self.nodes);
-            if let Some(actions) = actions {
-                self.from_lattice = self.offer(Found { actions });
+            if let Some(actions) = actions
+                && self.offer(Found { actions })
+            {
+                self.from_lattice = true;
             }
             let limits = self.limits.after(self.nodes);
             let (actions, spent) =
