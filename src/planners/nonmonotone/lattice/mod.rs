@@ -30,8 +30,9 @@
 //!
 //! Each plan is then shortened: its windows are solved again on the graph of
 //! its own points ([`windows`]), and it is polished ([`polish`]: a disc that
-//! moves twice where once would do waits or hurries). The plans are long still and not minimal: this
-//! is for tables where no other planner finds one. Every plan is replayed by
+//! moves twice where once would do waits or hurries). The plans are long
+//! still and not minimal: this is for tables where no other planner finds
+//! one. Every plan is replayed by
 //! the checker before it is returned; uniform discs only.
 
 mod grid;
@@ -144,11 +145,12 @@ pub(crate) fn plan(
     let all = lattices(inst);
     let roomiest = all.first().cloned().unwrap_or_default();
     let (actions, spent) = through_lattice(inst, &mut grid, all, nodes, limits);
-    let Some(actions) = actions.map(merged).filter(|a| valid(inst, a)) else {
+    let Some(actions) = actions.and_then(|a| checked(inst, a)) else {
         return (None, spent);
     };
     early(actions.clone());
-    (finished(inst, &mut grid, &roomiest, actions, limits), spent)
+    let actions = shortened_plan(inst, &mut grid, &roomiest, actions, limits);
+    (Some(actions), spent)
 }
 
 /// The direct plan of `inst` ([`direct`]), polished, if one is found within
@@ -167,7 +169,7 @@ pub(crate) fn direct_plan(
         return (None, 0);
     }
     let all = lattices(inst);
-    let reach = DIRECT_REACH * 2.0 * inst.radius;
+    let reach = direct_reach(inst);
     let mut grid = Grid::new(inst);
     let mut best: Option<Vec<Action>> = None;
     let mut spent = 0;
@@ -175,7 +177,9 @@ pub(crate) fn direct_plan(
         let slots: Vec<Point> = all[..k].iter().flatten().copied().collect();
         let (actions, used) = direct(inst, &slots, reach, DIRECT_WEIGHT, nodes, limits);
         spent += used;
-        let actions = actions.and_then(|a| finished(inst, &mut grid, &slots, a, limits));
+        let actions = actions
+            .and_then(|a| checked(inst, a))
+            .map(|a| shortened_plan(inst, &mut grid, &slots, a, limits));
         if let Some(a) = actions
             && best.as_ref().is_none_or(|b| a.len() < b.len())
         {
@@ -185,23 +189,29 @@ pub(crate) fn direct_plan(
     (best, spent)
 }
 
-/// A puzzle's plan merged ([`merged`]), checked, its windows solved again
-/// on the graph of its points and `slots` ([`windows`]) and polished: `None`
-/// if the checker refuses it. Both steps test every segment as the checker
-/// does; the check after each is the contract's, and the plan stands as it
-/// was before a step that fails it.
-fn finished(
+/// The neighbour reach of the direct plan's graph and of the windows' graph
+/// on `inst` ([`DIRECT_REACH`] diameters).
+fn direct_reach(inst: &Instance) -> f64 {
+    DIRECT_REACH * 2.0 * inst.radius
+}
+
+/// A puzzle's plan merged ([`merged`]), `None` if the checker refuses it.
+fn checked(inst: &Instance, actions: Vec<Action>) -> Option<Vec<Action>> {
+    Some(merged(actions)).filter(|a| valid(inst, a))
+}
+
+/// A checked plan (see [`checked`]) with its windows solved again on the
+/// graph of its points and `slots` ([`windows`]), then polished. Both steps
+/// test every segment as the checker does; the check after each is the
+/// contract's, and the plan stands as it was before a step that fails it.
+fn shortened_plan(
     inst: &Instance,
     grid: &mut Grid,
     slots: &[Point],
     actions: Vec<Action>,
     limits: &Limits,
-) -> Option<Vec<Action>> {
-    let actions = merged(actions);
-    if !valid(inst, &actions) {
-        return None;
-    }
-    let reach = DIRECT_REACH * 2.0 * inst.radius;
+) -> Vec<Action> {
+    let reach = direct_reach(inst);
     let (shorter, _) =
         windows::shortened(inst, slots, reach, actions.clone(), WINDOWS_NODES, limits);
     let actions = if valid(inst, &shorter) {
@@ -210,11 +220,31 @@ fn finished(
         actions
     };
     let polished = merged(polish::polish(grid, actions.clone(), limits));
-    Some(if valid(inst, &polished) {
+    if valid(inst, &polished) {
         polished
     } else {
         actions
-    })
+    }
+}
+
+/// Where the discs of `inst` stand after `moves`.
+fn standing_after(inst: &Instance, moves: &[Action]) -> Vec<Point> {
+    let mut at = inst.starts.clone();
+    for m in moves {
+        at[m.object] = *m.path.last().expect("a path");
+    }
+    at
+}
+
+/// `points` without repeats (exactly equal points), in their first order.
+fn distinct(points: impl IntoIterator<Item = Point>) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::new();
+    for p in points {
+        if !out.contains(&p) {
+            out.push(p);
+        }
+    }
+    out
 }
 
 /// The plan through the lattice: entry onto the first of `all` (at most
@@ -273,19 +303,10 @@ fn direct(
     nodes: u64,
     limits: &Limits,
 ) -> (Option<Vec<Action>>, u64) {
-    let mut points: Vec<Point> = Vec::with_capacity(2 * inst.n() + slots.len());
-    let index = |p: Point, points: &mut Vec<Point>| match points.iter().position(|&q| q == p) {
-        Some(k) => k,
-        None => {
-            points.push(p);
-            points.len() - 1
-        }
-    };
-    let from: Vec<usize> = inst.starts.iter().map(|&p| index(p, &mut points)).collect();
-    let to: Vec<usize> = inst.goals.iter().map(|&p| index(p, &mut points)).collect();
-    for &p in slots {
-        index(p, &mut points);
-    }
+    let points = distinct(inst.starts.iter().chain(&inst.goals).chain(slots).copied());
+    let index = |p: &Point| points.iter().position(|q| q == p).expect("a point");
+    let from: Vec<usize> = inst.starts.iter().map(index).collect();
+    let to: Vec<usize> = inst.goals.iter().map(index).collect();
     if points.len() >= EMPTY as usize {
         return (None, 0);
     }
@@ -475,10 +496,8 @@ struct Lattice {
     /// Weight of the estimate against the moves made (above one: a plan
     /// found sooner rather than a shorter one).
     weight: u32,
-    /// Slides examined by the searches so far (a work count: the cost of an
+    /// Slides one search may examine (a work count: the cost of an
     /// expansion grows with the discs and the points).
-    work: std::cell::Cell<u64>,
-    /// Slides one search may examine.
     max_work: u64,
 }
 
@@ -553,7 +572,6 @@ impl Lattice {
             hops,
             estimate: Estimate::Slides,
             weight: WEIGHT,
-            work: std::cell::Cell::new(0),
             max_work: u64::MAX,
         })
     }
@@ -585,10 +603,11 @@ impl Lattice {
 
     /// The slots disc `d` on slot `u` of `state` reaches along empty slots,
     /// with the slides their neighbours leave open (its own slot vacated):
-    /// `u` first, then in the order reached; `bfs` keeps the way to each.
-    fn reach(&self, state: &[Small], u: usize, bfs: &mut Bfs) -> Vec<usize> {
+    /// `u` first, then in the order reached; `bfs` keeps the way to each, and
+    /// `work` counts the slides examined.
+    fn reach(&self, state: &[Small], u: usize, bfs: &mut Bfs, work: &mut u64) -> Vec<usize> {
         bfs.run([u], |a, frontier| {
-            self.work.set(self.work.get() + self.next[a].len() as u64);
+            *work += self.next[a].len() as u64;
             for (b, block) in &self.next[a] {
                 if !frontier.reached(*b) && block.iter().all(|&w| w == u || state[w] == EMPTY) {
                     frontier.reach(*b);
@@ -645,7 +664,7 @@ impl Lattice {
         let mut was: Vec<u32> = Vec::new();
         let mut seen: FxHashSet<u64> = FxHashSet::default();
         seen.insert(print(&start));
-        let work0 = self.work.get();
+        let mut work = 0u64;
         let mut open = MinQueue::new();
         open.push((self.weight * h0, h0), 0u32);
         let mut spent = 0u64;
@@ -667,7 +686,7 @@ impl Lattice {
             spent += 1;
             if spent >= nodes
                 || made.len() > MAX_GENERATED
-                || self.work.get() - work0 > self.max_work
+                || work > self.max_work
                 || (spent.is_multiple_of(256) && limits.expired())
             {
                 return (None, spent);
@@ -682,7 +701,7 @@ impl Lattice {
                     continue;
                 }
                 let t = to[d as usize];
-                let reached = self.reach(&state, u, &mut bfs);
+                let reached = self.reach(&state, u, &mut bfs, &mut work);
                 for &v in &reached[1..] {
                     let next_fp = fp ^ zobrist[u * n + d as usize] ^ zobrist[v * n + d as usize];
                     if !seen.insert(next_fp) {
@@ -728,7 +747,7 @@ impl Lattice {
             .map(|(parent, d, u, v)| {
                 let p = parent as usize * m;
                 let state = &arena[p..p + m];
-                self.reach(state, u, &mut bfs);
+                self.reach(state, u, &mut bfs, &mut 0);
                 let way = bfs.path_to(v);
                 Action::sliding(d as usize, way.iter().map(|&s| self.slots[s]).collect())
             })

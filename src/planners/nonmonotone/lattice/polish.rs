@@ -18,6 +18,7 @@
 //! segment is tested exactly, so the plan stays valid. Discs of one radius.
 
 use super::grid::Grid;
+use super::standing_after;
 use crate::geometry::Point;
 use crate::geometry::clearance::segment_disc_hit;
 use crate::instance::Instance;
@@ -66,15 +67,6 @@ struct Polish<'i> {
 }
 
 impl Polish<'_> {
-    /// The arrangement before move `k`.
-    fn before(&self, k: usize) -> Vec<Point> {
-        let mut at = self.inst.starts.clone();
-        for a in &self.actions[..k] {
-            at[a.object] = *a.path.last().expect("a path");
-        }
-        at
-    }
-
     /// Whether move `i` keeps clear of object `o` standing at `p`.
     fn clear_of(&self, i: usize, o: usize, p: Point) -> bool {
         let r = self.inst.radius_of(o);
@@ -145,17 +137,16 @@ impl Polish<'_> {
         let waits = clear_p.iter().take_while(|&&c| c).count();
         let hurries = clear_r.iter().rev().take_while(|&&c| c).count();
         let (first, last) = (j - hurries, k + 1 + waits);
-        let times = std::iter::once(last)
-            .chain(std::iter::once(first))
-            .chain((first..last).rev())
-            .filter(|&t| (first..=last).contains(&t));
-        let mut tried = Vec::new();
+        if first > last {
+            return false;
+        }
+        let mut times = vec![last];
+        if first < last {
+            times.push(first);
+            times.extend((first + 1..last).rev());
+        }
         for t in times {
-            if tried.contains(&t) {
-                continue;
-            }
-            tried.push(t);
-            let mut at = self.before(t);
+            let mut at = standing_after(self.inst, &self.actions[..t]);
             at[o] = p;
             if let Some(path) = self.way(grid, &at, o, &via, r) {
                 let joined = Action::sliding(o, path);

@@ -215,7 +215,7 @@ fn the_direct_plan_and_the_polished_plans_replay_in_the_checker() {
     for seed in 0..4 {
         let inst = table(8, 0.45, seed);
         let slots = lattices(&inst).into_iter().next().expect("a lattice");
-        let reach = DIRECT_REACH * 2.0 * inst.radius;
+        let reach = direct_reach(&inst);
         let (raw, _) = direct(&inst, &slots, reach, DIRECT_WEIGHT, 100_000, &limits);
         let (polished, _) = direct_plan(&inst, &limits, 100_000);
         assert_eq!(raw.is_some(), polished.is_some());
@@ -267,7 +267,7 @@ fn a_window_of_wasted_moves_is_solved_again_in_fewer() {
     check(&inst, &solved(plan.clone())).unwrap();
     let slots = lattices(&inst).into_iter().next().expect("a lattice");
     let limits = Limits::with_time(None);
-    let reach = DIRECT_REACH * 2.0 * inst.radius;
+    let reach = direct_reach(&inst);
     let (out, spent) = windows::shortened(&inst, &slots, reach, plan, 100_000, &limits);
     assert!(spent > 0);
     assert_eq!(out.len(), 2, "{out:?}");

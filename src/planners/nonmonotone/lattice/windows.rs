@@ -8,14 +8,14 @@
 //! it are two states of that graph, and a best-first search between them
 //! whose estimate counts the discs not yet where the window leaves them
 //! ([`Estimate::Moves`]) finds a shorter way when one exists within its
-//! budget. A shorter way replaces the
-//! window; the windows slide over the plan until none gets shorter.
+//! budget. A shorter way replaces the window; the windows slide over the
+//! plan until none gets shorter.
 //!
 //! Every move found is a chain of slides between points, each blocked by the
 //! discs standing within a diameter of it, as the checker tests it; the plan is
 //! checked again by the caller.
 
-use super::{EMPTY, Estimate, Lattice, merged};
+use super::{EMPTY, Estimate, Lattice, distinct, merged, standing_after};
 use crate::geometry::Point;
 use crate::instance::Instance;
 use crate::plan::Action;
@@ -43,17 +43,13 @@ pub(super) fn shortened(
     nodes: u64,
     limits: &Limits,
 ) -> (Vec<Action>, u64) {
-    let mut points: Vec<Point> = Vec::new();
-    for &p in inst
-        .starts
-        .iter()
-        .chain(actions.iter().map(|a| a.path.last().expect("a path")))
-        .chain(slots)
-    {
-        if !points.contains(&p) {
-            points.push(p);
-        }
-    }
+    let points = distinct(
+        inst.starts
+            .iter()
+            .chain(actions.iter().map(|a| a.path.last().expect("a path")))
+            .chain(slots)
+            .copied(),
+    );
     if points.len() >= EMPTY as usize {
         return (actions, 0);
     }
@@ -71,7 +67,11 @@ pub(super) fn shortened(
             break;
         }
         let b = (a + WINDOW).min(plan.len());
-        let (before, after) = (arrangement(inst, &plan[..a]), arrangement(inst, &plan[..b]));
+        let before = standing_after(inst, &plan[..a]);
+        let mut after = before.clone();
+        for m in &plan[a..b] {
+            after[m.object] = *m.path.last().expect("a path");
+        }
         let (Some(from), Some(to)) = (
             before
                 .iter()
@@ -96,13 +96,4 @@ pub(super) fn shortened(
         }
     }
     (plan, spent)
-}
-
-/// Where the discs of `inst` stand after `moves`.
-fn arrangement(inst: &Instance, moves: &[Action]) -> Vec<Point> {
-    let mut at = inst.starts.clone();
-    for m in moves {
-        at[m.object] = *m.path.last().expect("a path");
-    }
-    at
 }

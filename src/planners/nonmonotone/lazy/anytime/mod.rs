@@ -372,8 +372,7 @@ impl<'c> Anytime<'c> {
 
     /// No run reached the goals yet. On a table packed near its limit, the
     /// lattice's plans (once, the shorter kept): a first plan, kept only for
-    /// want of a better one
-    /// (the loop goes on as before it). On instances small enough, the
+    /// want of a better one (the loop goes on as before it). On instances small enough, the
     /// exhaustive search over the candidates may (once, with its first
     /// budget), as for fewer actions in [`Anytime::with_plan`]; a proof that
     /// none of them has a plan within its extra actions says nothing of the
@@ -382,31 +381,16 @@ impl<'c> Anytime<'c> {
         if !round.lattice_tried && self.runs >= FIRST_RUNS && self.cfg.lattice_nodes > 0 {
             round.lattice_tried = true;
             // Through the lattice first (it fails less often and sooner),
-            // then the direct plan, kept when shorter.
-            // The plan through the lattice is offered as soon as it is
-            // found, then again once shortened.
+            // offered as soon as it is found and again once shortened; then
+            // the direct plan, kept when shorter.
             let limits = self.limits.after(self.nodes);
             let (inst, nodes) = (self.ctx.instance, self.cfg.lattice_nodes);
-            let (actions, spent) = lattice::plan(inst, &limits, nodes, &mut |actions| {
+            let found = lattice::plan(inst, &limits, nodes, &mut |actions| {
                 self.from_lattice = self.offer(Found { actions });
             });
-            self.nodes += spent;
-            self.ctx.progress.set_nodes(self.nodes);
-            if let Some(actions) = actions
-                && self.offer(Found { actions })
-            {
-                self.from_lattice = true;
-            }
+            self.keep_lattice(found);
             let limits = self.limits.after(self.nodes);
-            let (actions, spent) =
-                lattice::direct_plan(self.ctx.instance, &limits, self.cfg.lattice_nodes);
-            self.nodes += spent;
-            self.ctx.progress.set_nodes(self.nodes);
-            if let Some(actions) = actions
-                && self.offer(Found { actions })
-            {
-                self.from_lattice = true;
-            }
+            self.keep_lattice(lattice::direct_plan(inst, &limits, nodes));
         }
         if self.exhaustive_due(round) {
             round.exhaustive_tried = true;
@@ -418,6 +402,18 @@ impl<'c> Anytime<'c> {
             self.optimal = false;
         }
         None
+    }
+
+    /// Counts a lattice search's states and keeps its plan when shorter
+    /// than the best (marked as the lattice's).
+    fn keep_lattice(&mut self, (actions, spent): (Option<Vec<Action>>, u64)) {
+        self.nodes += spent;
+        self.ctx.progress.set_nodes(self.nodes);
+        if let Some(actions) = actions
+            && self.offer(Found { actions })
+        {
+            self.from_lattice = true;
+        }
     }
 
     /// A run has reached the goals: stop at the bound; ruin and recreate on
